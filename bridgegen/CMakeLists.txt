@@ -3,9 +3,11 @@ add_library(bridgegen_analytic src/analytic.cpp)
 target_include_directories(bridgegen_analytic PUBLIC include)
 target_link_libraries(bridgegen_analytic PUBLIC tables_fields PRIVATE pendular_options GSL::gsl)
 
-# The exact Laplace-Young solver (CVODES).
+# The exact Laplace-Young solver (DOP853, and CVODES as the reference).
 add_library(bridgegen_core
   src/bridge_solver.cpp
+  src/cvodes_profile.cpp
+  src/dop853_profile.cpp
   src/bridge_geometry.cpp
   src/batch.cpp
   src/volume_rupture.cpp

@@ -25,7 +25,10 @@ struct BenchArgs {
   long stress_points = 0;
   double min_seconds = 0.3;
   unsigned seed = 12345;
+  SolverOptions stress_options;  // integrator of the stress sweep
 };
+
+constexpr Integrator kIntegrators[] = {Integrator::kDop853, Integrator::kCvodes};
 
 // Repeats `work` until `min_seconds` have passed; returns µs per call.
 template <class Work>
@@ -42,30 +45,40 @@ double time_per_call_us(double min_seconds, Work&& work) {
 }
 
 void timing_table(const BenchArgs& args) {
-  fmt::print("# Cost on one core, default tolerances (rel_tol 1e-12)\n");
-  fmt::print("{:>6} {:>6} {:>8} | {:>10} {:>8} | {:>12} {:>12} {:>12} {:>9}\n", "r", "theta",
-             "s", "profile_us", "steps", "profile+d_us", "rupture_us", "solve_us",
+  fmt::print(
+      "# Cost on one core, default tolerances (rel_tol 1e-12); solve = rupture search\n"
+      "# plus Newton at d = d_rupt/2\n");
+  fmt::print("{:>7} {:>6} {:>6} {:>8} | {:>10} {:>8} | {:>12} {:>12} {:>12} {:>9}\n", "integr", "r",
+             "theta", "s", "profile_us", "steps", "profile+d_us", "rupture_us", "solve_us",
              "profiles");
-  const BridgeParams cases[] = {{1, 0, 0},           {1, 0, 1},
-                                {1, 10 * kPi / 180, 25}, {5, 30 * kPi / 180, 100},
-                                {30, 60 * kPi / 180, 1e3}, {100, 80 * kPi / 180, 1e4}};
-  BridgeSolver solver;
-  for (const BridgeParams& params : cases) {
-    const Rupture fold = solver.rupture(params);
-    const BridgeResult mid = solver.solve(params, 0.5 * fold.gap, fold);
-    const double delta1 = mid.quantities.delta1;
-    Profile profile;
-    const double profile_us =
-        time_per_call_us(args.min_seconds, [&] { profile = solver.integrate_profile(params, delta1); });
-    const double derivative_us = time_per_call_us(
-        args.min_seconds, [&] { solver.integrate_profile(params, delta1, true); });
-    const double rupture_us = time_per_call_us(args.min_seconds, [&] { solver.rupture(params); });
-    BridgeResult full;
-    const double solve_us =
-        time_per_call_us(args.min_seconds, [&] { full = solver.solve(params, 0.5 * fold.gap); });
-    fmt::print("{:>6g} {:>6.0f} {:>8g} | {:>10.1f} {:>8} | {:>12.1f} {:>12.1f} {:>12.1f} {:>9}\n",
-               params.ratio, params.theta * 180 / kPi, params.suction, profile_us,
-               profile.stats.steps, derivative_us, rupture_us, solve_us, full.stats.profiles);
+  const BridgeParams cases[] = {{1, 0, 0},
+                                {1, 0, 1},
+                                {1, 10 * kPi / 180, 25},
+                                {5, 30 * kPi / 180, 100},
+                                {30, 60 * kPi / 180, 1e3},
+                                {100, 80 * kPi / 180, 1e4}};
+  for (const Integrator integrator : kIntegrators) {
+    SolverOptions options;
+    options.integrator = integrator;
+    BridgeSolver solver(options);
+    for (const BridgeParams& params : cases) {
+      const Rupture fold = solver.rupture(params);
+      const BridgeResult mid = solver.solve(params, 0.5 * fold.gap, fold);
+      const double delta1 = mid.quantities.delta1;
+      Profile profile;
+      const double profile_us = time_per_call_us(
+          args.min_seconds, [&] { profile = solver.integrate_profile(params, delta1); });
+      const double derivative_us = time_per_call_us(
+          args.min_seconds, [&] { solver.integrate_profile(params, delta1, true); });
+      const double rupture_us = time_per_call_us(args.min_seconds, [&] { solver.rupture(params); });
+      BridgeResult full;
+      const double solve_us =
+          time_per_call_us(args.min_seconds, [&] { full = solver.solve(params, 0.5 * fold.gap); });
+      fmt::print(
+          "{:>7} {:>6g} {:>6.0f} {:>8g} | {:>10.1f} {:>8} | {:>12.1f} {:>12.1f} {:>12.1f} {:>9}\n",
+          to_string(integrator), params.ratio, params.theta * 180 / kPi, params.suction, profile_us,
+          profile.stats.steps, derivative_us, rupture_us, solve_us, full.stats.profiles);
+    }
   }
 }
 
@@ -82,10 +95,11 @@ void accuracy_table(const BenchArgs& args) {
   fmt::print("\n# Error against tolerance: max relative error over {} random bridges\n",
              args.accuracy_points);
   fmt::print("# (r in [1,100], theta in [0,80], s in [1e-3,1e4], d uniform in (-0.01, d_rupt))\n");
-  fmt::print("# reference: rel_tol 1e-13, abs_tol 1e-15\n");
+  fmt::print("# reference: CVODES at rel_tol 1e-13, abs_tol 1e-15 (an independent method)\n");
   std::mt19937_64 rng(args.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   SolverOptions reference_options;
+  reference_options.integrator = Integrator::kCvodes;
   reference_options.rel_tol = 1e-13;
   reference_options.abs_tol = 1e-15;
   BridgeSolver reference(reference_options);
@@ -101,48 +115,56 @@ void accuracy_table(const BenchArgs& args) {
     points.push_back({params, gap});
     exact.push_back(result);
   }
-  fmt::print("# 'bulk': d <= 0.99 d_rupt; 'near rupture': the rest, where d(delta1) is flat and\n"
-             "# quantities vary like sqrt(d_rupt - d), so errors grow like sqrt(tolerance)\n");
-  fmt::print("{:>8} | {:>10} {:>10} {:>10} {:>10} {:>10} | {:>12} {:>12} | {:>9} {:>8}\n",
-             "rel_tol", "force", "volume", "mu_snw_ax", "delta1", "d_rupt", "force(near)",
+  fmt::print(
+      "# 'bulk': d <= 0.99 d_rupt; 'near rupture': the rest, where d(delta1) is flat and\n"
+      "# quantities vary like sqrt(d_rupt - d), so errors grow like sqrt(tolerance)\n");
+  fmt::print("{:>7} {:>8} | {:>10} {:>10} {:>10} {:>10} {:>10} | {:>12} {:>12} | {:>9} {:>8}\n",
+             "integr", "rel_tol", "force", "volume", "mu_snw_ax", "delta1", "d_rupt", "force(near)",
              "volume(near)", "solve_us", "profiles");
-  for (double tol : {1e-6, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12}) {
-    SolverOptions options;
-    options.rel_tol = tol;
-    options.abs_tol = tol * 1e-2;
-    BridgeSolver solver(options);
-    double err_force = 0, err_volume = 0, err_snw = 0, err_delta = 0, err_rupture = 0;
-    double near_force = 0, near_volume = 0;
-    long profiles = 0;
-    const auto start = Clock::now();
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      const BridgeResult r = solver.solve(points[i].params, points[i].gap);
-      profiles += r.stats.profiles;
-      const auto& q = r.quantities;
-      const auto& e = exact[i].quantities;
-      auto rel = [](double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); };
-      if (r.status != Status::kOk) {
-        err_force = INFINITY;
-        continue;
+  for (const Integrator integrator : kIntegrators) {
+    for (double tol : {1e-6, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12}) {
+      SolverOptions options;
+      options.integrator = integrator;
+      options.rel_tol = tol;
+      options.abs_tol = tol * 1e-2;
+      BridgeSolver solver(options);
+      double err_force = 0, err_volume = 0, err_snw = 0, err_delta = 0, err_rupture = 0;
+      double near_force = 0, near_volume = 0;
+      long profiles = 0;
+      const auto start = Clock::now();
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        const BridgeResult r = solver.solve(points[i].params, points[i].gap);
+        profiles += r.stats.profiles;
+        const auto& q = r.quantities;
+        const auto& e = exact[i].quantities;
+        auto rel = [](double a, double b) {
+          return std::abs(a - b) / std::max(std::abs(b), 1e-300);
+        };
+        if (r.status != Status::kOk) {
+          err_force = INFINITY;
+          continue;
+        }
+        err_rupture = std::max(err_rupture, rel(q.rupture_gap, e.rupture_gap));
+        if (points[i].gap > 0.99 * e.rupture_gap) {
+          near_force = std::max(near_force, rel(q.force, e.force));
+          near_volume = std::max(near_volume, rel(q.volume, e.volume));
+          continue;
+        }
+        err_force = std::max(err_force, rel(q.force, e.force));
+        err_volume = std::max(err_volume, rel(q.volume, e.volume));
+        err_snw = std::max(err_snw, rel(q.mu_snw_axial, e.mu_snw_axial));
+        err_delta = std::max(err_delta, rel(q.delta1, e.delta1));
       }
-      err_rupture = std::max(err_rupture, rel(q.rupture_gap, e.rupture_gap));
-      if (points[i].gap > 0.99 * e.rupture_gap) {
-        near_force = std::max(near_force, rel(q.force, e.force));
-        near_volume = std::max(near_volume, rel(q.volume, e.volume));
-        continue;
-      }
-      err_force = std::max(err_force, rel(q.force, e.force));
-      err_volume = std::max(err_volume, rel(q.volume, e.volume));
-      err_snw = std::max(err_snw, rel(q.mu_snw_axial, e.mu_snw_axial));
-      err_delta = std::max(err_delta, rel(q.delta1, e.delta1));
+      const double us = 1e6 * std::chrono::duration<double>(Clock::now() - start).count() /
+                        static_cast<double>(points.size());
+      fmt::print(
+          "{:>7} {:>8.0e} | {:>10.2e} {:>10.2e} {:>10.2e} {:>10.2e} {:>10.2e} | {:>12.2e} "
+          "{:>12.2e} "
+          "| {:>9.1f} {:>8.1f}\n",
+          to_string(integrator), tol, err_force, err_volume, err_snw, err_delta, err_rupture,
+          near_force, near_volume, us,
+          static_cast<double>(profiles) / static_cast<double>(points.size()));
     }
-    const double us = 1e6 * std::chrono::duration<double>(Clock::now() - start).count() /
-                      static_cast<double>(points.size());
-    fmt::print(
-        "{:>8.0e} | {:>10.2e} {:>10.2e} {:>10.2e} {:>10.2e} {:>10.2e} | {:>12.2e} {:>12.2e} | "
-        "{:>9.1f} {:>8.1f}\n",
-        tol, err_force, err_volume, err_snw, err_delta, err_rupture, near_force, near_volume, us,
-        static_cast<double>(profiles) / static_cast<double>(points.size()));
   }
 }
 
@@ -150,10 +172,11 @@ void accuracy_table(const BenchArgs& args) {
 // of rupture, tiny overlaps, filling angles below 1°. Every point must end in
 // a status with a reason and finite numbers.
 void stress_sweep(const BenchArgs& args) {
-  fmt::print("\n# Stress sweep: {} points over the extremes\n", args.stress_points);
+  fmt::print("\n# Stress sweep: {} points over the extremes ({})\n", args.stress_points,
+             to_string(args.stress_options.integrator));
   std::mt19937_64 rng(args.seed + 1);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  BridgeSolver solver;
+  BridgeSolver solver(args.stress_options);
   long counts[4] = {0, 0, 0, 0};
   long non_finite = 0;
   double worst_identity = 0;
@@ -168,10 +191,18 @@ void stress_sweep(const BenchArgs& args) {
     const Rupture fold = solver.rupture(params);
     double gap = 0;
     switch (kind) {
-      case 0: gap = fold.gap * (1.0 - 1e-6 * unit(rng)); break;            // at rupture
-      case 1: gap = -1e-6 * unit(rng); break;                                // tiny overlap
-      case 2: gap = fold.gap * (1.0 - 1e-3 * unit(rng)); break;            // δ1 near the fold
-      default: gap = -0.05 + unit(rng) * (fold.gap + 0.05); break;         // anywhere
+      case 0:
+        gap = fold.gap * (1.0 - 1e-6 * unit(rng));
+        break;  // at rupture
+      case 1:
+        gap = -1e-6 * unit(rng);
+        break;  // tiny overlap
+      case 2:
+        gap = fold.gap * (1.0 - 1e-3 * unit(rng));
+        break;  // δ1 near the fold
+      default:
+        gap = -0.05 + unit(rng) * (fold.gap + 0.05);
+        break;  // anywhere
     }
     BridgeResult r;
     if (fold.status == Status::kOk) {
@@ -218,14 +249,16 @@ void register_bench_command(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
   CLI::App* command = app.add_subcommand(
       "bench", "Benchmark: us per profile and per solve, error against tolerance, stress sweep");
-  command->add_option("--accuracy-points", args->accuracy_points,
-                      "random bridges in the error-vs-tolerance table (0 skips it)")
+  command
+      ->add_option("--accuracy-points", args->accuracy_points,
+                   "random bridges in the error-vs-tolerance table (0 skips it)")
       ->capture_default_str();
   command->add_option("--stress", args->stress_points, "points of the stress sweep (0 skips it)")
       ->capture_default_str();
   command->add_option("--min-seconds", args->min_seconds, "time per timing measurement")
       ->capture_default_str();
   command->add_option("--seed", args->seed, "random seed")->capture_default_str();
+  add_solver_options(*command, args->stress_options);
   command->callback([args] {
     if (args->min_seconds > 0) timing_table(*args);
     if (args->accuracy_points > 0) accuracy_table(*args);

@@ -12,10 +12,16 @@
 namespace bridge::cli {
 
 void add_solver_options(CLI::App& command, SolverOptions& options) {
-  command.add_option("--rel-tol", options.rel_tol, "CVODES relative tolerance")
+  command.add_option("--rel-tol", options.rel_tol, "Local relative tolerance per step")
       ->capture_default_str();
-  command.add_option("--abs-tol", options.abs_tol, "CVODES absolute tolerance (lengths /R1)")
+  command.add_option("--abs-tol", options.abs_tol, "Local absolute tolerance (lengths /R1)")
       ->capture_default_str();
+  command
+      .add_option_function<std::string>(
+          "--integrator",
+          [&options](const std::string& name) { options.integrator = parse_integrator(name); },
+          "Profile integrator: dop853 (fast) or cvodes (reference)")
+      ->default_str(to_string(options.integrator));
 }
 
 int resolve_threads(int requested) {

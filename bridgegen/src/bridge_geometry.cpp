@@ -25,7 +25,9 @@ double cap_volume(double radius, double delta) {
   return kPi * radius * radius * radius * h * h * (3.0 - h) / 3.0;
 }
 
-double lens_volume(double ratio, double gap) { return tables::lens_volume(ratio, gap); }
+double lens_volume(double ratio, double gap) {
+  return tables::lens_volume(ratio, gap);
+}
 
 double gap_at_end(const BridgeParams& params, const ProfileEnd& end) {
   const double r = params.ratio;

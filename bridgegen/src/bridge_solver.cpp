@@ -1,7 +1,5 @@
 #include "bridgegen/bridge_solver.hpp"
 
-#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -12,7 +10,7 @@
 #include <string>
 
 #include "bridgegen/bridge_geometry.hpp"
-#include "sundials_check.hpp"
+#include "profile_integration.hpp"
 
 namespace bridge {
 
@@ -24,11 +22,6 @@ constexpr double kSuctionMax = 1e5;
 // Negative suction (convex, barrel-shaped bridges) is allowed down to here.
 constexpr double kSuctionMin = -10.0;
 constexpr double kRatioMax = 1000.0;
-constexpr int kStateSize = 3;   // x, y, φ
-constexpr int kVariational = 3;  // ∂(x, y, φ)/∂δ1
-constexpr int kQuadratures = 3;  // ∫π y² dx, ∫2π y dσ, ∫2π y cos²φ dσ
-// A profile that comes this close to the axis has pinched off: no bridge.
-constexpr double kCollapseRadius = 1e-9;
 
 std::string range_error(const char* name, double value, const char* range) {
   return std::string(name) + " = " + std::to_string(value) + " is outside the allowed range " +
@@ -58,8 +51,8 @@ void SolverOptions::validate() const {
     throw std::invalid_argument(range_error("abs_tol", abs_tol, "(0, 1e-3]"));
   }
   if (max_steps < 10) {
-    throw std::invalid_argument(range_error("max_steps", static_cast<double>(max_steps),
-                                            "[10, inf)"));
+    throw std::invalid_argument(
+        range_error("max_steps", static_cast<double>(max_steps), "[10, inf)"));
   }
   if (!(max_order >= 1 && max_order <= 12)) {
     throw std::invalid_argument(range_error("max_order", max_order, "[1, 12]"));
@@ -72,147 +65,40 @@ void SolverOptions::validate() const {
   }
 }
 
+const char* to_string(Integrator integrator) {
+  return integrator == Integrator::kCvodes ? "cvodes" : "dop853";
+}
+
+Integrator parse_integrator(const std::string& name) {
+  if (name == "dop853") return Integrator::kDop853;
+  if (name == "cvodes") return Integrator::kCvodes;
+  throw std::invalid_argument("integrator = '" + name + "' is not one of: dop853, cvodes");
+}
+
 const char* to_string(Status status) {
   switch (status) {
-    case Status::kOk: return "ok";
-    case Status::kNoBridge: return "no_bridge";
-    case Status::kFillingAngleLimit: return "filling_angle_limit";
-    case Status::kSolverFailure: return "solver_failure";
+    case Status::kOk:
+      return "ok";
+    case Status::kNoBridge:
+      return "no_bridge";
+    case Status::kFillingAngleLimit:
+      return "filling_angle_limit";
+    case Status::kSolverFailure:
+      return "solver_failure";
   }
   return "unknown";
 }
 
 // ---------------------------------------------------------------------------
-// The profile integrator: one CVODES instance per state size (with or without
-// the variational equations), re-initialised for every profile.
-
-namespace {
-
-struct ProfileEquation {
-  double suction = 0;  // s
-  double theta = 0;    // θ [rad]
-  double ratio = 1;    // r
-  std::string last_error;
-};
-
-// State u = (x − 1, y, φ[, x_δ, y_δ, φ_δ]); arclength σ is the independent variable.
-int profile_rhs(sunrealtype /*sigma*/, N_Vector u, N_Vector du, void* data) noexcept {
-  const auto& eq = *static_cast<const ProfileEquation*>(data);
-  const double* s = N_VGetArrayPointer(u);
-  double* ds = N_VGetArrayPointer(du);
-  const double y = s[1];
-  if (!(y > 0.0)) return 1;  // recoverable: CVODES retries with a smaller step
-  const double c = std::cos(s[2]);
-  const double sn = std::sin(s[2]);
-  ds[0] = c;
-  ds[1] = sn;
-  ds[2] = eq.suction + c / y;
-  if (N_VGetLength(u) == kStateSize + kVariational) {
-    // Variational equations: the Jacobian of the above times ∂u/∂δ1.
-    ds[3] = -sn * s[5];
-    ds[4] = c * s[5];
-    ds[5] = -c / (y * y) * s[4] - sn / y * s[5];
-  }
-  return 0;
-}
-
-int profile_quadratures(sunrealtype /*sigma*/, N_Vector u, N_Vector dq, void* /*data*/) noexcept {
-  const double* s = N_VGetArrayPointer(u);
-  double* q = N_VGetArrayPointer(dq);
-  const double y = s[1];
-  const double c = std::cos(s[2]);
-  q[0] = kPi * y * y * c;     // volume of revolution, dx = cos φ dσ
-  q[1] = 2.0 * kPi * y;       // interface area
-  q[2] = 2.0 * kPi * y * c * c;  // μ_Snw axial: n_x² = sin²φ
-  return 0;
-}
-
-// g0: the profile meets a sphere of radius r centred on the axis at angle θ,
-//     i.e. φ = π/2 − θ − δ2 with sin δ2 = y/r.
-// g1: the profile reaches the axis (pinch-off).
-int profile_roots(sunrealtype /*sigma*/, N_Vector u, sunrealtype* g, void* data) noexcept {
-  const auto& eq = *static_cast<const ProfileEquation*>(data);
-  const double* s = N_VGetArrayPointer(u);
-  const double delta2 = std::asin(std::min(s[1] / eq.ratio, 1.0));
-  g[0] = s[2] + eq.theta + delta2 - 0.5 * kPi;
-  g[1] = s[1] - kCollapseRadius;
-  return 0;
-}
-
-void silent_error_handler(int /*code*/, const char* /*module*/, const char* function, char* msg,
-                          void* data) noexcept {
-  try {
-    static_cast<ProfileEquation*>(data)->last_error = std::string(function) + ": " + msg;
-  } catch (...) {
-    // Losing the message is better than letting an exception into CVODES.
-  }
-}
-
-class ProfileIntegrator {
- public:
-  ProfileIntegrator(int size, SUNContext context, ProfileEquation* equation,
-                    const SolverOptions& options)
-      : memory_(CV_ADAMS, context),
-        state_(size, context),
-        quadrature_(kQuadratures, context),
-        nonlinear_(SUNNonlinSol_FixedPoint(state_.get(), 0, context)) {
-    void* mem = memory_.get();
-    std::fill_n(state_.data(), size, 1.0);
-    std::fill_n(quadrature_.data(), kQuadratures, 0.0);
-    detail::check_cvode(CVodeInit(mem, profile_rhs, 0.0, state_.get()), "CVodeInit");
-    detail::check_cvode(CVodeSetUserData(mem, equation), "CVodeSetUserData");
-    detail::check_cvode(CVodeSetErrHandlerFn(mem, silent_error_handler, equation),
-                        "CVodeSetErrHandlerFn");
-    detail::check_cvode(CVodeSStolerances(mem, options.rel_tol, options.abs_tol),
-                        "CVodeSStolerances");
-    detail::check_cvode(CVodeSetNonlinearSolver(mem, nonlinear_.get()), "CVodeSetNonlinearSolver");
-    detail::check_cvode(CVodeSetMaxNumSteps(mem, options.max_steps), "CVodeSetMaxNumSteps");
-    detail::check_cvode(CVodeSetMaxOrd(mem, options.max_order), "CVodeSetMaxOrd");
-    detail::check_cvode(CVodeQuadInit(mem, profile_quadratures, quadrature_.get()),
-                        "CVodeQuadInit");
-    detail::check_cvode(CVodeQuadSStolerances(mem, options.rel_tol, options.abs_tol),
-                        "CVodeQuadSStolerances");
-    detail::check_cvode(CVodeSetQuadErrCon(mem, SUNTRUE), "CVodeSetQuadErrCon");
-    detail::check_cvode(CVodeRootInit(mem, 2, profile_roots), "CVodeRootInit");
-    std::array<int, 2> directions{+1, -1};
-    detail::check_cvode(CVodeSetRootDirection(mem, directions.data()), "CVodeSetRootDirection");
-    detail::check_cvode(CVodeSetNoInactiveRootWarn(mem), "CVodeSetNoInactiveRootWarn");
-  }
-
-  void* memory() const { return memory_.get(); }
-  double* state() const { return state_.data(); }
-  N_Vector state_vector() const { return state_.get(); }
-  double* quadrature() const { return quadrature_.data(); }
-  N_Vector quadrature_vector() const { return quadrature_.get(); }
-
- private:
-  detail::CvodeMemory memory_;
-  detail::NVector state_;
-  detail::NVector quadrature_;
-  detail::NonlinearSolver nonlinear_;
-};
-
-}  // namespace
-
-// ---------------------------------------------------------------------------
 
 struct BridgeSolver::Impl {
-  explicit Impl(SolverOptions opts) : options(opts) {}
+  explicit Impl(SolverOptions opts)
+      : options(opts),
+        integrator(opts.integrator == Integrator::kCvodes ? detail::make_cvodes_integrator(opts)
+                                                          : detail::make_dop853_integrator(opts)) {}
 
   SolverOptions options;
-  detail::SunContext context;
-  ProfileEquation equation;
-  std::optional<ProfileIntegrator> plain;        // state (x, y, φ)
-  std::optional<ProfileIntegrator> variational;  // plus ∂/∂δ1
-
-  ProfileIntegrator& integrator(bool with_derivative) {
-    auto& slot = with_derivative ? variational : plain;
-    if (!slot) {
-      slot.emplace(with_derivative ? kStateSize + kVariational : kStateSize, context.get(),
-                   &equation, options);
-    }
-    return *slot;
-  }
+  std::unique_ptr<detail::ProfileIntegrator> integrator;
 
   Profile integrate(const BridgeParams& params, double delta1, bool with_derivative);
 };
@@ -221,93 +107,50 @@ Profile BridgeSolver::Impl::integrate(const BridgeParams& params, double delta1,
                                       bool with_derivative) {
   Profile profile;
   profile.quantities.delta1 = delta1;
-  ProfileIntegrator& integ = integrator(with_derivative);
-  void* mem = integ.memory();
-  equation.suction = params.suction;
-  equation.theta = params.theta;
-  equation.ratio = params.ratio;
-  equation.last_error.clear();
+  const detail::ProfileEquation equation{params.suction, params.theta, params.ratio};
 
   const double phi0 = delta1 + params.theta - 0.5 * kPi;
-  double* u = integ.state();
-  u[0] = -one_minus_cos(delta1);  // x − 1: small numbers keep their precision
-  u[1] = std::sin(delta1);
-  u[2] = phi0;
-  if (with_derivative) {
-    u[3] = -std::sin(delta1);
-    u[4] = std::cos(delta1);
-    u[5] = 1.0;
-  }
-  std::fill_n(integ.quadrature(), kQuadratures, 0.0);
+  detail::ProfileStart start;
+  start.with_derivative = with_derivative;
+  start.state = {-one_minus_cos(delta1),  // x − 1: small numbers keep their precision
+                 std::sin(delta1),       phi0, -std::sin(delta1), std::cos(delta1), 1.0};
   // The end condition g0 must be approached from below; a profile that starts
   // at or past it (δ1 + θ beyond the family's end) has no second contact line.
-  if (phi0 + params.theta + std::asin(std::min(std::sin(delta1) / params.ratio, 1.0)) -
-          0.5 * kPi >= 0.0) {
+  if (detail::end_condition(equation, start.state[1], phi0) >= 0.0) {
     profile.status = Status::kFillingAngleLimit;
     profile.reason = "delta1 + theta is past the end of the bridge family";
     return profile;
   }
-
-  const double force = capillary_force_at_sphere1(params, delta1);
-  const double force_scale = std::max(std::abs(force), 1e-300);
+  start.force = capillary_force_at_sphere1(params, delta1);
   // No pendular profile is longer than a few half circumferences of the pair.
-  const double sigma_max = 4.0 * kPi * (1.0 + params.ratio);
-  try {
-    detail::check_cvode(CVodeReInit(mem, 0.0, integ.state_vector()), "CVodeReInit");
-    detail::check_cvode(CVodeQuadReInit(mem, integ.quadrature_vector()), "CVodeQuadReInit");
-    detail::check_cvode(CVodeSetStopTime(mem, sigma_max), "CVodeSetStopTime");
-  } catch (const std::exception& e) {
-    profile.reason = e.what();
-    return profile;
-  }
+  start.sigma_max = 4.0 * kPi * (1.0 + params.ratio);
 
-  double sigma = 0.0;
-  double drift = 0.0;
-  int flag = CV_SUCCESS;
-  while (true) {
-    flag = CVode(mem, sigma_max, integ.state_vector(), &sigma, CV_ONE_STEP);
-    if (flag < 0) break;
-    const double y = u[1];
-    const double f = 2.0 * kPi * y * std::cos(u[2]) + kPi * params.suction * y * y;
-    drift = std::max(drift, std::abs(f - force) / force_scale);
-    if (flag == CV_ROOT_RETURN || flag == CV_TSTOP_RETURN) break;
+  const detail::ProfileRun run = integrator->run(equation, start);
+  profile.stats = {1, run.steps, run.rhs_evals, run.force_drift};
+  switch (run.stop) {
+    case detail::ProfileStop::kFailure:
+      profile.reason = run.reason;
+      return profile;
+    case detail::ProfileStop::kTooLong:
+      profile.status = Status::kFillingAngleLimit;
+      profile.reason = "the profile does not meet sphere 2 at the contact angle";
+      return profile;
+    case detail::ProfileStop::kPinchOff:
+      profile.status = Status::kFillingAngleLimit;
+      profile.reason = "the profile pinches off on the axis";
+      return profile;
+    case detail::ProfileStop::kContact:
+      break;
   }
-  long steps = 0;
-  long rhs = 0;
-  CVodeGetNumSteps(mem, &steps);
-  CVodeGetNumRhsEvals(mem, &rhs);
-  profile.stats = {1, steps, rhs, drift};
-
-  if (flag < 0) {
-    profile.reason = "CVode: " + detail::cvode_flag_name(flag) +
-                     (equation.last_error.empty() ? "" : " (" + equation.last_error + ")");
-    return profile;
-  }
-  if (flag == CV_TSTOP_RETURN) {
-    profile.status = Status::kFillingAngleLimit;
-    profile.reason = "the profile does not meet sphere 2 at the contact angle";
-    return profile;
-  }
-  std::array<int, 2> roots{};
-  CVodeGetRootInfo(mem, roots.data());
-  if (roots[1] != 0) {
-    profile.status = Status::kFillingAngleLimit;
-    profile.reason = "the profile pinches off on the axis";
-    return profile;
-  }
-  if (sigma <= 1e-9 * (1.0 + params.ratio)) {
+  if (run.sigma <= 1e-9 * (1.0 + params.ratio)) {
     profile.status = Status::kFillingAngleLimit;
     profile.reason = "the profile ends where it starts (filling angle past the family's end)";
     return profile;
   }
-  double sigma_q = 0.0;
-  if (CVodeGetQuad(mem, &sigma_q, integ.quadrature_vector()) < 0) {
-    profile.reason = "CVodeGetQuad failed";
-    return profile;
-  }
 
+  const double* u = run.state.data();
   const ProfileEnd end{u[0], u[1], u[2]};
-  const double* q = integ.quadrature();
+  const auto& q = run.integrals;
   profile.quantities = bridge_quantities(params, delta1, end, {q[0], q[1], q[2]});
   profile.gap = gap_at_end(params, end);
   if (!std::isfinite(profile.gap)) {
@@ -343,7 +186,9 @@ BridgeSolver::~BridgeSolver() = default;
 BridgeSolver::BridgeSolver(BridgeSolver&&) noexcept = default;
 BridgeSolver& BridgeSolver::operator=(BridgeSolver&&) noexcept = default;
 
-const SolverOptions& BridgeSolver::options() const { return impl_->options; }
+const SolverOptions& BridgeSolver::options() const {
+  return impl_->options;
+}
 
 Profile BridgeSolver::integrate_profile(const BridgeParams& params, double delta1,
                                         bool with_derivative) {
@@ -404,8 +249,8 @@ Rupture BridgeSolver::rupture(const BridgeParams& params) {
   // where every family starts as a tiny bridge at contact.
   while (!slope(guess, p)) {
     if (p.status == Status::kSolverFailure || guess < 1e-6) {
-      result.reason = "fold search: profile at delta1 = " + std::to_string(guess) +
-                      " failed: " + p.reason;
+      result.reason =
+          "fold search: profile at delta1 = " + std::to_string(guess) + " failed: " + p.reason;
       return result;
     }
     guess *= 0.5;
@@ -437,8 +282,8 @@ Rupture BridgeSolver::rupture(const BridgeParams& params) {
         return result;
       }
       if (!slope(delta, p)) {
-        result.reason = "fold search: profile at delta1 = " + std::to_string(delta) +
-                        " failed: " + p.reason;
+        result.reason =
+            "fold search: profile at delta1 = " + std::to_string(delta) + " failed: " + p.reason;
         return result;
       }
       if (p.dgap_ddelta1 > 0.0) {
@@ -494,8 +339,9 @@ Rupture BridgeSolver::rupture(const BridgeParams& params) {
   }
   // A true fold has d' = 0; a bracket closed on the family's end does not.
   if (std::abs(best_slope) * best_delta > 1e-5 * std::abs(best_gap)) {
-    result.reason = "fold search: the family ends (profiles stop meeting sphere 2) before "
-                    "d(delta1) turns over";
+    result.reason =
+        "fold search: the family ends (profiles stop meeting sphere 2) before "
+        "d(delta1) turns over";
     return result;
   }
   result.status = Status::kOk;

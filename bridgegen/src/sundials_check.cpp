@@ -25,22 +25,30 @@ SunContext::SunContext() {
     throw std::runtime_error("SUNContext_Create failed");
   }
 }
-SunContext::~SunContext() { SUNContext_Free(&context_); }
+SunContext::~SunContext() {
+  SUNContext_Free(&context_);
+}
 
 NVector::NVector(sunindextype length, SUNContext context)
     : vector_(N_VNew_Serial(length, context)) {
   if (vector_ == nullptr) throw std::runtime_error("N_VNew_Serial failed");
 }
-NVector::~NVector() { N_VDestroy(vector_); }
+NVector::~NVector() {
+  N_VDestroy(vector_);
+}
 
 NonlinearSolver::NonlinearSolver(SUNNonlinearSolver solver) : solver_(solver) {
   if (solver_ == nullptr) throw std::runtime_error("SUNNonlinSol creation failed");
 }
-NonlinearSolver::~NonlinearSolver() { SUNNonlinSolFree(solver_); }
+NonlinearSolver::~NonlinearSolver() {
+  SUNNonlinSolFree(solver_);
+}
 
 CvodeMemory::CvodeMemory(int method, SUNContext context) : memory_(CVodeCreate(method, context)) {
   if (memory_ == nullptr) throw std::runtime_error("CVodeCreate failed");
 }
-CvodeMemory::~CvodeMemory() { CVodeFree(&memory_); }
+CvodeMemory::~CvodeMemory() {
+  CVodeFree(&memory_);
+}
 
 }  // namespace bridge::detail

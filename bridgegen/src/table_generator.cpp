@@ -23,9 +23,12 @@ void check_nodes(const char* name, int nodes) {
 
 tables::NodeStatus node_status(Status status) {
   switch (status) {
-    case Status::kOk: return tables::NodeStatus::kOk;
-    case Status::kFillingAngleLimit: return tables::NodeStatus::kFillingAngleLimit;
-    default: return tables::NodeStatus::kSolverFailure;
+    case Status::kOk:
+      return tables::NodeStatus::kOk;
+    case Status::kFillingAngleLimit:
+      return tables::NodeStatus::kFillingAngleLimit;
+    default:
+      return tables::NodeStatus::kSolverFailure;
   }
 }
 
@@ -104,8 +107,8 @@ tables::TableSet generate_tables(const TableOptions& options, const TableProgres
     tables::TableGrid grid;
     grid.theta = theta_deg * kPi / 180.0;
     grid.ratio = tables::Axis::log(1.0, options.ratio_max, n_r, 0.0);
-    grid.suction = tables::Axis::log(options.suction_min, options.suction_max, n_s,
-                                     options.suction_offset);
+    grid.suction =
+        tables::Axis::log(options.suction_min, options.suction_max, n_s, options.suction_offset);
     grid.w = tables::Axis::linear(0.0, 1.0, options.gap_nodes);
     grid.gap_min = options.gap_min;
     grid.overlap_factor = options.overlap_factor;
@@ -149,7 +152,10 @@ tables::TableSet generate_tables(const TableOptions& options, const TableProgres
     }
     const SolverOptions& s = options.solver;
     auto& attributes = table.attributes();
-    attributes["solver"] = std::string("CVODES Adams, fixed-point corrector (bridgegen)");
+    attributes["solver"] =
+        std::string(s.integrator == Integrator::kCvodes
+                        ? "CVODES Adams, fixed-point corrector (bridgegen)"
+                        : "DOP853 Dormand-Prince 8(5,3), end located on the step (bridgegen)");
     attributes["solver_rel_tol"] = s.rel_tol;
     attributes["solver_abs_tol"] = s.abs_tol;
     attributes["solver_gap_rel_tol"] = s.gap_rel_tol;
@@ -159,9 +165,9 @@ tables::TableSet generate_tables(const TableOptions& options, const TableProgres
     attributes[tables::kVolumeIncludesLensAttribute] = 1.0;
     set.add(std::move(table));
   }
-  set.attributes["normalisation"] =
-      std::string("lengths /R1 (smaller radius), force /(gamma R1), volume /R1^3, areas /R1^2, "
-                  "suction s = u_c R1/gamma");
+  set.attributes["normalisation"] = std::string(
+      "lengths /R1 (smaller radius), force /(gamma R1), volume /R1^3, areas /R1^2, "
+      "suction s = u_c R1/gamma");
   set.attributes["ratio_mapping"] = std::string("ln(r), r = R2/R1");
   set.attributes["suction_mapping"] = std::string("ln(s + suction_offset)");
   set.attributes["gap_mapping"] =

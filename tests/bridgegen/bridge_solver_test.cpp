@@ -11,6 +11,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include "bridgegen/bridge_geometry.hpp"
 
@@ -18,7 +19,9 @@ namespace bridge {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-double degrees(double deg) { return deg * kPi / 180.0; }
+double degrees(double deg) {
+  return deg * kPi / 180.0;
+}
 
 // A point of the parameter space; the gap is a fraction of the rupture gap so
 // that every point has a bridge (fraction < 0 means the overlap d = fraction/10).
@@ -29,7 +32,9 @@ struct SweepPoint {
   double gap_fraction;
 };
 
-std::string sweep_name(const testing::TestParamInfo<SweepPoint>& info) {
+using SweepParam = std::tuple<SweepPoint, Integrator>;
+
+std::string sweep_name(const testing::TestParamInfo<SweepParam>& info) {
   auto clean = [](double v) {
     std::string s = std::to_string(v);
     s.erase(s.find_last_not_of('0') + 1);
@@ -40,15 +45,23 @@ std::string sweep_name(const testing::TestParamInfo<SweepPoint>& info) {
     }
     return s;
   };
-  const SweepPoint& p = info.param;
+  const SweepPoint& p = std::get<0>(info.param);
   return "r" + clean(p.ratio) + "_theta" + clean(p.theta_deg) + "_s" + clean(p.suction) + "_d" +
-         clean(p.gap_fraction);
+         clean(p.gap_fraction) + "_" + to_string(std::get<1>(info.param));
 }
 
-class SolverSweep : public testing::TestWithParam<SweepPoint> {
+SolverOptions with_integrator(Integrator integrator) {
+  SolverOptions options;
+  options.integrator = integrator;
+  return options;
+}
+
+// Every identity must hold for both integrators at their default tolerances.
+class SolverSweep : public testing::TestWithParam<SweepParam> {
  protected:
+  SolverSweep() : solver_(with_integrator(std::get<1>(GetParam()))) {}
   BridgeResult solve_point() {
-    const SweepPoint& p = GetParam();
+    const SweepPoint& p = std::get<0>(GetParam());
     params_ = {p.ratio, degrees(p.theta_deg), p.suction};
     const Rupture fold = solver_.rupture(params_);
     EXPECT_EQ(fold.status, Status::kOk) << fold.reason;
@@ -107,17 +120,62 @@ TEST_P(SolverSweep, QuantitiesArePhysical) {
   EXPECT_GE(q.rupture_gap, gap_);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Grid, SolverSweep,
-    testing::Values(SweepPoint{1, 0, 0, 0.5}, SweepPoint{1, 0, 1, 0.0}, SweepPoint{1, 0, 1, 0.99},
-                    SweepPoint{1, 30, 10, 0.3}, SweepPoint{1, 0, 1, -0.1},
-                    SweepPoint{2, 10, 1, 0.7}, SweepPoint{3, 40, 100, 0.5},
-                    SweepPoint{5, 0, 0.01, 0.2}, SweepPoint{10, 80, 1, 0.9},
-                    SweepPoint{30, 20, 1000, 0.5}, SweepPoint{100, 0, 1, 0.5},
-                    SweepPoint{100, 60, 10000, 0.999}, SweepPoint{2, 10, 25, -0.05},
-                    SweepPoint{1, 10, 1e4, 0.0}, SweepPoint{1, 0, -0.5, 0.5},
-                    SweepPoint{3, 20, -0.3, 0.3}),
-    sweep_name);
+const SweepPoint kSweep[] = {
+    SweepPoint{1, 0, 0, 0.5},      SweepPoint{1, 0, 1, 0.0},    SweepPoint{1, 0, 1, 0.99},
+    SweepPoint{1, 30, 10, 0.3},    SweepPoint{1, 0, 1, -0.1},   SweepPoint{2, 10, 1, 0.7},
+    SweepPoint{3, 40, 100, 0.5},   SweepPoint{5, 0, 0.01, 0.2}, SweepPoint{10, 80, 1, 0.9},
+    SweepPoint{30, 20, 1000, 0.5}, SweepPoint{100, 0, 1, 0.5},  SweepPoint{100, 60, 10000, 0.999},
+    SweepPoint{2, 10, 25, -0.05},  SweepPoint{1, 10, 1e4, 0.0}, SweepPoint{1, 0, -0.5, 0.5},
+    SweepPoint{3, 20, -0.3, 0.3}};
+
+INSTANTIATE_TEST_SUITE_P(Grid, SolverSweep,
+                         testing::Combine(testing::ValuesIn(kSweep),
+                                          testing::Values(Integrator::kDop853,
+                                                          Integrator::kCvodes)),
+                         sweep_name);
+
+// DOP853 (the default) against CVODES at a tenfold tighter tolerance, an
+// independent method: bench --accuracy-points 300 measures ≤ 6e-12 in force
+// and δ1 and ≤ 5e-13 in d_rupt, so 1e-10 leaves room without hiding a bug (a
+// misplaced end or a wrong quadrature is off by far more). Volume gets 1e-9:
+// in overlaps it is a small difference of the revolution volume and the caps.
+class IntegratorAgreement : public testing::TestWithParam<SweepPoint> {};
+
+TEST_P(IntegratorAgreement, Dop853MatchesTightCvodes) {
+  SolverOptions reference_options = with_integrator(Integrator::kCvodes);
+  reference_options.rel_tol = 1e-13;
+  reference_options.abs_tol = 1e-15;
+  BridgeSolver reference(reference_options);
+  BridgeSolver fast;
+  ASSERT_EQ(fast.options().integrator, Integrator::kDop853);
+  const SweepPoint& p = GetParam();
+  const BridgeParams params{p.ratio, degrees(p.theta_deg), p.suction};
+  const Rupture fold = reference.rupture(params);
+  ASSERT_EQ(fold.status, Status::kOk) << fold.reason;
+  const double gap = p.gap_fraction >= 0 ? p.gap_fraction * fold.gap : p.gap_fraction / 10.0;
+  const BridgeResult exact = reference.solve(params, gap, fold);
+  const BridgeResult result = fast.solve(params, gap);
+  ASSERT_EQ(exact.status, Status::kOk) << exact.reason;
+  ASSERT_EQ(result.status, Status::kOk) << result.reason;
+  auto rel = [](double a, double b) { return std::abs(a - b) / std::abs(b); };
+  const auto& q = result.quantities;
+  const auto& e = exact.quantities;
+  EXPECT_LE(rel(q.rupture_gap, e.rupture_gap), 1e-10);
+  EXPECT_LE(rel(q.delta1, e.delta1), 1e-10);
+  EXPECT_LE(rel(q.delta2, e.delta2), 1e-10);
+  EXPECT_LE(rel(q.force, e.force), 1e-10);
+  EXPECT_LE(rel(q.volume, e.volume), 1e-9);
+  EXPECT_LE(rel(q.area_nw, e.area_nw), 1e-9);
+  EXPECT_LE(rel(q.mu_snw_axial, e.mu_snw_axial), 1e-9);
+  // Far fewer steps, or the fast path is not doing its job.
+  EXPECT_LT(result.stats.steps, exact.stats.steps);
+}
+
+std::string point_name(const testing::TestParamInfo<SweepPoint>& info) {
+  return sweep_name({SweepParam{info.param, Integrator::kDop853}, info.index});
+}
+
+INSTANTIATE_TEST_SUITE_P(Grid, IntegratorAgreement, testing::ValuesIn(kSweep), point_name);
 
 TEST(BridgeSolver, EqualSpheresAreSymmetric) {
   BridgeSolver solver;
@@ -142,8 +200,7 @@ TEST(BridgeSolver, ScaleInvariance) {
     const BridgeParams params{r2 / r1, theta, suction_pa * r1 / gamma};
     const BridgeResult result = solver.solve(params, gap / r1);
     EXPECT_EQ(result.status, Status::kOk) << result.reason;
-    return std::array{result.quantities.force * gamma * r1,
-                      result.quantities.volume * r1 * r1 * r1,
+    return std::array{result.quantities.force * gamma * r1, result.quantities.volume * r1 * r1 * r1,
                       result.quantities.area_nw * r1 * r1};
   };
   const double lambda = 3.7;
@@ -293,14 +350,16 @@ TEST_P(BadInputTest, ThrowsNamingTheParameter) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Validation, BadInputTest,
-    testing::Values(BadInput{{0.5, 0, 1}, 0.0, "ratio"}, BadInput{{1, degrees(85), 1}, 0.0, "theta"},
-                    BadInput{{1, 0, -20}, 0.0, "suction"}, BadInput{{1, 0, NAN}, 0.0, "suction"},
-                    BadInput{{1, 0, 1}, -0.5, "gap"}, BadInput{{1, 0, 1}, NAN, "gap"}),
-    [](const testing::TestParamInfo<BadInput>& param_info) {
-      return param_info.param.parameter + std::to_string(param_info.index);
-    });
+INSTANTIATE_TEST_SUITE_P(Validation, BadInputTest,
+                         testing::Values(BadInput{{0.5, 0, 1}, 0.0, "ratio"},
+                                         BadInput{{1, degrees(85), 1}, 0.0, "theta"},
+                                         BadInput{{1, 0, -20}, 0.0, "suction"},
+                                         BadInput{{1, 0, NAN}, 0.0, "suction"},
+                                         BadInput{{1, 0, 1}, -0.5, "gap"},
+                                         BadInput{{1, 0, 1}, NAN, "gap"}),
+                         [](const testing::TestParamInfo<BadInput>& param_info) {
+                           return param_info.param.parameter + std::to_string(param_info.index);
+                         });
 
 TEST(SolverOptions, RejectsBadTolerances) {
   SolverOptions options;

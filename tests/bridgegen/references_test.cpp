@@ -16,8 +16,12 @@ namespace bridge {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-double degrees(double deg) { return deg * kPi / 180.0; }
-double relative(double a, double b) { return std::abs(a - b) / std::abs(b); }
+double degrees(double deg) {
+  return deg * kPi / 180.0;
+}
+double relative(double a, double b) {
+  return std::abs(a - b) / std::abs(b);
+}
 
 struct CatenoidCase {
   double theta_deg;
@@ -56,18 +60,18 @@ TEST_P(CatenoidTest, SolverMatchesClosedForm) {
   EXPECT_LE(relative(q.neck_radius, exact.neck_radius), 1e-8 * conditioning);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    ZeroSuctionEqualSpheres, CatenoidTest,
-    testing::Values(CatenoidCase{0, 0.0}, CatenoidCase{0, 0.5}, CatenoidCase{0, 0.99},
-                    CatenoidCase{0, -0.2}, CatenoidCase{15, 0.3}, CatenoidCase{40, 0.8},
-                    CatenoidCase{70, 0.5}),
-    [](const testing::TestParamInfo<CatenoidCase>& param_info) {
-      std::string name = "theta";
-      name += std::to_string(static_cast<int>(param_info.param.theta_deg));
-      name += "_case";
-      name += std::to_string(param_info.index);
-      return name;
-    });
+INSTANTIATE_TEST_SUITE_P(ZeroSuctionEqualSpheres, CatenoidTest,
+                         testing::Values(CatenoidCase{0, 0.0}, CatenoidCase{0, 0.5},
+                                         CatenoidCase{0, 0.99}, CatenoidCase{0, -0.2},
+                                         CatenoidCase{15, 0.3}, CatenoidCase{40, 0.8},
+                                         CatenoidCase{70, 0.5}),
+                         [](const testing::TestParamInfo<CatenoidCase>& param_info) {
+                           std::string name = "theta";
+                           name += std::to_string(static_cast<int>(param_info.param.theta_deg));
+                           name += "_case";
+                           name += std::to_string(param_info.index);
+                           return name;
+                         });
 
 struct ApproximationCase {
   double ratio;
@@ -113,8 +117,7 @@ TEST_P(ToroidalTest, GorgeForceWithinDocumentedBand) {
 INSTANTIATE_TEST_SUITE_P(Grid, ToroidalTest,
                          testing::Values(ApproximationCase{1, 0, 1}, ApproximationCase{1, 40, 100},
                                          ApproximationCase{2, 20, 10},
-                                         ApproximationCase{5, 0, 1000},
-                                         ApproximationCase{20, 0, 1},
+                                         ApproximationCase{5, 0, 1000}, ApproximationCase{20, 0, 1},
                                          ApproximationCase{20, 40, 10}),
                          case_name);
 
@@ -157,8 +160,7 @@ TEST_P(WillettTest, ClosedFormsWithinDocumentedBand) {
 INSTANTIATE_TEST_SUITE_P(Grid, WillettTest,
                          testing::Values(ApproximationCase{1, 0, 10}, ApproximationCase{1, 20, 100},
                                          ApproximationCase{1, 40, 100},
-                                         ApproximationCase{2, 0, 100},
-                                         ApproximationCase{5, 20, 10},
+                                         ApproximationCase{2, 0, 100}, ApproximationCase{5, 20, 10},
                                          ApproximationCase{20, 40, 100},
                                          ApproximationCase{20, 0, 1000}),
                          case_name);

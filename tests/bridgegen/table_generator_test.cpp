@@ -37,9 +37,7 @@ TableOptions small_options() {
 
 class GeneratedTable : public testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    set_ = new tables::TableSet(generate_tables(small_options()));
-  }
+  static void SetUpTestSuite() { set_ = new tables::TableSet(generate_tables(small_options())); }
   static void TearDownTestSuite() {
     delete set_;
     set_ = nullptr;

@@ -1,6 +1,7 @@
 #pragma once
 // Exact axisymmetric Laplace-Young solver for a liquid bridge between two
-// spheres (physics.md §1-2), integrated with CVODES. All quantities are
+// spheres (physics.md §1-2), integrated with DOP853 (default) or CVODES (the
+// reference). All quantities are
 // dimensionless: lengths /R1 (R1 the smaller radius), pressure /(γ/R1).
 
 #include <memory>
@@ -21,14 +22,24 @@ struct BridgeParams {
   void validate() const;
 };
 
+/// Integrator of the profile ODE.
+enum class Integrator {
+  kDop853,  ///< Dormand-Prince 8(5,3), event located on the step: ~10x faster
+  kCvodes,  ///< CVODES Adams with root-finding and quadratures: the reference
+};
+const char* to_string(Integrator integrator);
+/// "dop853" or "cvodes"; throws std::invalid_argument naming the allowed values.
+Integrator parse_integrator(const std::string& name);
+
 /// Integration and search tolerances. Defaults give ~1e-10 relative accuracy.
 struct SolverOptions {
-  double rel_tol = 1e-12;       ///< CVODES relative tolerance, (0, 1e-3]
-  double abs_tol = 1e-14;       ///< CVODES absolute tolerance (lengths /R1), (0, 1e-3]
-  long max_steps = 100000;      ///< CVODES step limit per profile
-  int max_order = 12;           ///< Adams order limit, [1, 12]
-  double delta1_max = 2.0;      ///< largest filling angle on sphere 1 searched [rad], (0, π)
-  double gap_rel_tol = 1e-13;   ///< tolerance of the δ1 root for a target gap (relative to δ1)
+  Integrator integrator = Integrator::kDop853;
+  double rel_tol = 1e-12;      ///< local relative tolerance per step, (0, 1e-3]
+  double abs_tol = 1e-14;      ///< local absolute tolerance (lengths /R1), (0, 1e-3]
+  long max_steps = 100000;     ///< step limit per profile
+  int max_order = 12;          ///< CVODES Adams order limit, [1, 12]
+  double delta1_max = 2.0;     ///< largest filling angle on sphere 1 searched [rad], (0, π)
+  double gap_rel_tol = 1e-13;  ///< tolerance of the δ1 root for a target gap (relative to δ1)
 
   /// Throws std::invalid_argument naming the option and its allowed range.
   void validate() const;
@@ -54,8 +65,8 @@ struct SolverStats {
 struct Profile {
   Status status = Status::kSolverFailure;
   std::string reason;
-  double gap = 0.0;          ///< d = D/R1 at which sphere 2 meets the profile at angle θ
-  double dgap_ddelta1 = 0;   ///< d'(δ1), from the variational equations (if requested)
+  double gap = 0.0;         ///< d = D/R1 at which sphere 2 meets the profile at angle θ
+  double dgap_ddelta1 = 0;  ///< d'(δ1), from the variational equations (if requested)
   tables::BridgeQuantities quantities;  ///< rupture_gap is left at 0 here
   SolverStats stats;
 };
@@ -64,8 +75,8 @@ struct Profile {
 struct Rupture {
   Status status = Status::kSolverFailure;
   std::string reason;
-  double delta1 = 0.0;  ///< filling angle at the fold [rad]
-  double gap = 0.0;     ///< d_rupt
+  double delta1 = 0.0;         ///< filling angle at the fold [rad]
+  double gap = 0.0;            ///< d_rupt
   double gap_curvature = 0.0;  ///< d''(δ1) at the fold (< 0), from the secant
   SolverStats stats;
 };
@@ -99,7 +110,8 @@ class BridgeSolver {
   const SolverOptions& options() const;
 
   /// Integrates the profile leaving sphere 1 at filling angle `delta1` [rad].
-  Profile integrate_profile(const BridgeParams& params, double delta1, bool with_derivative = false);
+  Profile integrate_profile(const BridgeParams& params, double delta1,
+                            bool with_derivative = false);
 
   /// Locates the fold of the δ1 family (d_rupt to ~1e-12 relative).
   Rupture rupture(const BridgeParams& params);
