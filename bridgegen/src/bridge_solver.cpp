@@ -91,20 +91,41 @@ const char* to_string(Status status) {
 
 // ---------------------------------------------------------------------------
 
+// Searches (the fold, the δ1 of a gap) converge from afar on profiles at a
+// looser tolerance, then finish on full-tolerance profiles: only those decide
+// the result. kCoarseTolerance keeps d'(δ1) accurate to ~1e-8, far below the
+// slopes that steer the search before kSwitchStep.
+constexpr double kCoarseTolerance = 1e-8;
+constexpr double kSwitchStep = 1e-4;  // |Δδ1|/δ1 below which searches go to full tolerance
+
+std::unique_ptr<detail::ProfileIntegrator> make_integrator(const SolverOptions& options) {
+  return options.integrator == Integrator::kCvodes ? detail::make_cvodes_integrator(options)
+                                                   : detail::make_dop853_integrator(options);
+}
+
+SolverOptions coarse_options(SolverOptions options) {
+  const double factor = std::max(kCoarseTolerance / options.rel_tol, 1.0);
+  options.rel_tol *= factor;
+  options.abs_tol = std::min(options.abs_tol * factor, 1e-3);
+  return options;
+}
+
 struct BridgeSolver::Impl {
   explicit Impl(SolverOptions opts)
       : options(opts),
-        integrator(opts.integrator == Integrator::kCvodes ? detail::make_cvodes_integrator(opts)
-                                                          : detail::make_dop853_integrator(opts)) {}
+        integrator(make_integrator(opts)),
+        coarse_integrator(make_integrator(coarse_options(opts))) {}
 
   SolverOptions options;
   std::unique_ptr<detail::ProfileIntegrator> integrator;
+  std::unique_ptr<detail::ProfileIntegrator> coarse_integrator;
 
-  Profile integrate(const BridgeParams& params, double delta1, bool with_derivative);
+  Profile integrate(const BridgeParams& params, double delta1, bool with_derivative,
+                    bool coarse = false);
 };
 
 Profile BridgeSolver::Impl::integrate(const BridgeParams& params, double delta1,
-                                      bool with_derivative) {
+                                      bool with_derivative, bool coarse) {
   Profile profile;
   profile.quantities.delta1 = delta1;
   const detail::ProfileEquation equation{params.suction, params.theta, params.ratio};
@@ -125,7 +146,7 @@ Profile BridgeSolver::Impl::integrate(const BridgeParams& params, double delta1,
   // No pendular profile is longer than a few half circumferences of the pair.
   start.sigma_max = 4.0 * kPi * (1.0 + params.ratio);
 
-  const detail::ProfileRun run = integrator->run(equation, start);
+  const detail::ProfileRun run = (coarse ? coarse_integrator : integrator)->run(equation, start);
   profile.stats = {1, run.steps, run.rhs_evals, run.force_drift};
   switch (run.stop) {
     case detail::ProfileStop::kFailure:
@@ -231,8 +252,8 @@ Rupture BridgeSolver::rupture(const BridgeParams& params) {
   params.validate();
   Rupture result;
   const double delta_max = family_end(params, impl_->options.delta1_max);
-  auto slope = [&](double delta1, Profile& p) {
-    p = impl_->integrate(params, delta1, true);
+  auto slope = [&](double delta1, Profile& p, bool coarse = true) {
+    p = impl_->integrate(params, delta1, true, coarse);
     accumulate(result.stats, p.stats);
     return p.status == Status::kOk;
   };
@@ -308,14 +329,23 @@ Rupture BridgeSolver::rupture(const BridgeParams& params) {
   double best_gap = -std::numeric_limits<double>::infinity();
   double best_slope = INFINITY;
   double curvature = 0.0;  // d''(δ1) < 0 near the fold
+  bool coarse = true;      // until the secant steps are below kSwitchStep
   for (int iteration = 0; iteration < 100; ++iteration) {
     double delta = cur_slope != prev_slope
                        ? cur_delta - cur_slope * (cur_delta - prev_delta) / (cur_slope - prev_slope)
                        : 0.5 * (lo + hi);
     if (!(delta > lo && delta < hi)) delta = 0.5 * (lo + hi);
-    const bool ok = slope(delta, p);
+    if (coarse && (std::abs(delta - cur_delta) <= kSwitchStep * delta ||
+                   hi - lo <= kSwitchStep * hi)) {
+      // Coarse slopes this close to the fold may have the wrong sign: widen
+      // the bracket they set before the full-tolerance iterations.
+      coarse = false;
+      lo = std::max(0.5 * lo, lo - 10.0 * kSwitchStep * delta);
+      hi = std::min(delta_max, hi + 10.0 * kSwitchStep * delta);
+    }
+    const bool ok = slope(delta, p, coarse);
     const double sl = ok ? p.dgap_ddelta1 : -1.0;
-    if (ok && p.gap > best_gap) {
+    if (ok && !coarse && p.gap > best_gap) {
       best_gap = p.gap;
       best_delta = delta;
       best_slope = sl;
@@ -328,8 +358,8 @@ Rupture BridgeSolver::rupture(const BridgeParams& params) {
       cur_delta = delta;
       cur_slope = sl;
       const double missing = curvature < 0.0 ? sl * sl / (-2.0 * curvature) : INFINITY;
-      if (missing <= 1e-14 * std::abs(p.gap) || hi - lo <= 1e-12 * hi) break;
-    } else if (hi - lo <= 1e-12 * hi) {
+      if (!coarse && (missing <= 1e-14 * std::abs(p.gap) || hi - lo <= 1e-12 * hi)) break;
+    } else if (!coarse && hi - lo <= 1e-12 * hi) {
       break;
     }
   }
@@ -389,8 +419,9 @@ BridgeResult BridgeSolver::solve(const BridgeParams& params, double gap, const R
   double hi = delta_max;
   bool hi_known = false;
   Profile p;
+  bool coarse = true;  // until the Newton steps are below kSwitchStep
   auto eval = [&](double delta1) {
-    p = impl_->integrate(params, delta1, true);
+    p = impl_->integrate(params, delta1, true, coarse);
     accumulate(result.stats, p.stats);
     return p.status == Status::kOk;
   };
@@ -399,13 +430,28 @@ BridgeResult BridgeSolver::solve(const BridgeParams& params, double gap, const R
   delta = std::min(delta, 0.5 * (lo + hi));
   const double tol = impl_->options.gap_rel_tol;
   for (int iteration = 0; iteration < 200; ++iteration) {
+    const bool fine = !coarse;
     const bool ok = eval(delta);
     const double residual = ok ? p.gap - gap : -std::numeric_limits<double>::infinity();
     // Converged when the δ1 correction Newton would make is below tol·δ1 (or
-    // the residual is at the integrator's noise floor).
-    if (ok && (std::abs(residual) <= tol * delta * std::abs(p.dgap_ddelta1) ||
-               std::abs(residual) <= 1e-15 * (1.0 + std::abs(gap)))) {
+    // the residual is at the integrator's noise floor), on a full-tolerance profile.
+    if (ok && fine &&
+        (std::abs(residual) <= tol * delta * std::abs(p.dgap_ddelta1) ||
+         std::abs(residual) <= 1e-15 * (1.0 + std::abs(gap)))) {
       break;
+    }
+    if (ok && coarse && std::abs(residual) <= kSwitchStep * delta * std::abs(p.dgap_ddelta1)) {
+      // Signs of coarse residuals this close to the root may be wrong: the
+      // full-tolerance iterations start from a bracket no coarse profile set.
+      coarse = false;
+      lo = fold.delta1;
+      hi = delta_max;
+      hi_known = false;
+      const double next = delta - residual / p.dgap_ddelta1;
+      if (next > lo && next < hi) {
+        delta = next;
+        continue;
+      }
     }
     if (residual > 0.0) {
       lo = delta;
@@ -413,7 +459,10 @@ BridgeResult BridgeSolver::solve(const BridgeParams& params, double gap, const R
       hi = delta;
       hi_known = true;
     }
-    if (hi - lo <= tol * hi) break;
+    if (hi - lo <= tol * hi) {
+      if (!fine) eval(delta);  // the result must come from a full-tolerance profile
+      break;
+    }
     double next = ok && p.dgap_ddelta1 < 0.0 ? delta - residual / p.dgap_ddelta1 : -1.0;
     if (!(next > lo && next < hi)) {
       // Newton left the bracket: bisect, or expand towards δ1_max while the
@@ -421,7 +470,11 @@ BridgeResult BridgeSolver::solve(const BridgeParams& params, double gap, const R
       next = hi_known ? 0.5 * (lo + hi)
                       : std::min(lo + 2.0 * (lo - fold.delta1) + 1e-3, 0.5 * (lo + delta_max));
     }
-    if (!hi_known && delta_max - lo < 1e-9) break;
+    if (!hi_known && delta_max - lo < 1e-9) {
+      coarse = false;
+      eval(delta);
+      break;
+    }
     delta = next;
   }
   if (p.status != Status::kOk || std::abs(p.gap - gap) > 1e-9 * (1.0 + std::abs(gap))) {
