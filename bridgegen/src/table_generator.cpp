@@ -37,9 +37,10 @@ tables::NodeStatus node_status(Status status) {
 TableOptions TableOptions::preset(const std::string& name) {
   TableOptions options;
   if (name == "default") return options;
-  // Measured with `bridgegen table-bench` (README): default meets the 1e-5
-  // (p99) / 1e-4 (max) force targets; coarse is ~10x less accurate and ~6x
-  // cheaper to build, fine ~3x more accurate.
+  // Measured with `bridgegen table-bench` (README): default (20x128x64) is the
+  // smallest grid tried that meets the 1e-5 (p99) / 1e-4 (max) targets for
+  // force and volume (16x128x64 misses volume p99 at 1.1e-5 in r); coarse is
+  // ~20x less accurate and ~10x cheaper to build, fine a few times more accurate.
   if (name == "coarse") {
     options.ratio_nodes = 8;
     options.suction_nodes = 48;
@@ -47,9 +48,9 @@ TableOptions TableOptions::preset(const std::string& name) {
     return options;
   }
   if (name == "fine") {
-    options.ratio_nodes = 24;
-    options.suction_nodes = 128;
-    options.gap_nodes = 64;
+    options.ratio_nodes = 28;
+    options.suction_nodes = 192;
+    options.gap_nodes = 96;
     return options;
   }
   throw std::invalid_argument("preset = '" + name +
