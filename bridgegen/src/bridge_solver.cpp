@@ -460,7 +460,10 @@ BridgeResult BridgeSolver::solve(const BridgeParams& params, double gap, const R
       hi_known = true;
     }
     if (hi - lo <= tol * hi) {
-      if (!fine) eval(delta);  // the result must come from a full-tolerance profile
+      if (!fine) {  // the result must come from a full-tolerance profile
+        coarse = false;
+        eval(delta);
+      }
       break;
     }
     double next = ok && p.dgap_ddelta1 < 0.0 ? delta - residual / p.dgap_ddelta1 : -1.0;
