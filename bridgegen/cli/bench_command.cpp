@@ -105,16 +105,24 @@ void accuracy_table(const BenchArgs& args) {
   BridgeSolver reference(reference_options);
   std::vector<BatchPoint> points;
   std::vector<BridgeResult> exact;
+  long skipped = 0;  // families without a fold, or the reference without a bridge
   while (static_cast<int>(points.size()) < args.accuracy_points) {
     const BridgeParams params = random_params(rng, 1e-3);
     const Rupture fold = reference.rupture(params);
-    if (fold.status != Status::kOk) continue;
+    if (fold.status != Status::kOk) {
+      ++skipped;
+      continue;
+    }
     const double gap = -0.01 + unit(rng) * (fold.gap + 0.01);
     BridgeResult result = reference.solve(params, gap, fold);
-    if (result.status != Status::kOk) continue;
+    if (result.status != Status::kOk) {
+      ++skipped;
+      continue;
+    }
     points.push_back({params, gap});
     exact.push_back(result);
   }
+  fmt::print("# {} drawn points skipped: no fold, or no bridge in the reference\n", skipped);
   fmt::print(
       "# 'bulk': d <= 0.99 d_rupt; 'near rupture': the rest, where d(delta1) is flat and\n"
       "# quantities vary like sqrt(d_rupt - d), so errors grow like sqrt(tolerance)\n");
@@ -179,6 +187,7 @@ void stress_sweep(const BenchArgs& args) {
   BridgeSolver solver(args.stress_options);
   long counts[4] = {0, 0, 0, 0};
   long non_finite = 0;
+  long unexpected = 0;
   double worst_identity = 0;
   double worst_drift = 0;
   long tiny_filling = 0;
@@ -212,6 +221,14 @@ void stress_sweep(const BenchArgs& args) {
       r.reason = fold.reason;
     }
     ++counts[static_cast<int>(r.status)];
+    // Gaps below d_rupt (kinds 0-2) must have a bridge: anything else is a bug.
+    if (kind <= 2 && gap <= fold.gap && r.status != Status::kOk &&
+        (kind != 1 || r.status != Status::kFillingAngleLimit)) {
+      ++unexpected;
+      fmt::print("  unexpected {}: r={:.6g} theta={:.4g} s={:.6g} d={:.6g}: {}\n",
+                 to_string(r.status), params.ratio, params.theta * 180 / kPi, params.suction, gap,
+                 r.reason);
+    }
     if (r.status != Status::kOk && r.reason.empty()) {
       fmt::print("  no reason given: r={} theta={} s={} d={}\n", params.ratio, params.theta,
                  params.suction, gap);
@@ -237,7 +254,8 @@ void stress_sweep(const BenchArgs& args) {
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   fmt::print("ok {} | no_bridge {} | filling_angle_limit {} | solver_failure {} | non-finite {}\n",
              counts[0], counts[1], counts[2], counts[3], non_finite);
-  fmt::print("filling angle below 1 degree: {}\n", tiny_filling);
+  fmt::print("unexpected status below rupture: {}; filling angle below 1 degree: {}\n", unexpected,
+             tiny_filling);
   fmt::print("worst identity residual {:.2e} at {}\n", worst_identity, worst_where);
   fmt::print("worst force drift {:.2e}; {:.1f} us per point\n", worst_drift,
              1e6 * seconds / std::max<long>(args.stress_points, 1));

@@ -91,6 +91,8 @@ const char* to_string(Status status) {
 
 // ---------------------------------------------------------------------------
 
+namespace {
+
 // Searches (the fold, the δ1 of a gap) converge from afar on profiles at a
 // looser tolerance, then finish on full-tolerance profiles: only those decide
 // the result. kCoarseTolerance keeps d'(δ1) accurate to ~1e-8, far below the
@@ -103,12 +105,14 @@ std::unique_ptr<detail::ProfileIntegrator> make_integrator(const SolverOptions& 
                                                    : detail::make_dop853_integrator(options);
 }
 
+// abs_tol stays: scaled with rel_tol it would dominate the error of small
+// bridges (lengths ~1e-5 at s ~ 1e5) and undo the 1e-8.
 SolverOptions coarse_options(SolverOptions options) {
-  const double factor = std::max(kCoarseTolerance / options.rel_tol, 1.0);
-  options.rel_tol *= factor;
-  options.abs_tol = std::min(options.abs_tol * factor, 1e-3);
+  options.rel_tol = std::max(options.rel_tol, kCoarseTolerance);
   return options;
 }
+
+}  // namespace
 
 struct BridgeSolver::Impl {
   explicit Impl(SolverOptions opts)
@@ -255,7 +259,7 @@ Rupture BridgeSolver::rupture(const BridgeParams& params) {
   auto slope = [&](double delta1, Profile& p, bool coarse = true) {
     p = impl_->integrate(params, delta1, true, coarse);
     accumulate(result.stats, p.stats);
-    return p.status == Status::kOk;
+    return p.status == Status::kOk && std::isfinite(p.dgap_ddelta1);
   };
 
   // Bracket the fold, d'(δ1) = 0, by doubling/halving from a scale-aware
@@ -330,13 +334,20 @@ Rupture BridgeSolver::rupture(const BridgeParams& params) {
   double best_slope = INFINITY;
   double curvature = 0.0;  // d''(δ1) < 0 near the fold
   bool coarse = true;      // until the secant steps are below kSwitchStep
+  // Secant steps and curvature take two slopes of the same tolerance: a coarse
+  // and a fine slope a tiny step apart differ by the coarse error, not by d''.
+  bool cur_is_fine = false;
+  bool prev_is_fine = false;
   for (int iteration = 0; iteration < 100; ++iteration) {
-    double delta = cur_slope != prev_slope
-                       ? cur_delta - cur_slope * (cur_delta - prev_delta) / (cur_slope - prev_slope)
-                       : 0.5 * (lo + hi);
+    double delta = 0.5 * (lo + hi);
+    if (cur_is_fine == prev_is_fine && cur_slope != prev_slope) {
+      delta = cur_delta - cur_slope * (cur_delta - prev_delta) / (cur_slope - prev_slope);
+    } else if (curvature < 0.0) {
+      delta = cur_delta - cur_slope / curvature;
+    }
     if (!(delta > lo && delta < hi)) delta = 0.5 * (lo + hi);
-    if (coarse && (std::abs(delta - cur_delta) <= kSwitchStep * delta ||
-                   hi - lo <= kSwitchStep * hi)) {
+    if (coarse &&
+        (std::abs(delta - cur_delta) <= kSwitchStep * delta || hi - lo <= kSwitchStep * hi)) {
       // Coarse slopes this close to the fold may have the wrong sign: widen
       // the bracket they set before the full-tolerance iterations.
       coarse = false;
@@ -352,11 +363,15 @@ Rupture BridgeSolver::rupture(const BridgeParams& params) {
     }
     (sl > 0.0 ? lo : hi) = delta;
     if (ok) {
-      if (std::abs(delta - cur_delta) > 0.0) curvature = (sl - cur_slope) / (delta - cur_delta);
+      if (cur_is_fine == !coarse && std::abs(delta - cur_delta) > 0.0) {
+        curvature = (sl - cur_slope) / (delta - cur_delta);
+      }
       prev_delta = cur_delta;
       prev_slope = cur_slope;
+      prev_is_fine = cur_is_fine;
       cur_delta = delta;
       cur_slope = sl;
+      cur_is_fine = !coarse;
       const double missing = curvature < 0.0 ? sl * sl / (-2.0 * curvature) : INFINITY;
       if (!coarse && (missing <= 1e-14 * std::abs(p.gap) || hi - lo <= 1e-12 * hi)) break;
     } else if (!coarse && hi - lo <= 1e-12 * hi) {
@@ -415,71 +430,56 @@ BridgeResult BridgeSolver::solve(const BridgeParams& params, double gap, const R
   // d(δ1) − gap in [lo, hi]; an invalid profile (past the end of the family)
   // counts as d = −∞. The first guess uses d ≈ d_rupt − c (δ1 − δ*)².
   const double delta_max = family_end(params, impl_->options.delta1_max);
-  double lo = fold.delta1;
-  double hi = delta_max;
-  bool hi_known = false;
   Profile p;
-  bool coarse = true;  // until the Newton steps are below kSwitchStep
-  auto eval = [&](double delta1) {
-    p = impl_->integrate(params, delta1, true, coarse);
-    accumulate(result.stats, p.stats);
-    return p.status == Status::kOk;
+  // One safeguarded Newton pass from `delta` on a fresh bracket. The coarse
+  // pass stops once its steps are below kSwitchStep·δ1 and returns its best
+  // estimate; the full-tolerance pass then starts from it on a new bracket,
+  // so no coarse residual sign ever constrains the result.
+  auto newton = [&](double delta, bool coarse) {
+    const double step_tol = coarse ? kSwitchStep : impl_->options.gap_rel_tol;
+    double lo = fold.delta1;
+    double hi = delta_max;
+    bool hi_known = false;
+    for (int iteration = 0; iteration < 200; ++iteration) {
+      p = impl_->integrate(params, delta, true, coarse);
+      accumulate(result.stats, p.stats);
+      const bool ok = p.status == Status::kOk && std::isfinite(p.dgap_ddelta1);
+      const double residual = ok ? p.gap - gap : -std::numeric_limits<double>::infinity();
+      // Converged when the δ1 correction Newton would make is below
+      // step_tol·δ1, or the residual is at the integrator's noise floor.
+      if (ok && (std::abs(residual) <= step_tol * delta * std::abs(p.dgap_ddelta1) ||
+                 std::abs(residual) <= 1e-15 * (1.0 + std::abs(gap)))) {
+        if (coarse && p.dgap_ddelta1 < 0.0) {
+          const double next = delta - residual / p.dgap_ddelta1;
+          if (next > fold.delta1 && next < delta_max) return next;
+        }
+        return delta;
+      }
+      if (residual > 0.0) {
+        lo = delta;
+      } else {
+        hi = delta;
+        hi_known = true;
+      }
+      if (hi - lo <= step_tol * hi) return delta;
+      double next = ok && p.dgap_ddelta1 < 0.0 ? delta - residual / p.dgap_ddelta1 : -1.0;
+      if (!(next > lo && next < hi)) {
+        // Newton left the bracket: bisect, or expand towards δ1_max while the
+        // upper end is still unexplored.
+        next = hi_known ? 0.5 * (lo + hi)
+                        : std::min(lo + 2.0 * (lo - fold.delta1) + 1e-3, 0.5 * (lo + delta_max));
+      }
+      if (!hi_known && delta_max - lo < 1e-9) return delta;
+      delta = next;
+    }
+    return delta;
   };
   const double curvature = fold.gap_curvature < 0.0 ? -fold.gap_curvature : 1.0;
   double delta = fold.delta1 + std::sqrt(2.0 * std::max(fold.gap - gap, 0.0) / curvature);
-  delta = std::min(delta, 0.5 * (lo + hi));
-  const double tol = impl_->options.gap_rel_tol;
-  for (int iteration = 0; iteration < 200; ++iteration) {
-    const bool fine = !coarse;
-    const bool ok = eval(delta);
-    const double residual = ok ? p.gap - gap : -std::numeric_limits<double>::infinity();
-    // Converged when the δ1 correction Newton would make is below tol·δ1 (or
-    // the residual is at the integrator's noise floor), on a full-tolerance profile.
-    if (ok && fine &&
-        (std::abs(residual) <= tol * delta * std::abs(p.dgap_ddelta1) ||
-         std::abs(residual) <= 1e-15 * (1.0 + std::abs(gap)))) {
-      break;
-    }
-    if (ok && coarse && std::abs(residual) <= kSwitchStep * delta * std::abs(p.dgap_ddelta1)) {
-      // Signs of coarse residuals this close to the root may be wrong: the
-      // full-tolerance iterations start from a bracket no coarse profile set.
-      coarse = false;
-      lo = fold.delta1;
-      hi = delta_max;
-      hi_known = false;
-      const double next = delta - residual / p.dgap_ddelta1;
-      if (next > lo && next < hi) {
-        delta = next;
-        continue;
-      }
-    }
-    if (residual > 0.0) {
-      lo = delta;
-    } else {
-      hi = delta;
-      hi_known = true;
-    }
-    if (hi - lo <= tol * hi) {
-      if (!fine) {  // the result must come from a full-tolerance profile
-        coarse = false;
-        eval(delta);
-      }
-      break;
-    }
-    double next = ok && p.dgap_ddelta1 < 0.0 ? delta - residual / p.dgap_ddelta1 : -1.0;
-    if (!(next > lo && next < hi)) {
-      // Newton left the bracket: bisect, or expand towards δ1_max while the
-      // upper end is still unexplored.
-      next = hi_known ? 0.5 * (lo + hi)
-                      : std::min(lo + 2.0 * (lo - fold.delta1) + 1e-3, 0.5 * (lo + delta_max));
-    }
-    if (!hi_known && delta_max - lo < 1e-9) {
-      coarse = false;
-      eval(delta);
-      break;
-    }
-    delta = next;
-  }
+  delta = std::min(delta, 0.5 * (fold.delta1 + delta_max));
+  const bool has_coarse_pass = impl_->options.rel_tol < kCoarseTolerance;
+  if (has_coarse_pass) delta = newton(delta, true);
+  newton(delta, false);  // leaves p at full tolerance
   if (p.status != Status::kOk || std::abs(p.gap - gap) > 1e-9 * (1.0 + std::abs(gap))) {
     result.status = Status::kFillingAngleLimit;
     result.reason = "gap " + std::to_string(gap) +

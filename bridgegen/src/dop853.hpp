@@ -27,12 +27,13 @@ struct Dop853Options {
 };
 
 enum class Dop853Stop {
-  kEvent,          ///< the event function crossed zero upwards; state is at the crossing
-  kEndTime,        ///< t_end reached without an event
-  kObserverStop,   ///< the observer asked to stop after an accepted step
-  kStepLimit,      ///< max_steps accepted steps without reaching t_end
-  kStepUnderflow,  ///< the step size fell below the rounding level of t
-  kRhsFailure,     ///< the right-hand side failed even for tiny steps
+  kEvent,            ///< the event function crossed zero upwards; state is at the crossing
+  kEndTime,          ///< t_end reached without an event
+  kObserverStop,     ///< the observer asked to stop after an accepted step
+  kStepLimit,        ///< max_steps accepted steps without reaching t_end
+  kStepUnderflow,    ///< the step size fell below the rounding level of t
+  kRhsFailure,       ///< the right-hand side failed at an accepted point
+  kEventNotLocated,  ///< the event crossed zero in a step but could not be pinned down
 };
 
 inline const char* to_string(Dop853Stop stop) {
@@ -49,6 +50,8 @@ inline const char* to_string(Dop853Stop stop) {
       return "step_underflow";
     case Dop853Stop::kRhsFailure:
       return "rhs_failure";
+    case Dop853Stop::kEventNotLocated:
+      return "event_not_located";
   }
   return "unknown";
 }
@@ -62,21 +65,21 @@ struct Dop853Result {
 };
 
 namespace dop853 {
-// Coefficients of Hairer's dop853.f (the published tableau); stage i uses a[i][0..i-1].
+// Coefficients of Hairer's dop853.f (the published tableau); stage i uses kA[i][0..i-1].
 inline constexpr int kStages = 12;
-inline constexpr double c[kStages] = {0.0,
-                                      0.526001519587677318785587544488e-01,
-                                      0.789002279381515978178381316732e-01,
-                                      0.118350341907227396726757197510,
-                                      0.281649658092772603273242802490,
-                                      0.333333333333333333333333333333,
-                                      0.25,
-                                      0.307692307692307692307692307692,
-                                      0.651282051282051282051282051282,
-                                      0.6,
-                                      0.857142857142857142857142857142,
-                                      1.0};
-inline constexpr double a[kStages][kStages] = {
+inline constexpr double kC[kStages] = {0.0,
+                                       0.526001519587677318785587544488e-01,
+                                       0.789002279381515978178381316732e-01,
+                                       0.118350341907227396726757197510,
+                                       0.281649658092772603273242802490,
+                                       0.333333333333333333333333333333,
+                                       0.25,
+                                       0.307692307692307692307692307692,
+                                       0.651282051282051282051282051282,
+                                       0.6,
+                                       0.857142857142857142857142857142,
+                                       1.0};
+inline constexpr double kA[kStages][kStages] = {
     {},
     {5.26001519587677318785587544488e-2},
     {1.97250569845378994544595329183e-2, 5.91751709536136983633785987549e-2},
@@ -107,34 +110,34 @@ inline constexpr double a[kStages][kStages] = {
      -8.87285693353062954433549289258, 1.23605671757943030647266201528e1,
      6.43392746015763530355970484046e-1}};
 // 8th-order weights.
-inline constexpr double b[kStages] = {5.42937341165687622380535766363e-2,
-                                      0.0,
-                                      0.0,
-                                      0.0,
-                                      0.0,
-                                      4.45031289275240888144113950566,
-                                      1.89151789931450038304281599044,
-                                      -5.8012039600105847814672114227,
-                                      3.1116436695781989440891606237e-1,
-                                      -1.52160949662516078556178806805e-1,
-                                      2.01365400804030348374776537501e-1,
-                                      4.47106157277725905176885569043e-2};
-// Differences to the embedded 5th-order (e5) and 3rd-order (e3 = b − bhh) solutions.
-inline constexpr double e5[kStages] = {0.1312004499419488073250102996e-1,
+inline constexpr double kB[kStages] = {5.42937341165687622380535766363e-2,
                                        0.0,
                                        0.0,
                                        0.0,
                                        0.0,
-                                       -0.1225156446376204440720569753e1,
-                                       -0.4957589496572501915214079952,
-                                       0.1664377182454986536961530415e1,
-                                       -0.3503288487499736816886487290,
-                                       0.3341791187130174790297318841,
-                                       0.8192320648511571246570742613e-1,
-                                       -0.2235530786388629525884427845e-1};
-inline constexpr double bhh[3] = {0.244094488188976377952755905512,  // stages 0, 8, 11
-                                  0.733846688281611857341361741547,
-                                  0.220588235294117647058823529412e-1};
+                                       4.45031289275240888144113950566,
+                                       1.89151789931450038304281599044,
+                                       -5.8012039600105847814672114227,
+                                       3.1116436695781989440891606237e-1,
+                                       -1.52160949662516078556178806805e-1,
+                                       2.01365400804030348374776537501e-1,
+                                       4.47106157277725905176885569043e-2};
+// kB − kE5: the embedded 5th-order weights; kBhh: the 3rd-order weights (stages 0, 8, 11).
+inline constexpr double kE5[kStages] = {0.1312004499419488073250102996e-1,
+                                        0.0,
+                                        0.0,
+                                        0.0,
+                                        0.0,
+                                        -0.1225156446376204440720569753e1,
+                                        -0.4957589496572501915214079952,
+                                        0.1664377182454986536961530415e1,
+                                        -0.3503288487499736816886487290,
+                                        0.3341791187130174790297318841,
+                                        0.8192320648511571246570742613e-1,
+                                        -0.2235530786388629525884427845e-1};
+inline constexpr double kBhh[3] = {0.244094488188976377952755905512,  // stages 0, 8, 11
+                                   0.733846688281611857341361741547,
+                                   0.220588235294117647058823529412e-1};
 }  // namespace dop853
 
 /// DOP853 on a state of N doubles. `Rhs` is callable as
@@ -173,9 +176,10 @@ class Dop853 {
         result.stop = Dop853Stop::kStepLimit;
         break;
       }
-      const bool at_end = t + h >= t_end;
+      // Hairer's 1.01 stretch: no sliver of a step is left before t_end.
+      const bool at_end = t + 1.01 * h >= t_end;
       if (at_end) h = t_end - t;
-      if (h <= 1e-15 * std::max(std::abs(t), 1.0)) {
+      if (!(h > 1e-15 * std::max(std::abs(t), 1.0))) {  // also catches a NaN step
         result.stop = Dop853Stop::kStepUnderflow;
         break;
       }
@@ -195,8 +199,9 @@ class Dop853 {
       ++result.steps;
       const double g_trial = event.value(trial);
       if (g < 0.0 && g_trial >= 0.0) {
-        locate_event(rhs, event, t, u, f, h, g, g_trial, k, trial, result);
-        result.stop = Dop853Stop::kEvent;
+        result.stop = locate_event(rhs, event, t, u, f, h, g, g_trial, k, trial, result)
+                          ? Dop853Stop::kEvent
+                          : Dop853Stop::kEventNotLocated;
         result.t = t;
         return result;
       }
@@ -240,11 +245,11 @@ class Dop853 {
     for (int s = 1; s < kStages; ++s) {
       for (int i = 0; i < N; ++i) {
         double sum = 0.0;
-        for (int j = 0; j < s; ++j) sum += a[s][j] * k[j][i];
+        for (int j = 0; j < s; ++j) sum += kA[s][j] * k[j][i];
         stage[i] = u[i] + h * sum;
       }
       ++result.rhs_evals;
-      if (!rhs(t + c[s] * h, stage, k[s])) return false;
+      if (!rhs(t + kC[s] * h, stage, k[s])) return false;
     }
     double err5 = 0.0;
     double err3 = 0.0;
@@ -252,10 +257,10 @@ class Dop853 {
       double sum = 0.0;
       double sum5 = 0.0;
       for (int j = 0; j < kStages; ++j) {
-        sum += b[j] * k[j][i];
-        sum5 += e5[j] * k[j][i];
+        sum += kB[j] * k[j][i];
+        sum5 += kE5[j] * k[j][i];
       }
-      const double sum3 = sum - bhh[0] * k[0][i] - bhh[1] * k[8][i] - bhh[2] * k[11][i];
+      const double sum3 = sum - kBhh[0] * k[0][i] - kBhh[1] * k[8][i] - kBhh[2] * k[11][i];
       out[i] = u[i] + h * sum;
       if (err != nullptr) {
         const double scale =
@@ -308,8 +313,10 @@ class Dop853 {
   // length τ with value(step(u, τ)) = 0 by safeguarded Newton, the slope coming
   // from `event.rate` at the trial end. Each trial is a full 8th-order step
   // from the last accepted point, shorter than one the error test accepted.
+  // False when neither |value| nor the bracket became small (u, t are then
+  // the closest point found).
   template <class Rhs, class Event>
-  void locate_event(Rhs& rhs, Event& event, double& t, State& u, const State& f, double h,
+  bool locate_event(Rhs& rhs, Event& event, double& t, State& u, const State& f, double h,
                     double g_start, double g_end, State (&k)[dop853::kStages], State& trial,
                     Dop853Result& result) const noexcept {
     double lo = 0.0;
@@ -350,6 +357,7 @@ class Dop853 {
     }
     t += best_tau;
     u = best;
+    return std::abs(best_g) <= 1e-12 || hi - lo <= 1e-13 * (std::abs(t) + hi);
   }
 
   Dop853Options options_;

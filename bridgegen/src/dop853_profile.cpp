@@ -26,9 +26,10 @@ struct Equations {
   double value(const std::array<double, N>& u) const noexcept {
     return end_condition(eq, u[1], u[2]);
   }
+  // Where y ≥ r, end_condition clamps asin at π/2 and so is flat in y.
   double rate(const std::array<double, N>& u, const std::array<double, N>& du) const noexcept {
-    const double root = std::sqrt(std::max(eq.ratio * eq.ratio - u[1] * u[1], 1e-300));
-    return du[2] + du[1] / root;
+    const double r2_minus_y2 = eq.ratio * eq.ratio - u[1] * u[1];
+    return r2_minus_y2 > 0.0 ? du[2] + du[1] / std::sqrt(r2_minus_y2) : du[2];
   }
 };
 
@@ -42,12 +43,10 @@ ProfileRun run_dop853(const Dop853<N>& stepper, const ProfileEquation& eq,
 
   ProfileRun out;
   const double force_scale = std::max(std::abs(start.force), 1e-300);
-  bool pinched = false;
   auto observe = [&](double /*sigma*/, const std::array<double, N>& v) noexcept {
     out.force_drift = std::max(
         out.force_drift, std::abs(first_integral(eq, v[1], v[2]) - start.force) / force_scale);
-    pinched = v[1] < kCollapseRadius;
-    return !pinched;
+    return v[1] >= kCollapseRadius;  // below: pinched off
   };
   const Dop853Result r = stepper.integrate(equations, equations, observe, 0.0, start.sigma_max, u);
   out.sigma = r.t;
@@ -70,8 +69,11 @@ ProfileRun run_dop853(const Dop853<N>& stepper, const ProfileEquation& eq,
     case Dop853Stop::kStepLimit:
     case Dop853Stop::kStepUnderflow:
     case Dop853Stop::kRhsFailure:
-      // Steps that keep failing on y ≤ 0 mean the profile runs into the axis.
-      if (u[1] < 1e-6) {
+    case Dop853Stop::kEventNotLocated:
+      // Steps that keep failing on y ≤ 0 mean the profile runs into the axis:
+      // φ' = s + cos φ/y blows up, and the steps collapse well before y
+      // reaches kCollapseRadius, so the test is looser than that radius.
+      if (r.stop != Dop853Stop::kEventNotLocated && u[1] < 1e-6) {
         out.stop = ProfileStop::kPinchOff;
       } else {
         out.stop = ProfileStop::kFailure;

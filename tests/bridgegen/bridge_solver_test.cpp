@@ -237,7 +237,10 @@ TEST(BridgeSolver, ContinuousAcrossContact) {
 
 // The fold is where d'(δ1) = 0; d_rupt must not depend on the tolerance beyond 1e-9.
 TEST(BridgeSolver, RuptureGapIsTheFoldToSolverPrecision) {
-  SolverOptions tight;
+  // The reference is the other integrator at a tighter tolerance; bench
+  // --accuracy-points 300 measures ≤ 5e-13, so 1e-11 catches a fold that the
+  // search stopped short of (a missed d' = 0 is off by d'^2/(2|d''|) ≫ 1e-11).
+  SolverOptions tight = with_integrator(Integrator::kCvodes);
   tight.rel_tol = 1e-13;
   tight.abs_tol = 1e-15;
   BridgeSolver solver;
@@ -247,7 +250,7 @@ TEST(BridgeSolver, RuptureGapIsTheFoldToSolverPrecision) {
     const Rupture fold = solver.rupture(params);
     const Rupture exact = reference.rupture(params);
     ASSERT_EQ(fold.status, Status::kOk) << fold.reason;
-    EXPECT_NEAR(fold.gap, exact.gap, 1e-9 * exact.gap);
+    EXPECT_NEAR(fold.gap, exact.gap, 1e-11 * exact.gap);
     // Either side of the fold the family lies below d_rupt.
     for (double offset : {-1e-3, 1e-3}) {
       const Profile side = solver.integrate_profile(params, fold.delta1 * (1 + offset));
@@ -268,6 +271,28 @@ TEST(BridgeSolver, BeyondRuptureIsNoBridgeNotAnError) {
   const BridgeResult outside = solver.solve(params, fold.gap * (1 + 1e-9), fold);
   EXPECT_EQ(outside.status, Status::kNoBridge);
   EXPECT_DOUBLE_EQ(outside.quantities.rupture_gap, fold.gap);
+}
+
+// Right below rupture d'(δ1) → 0 and the searches are at their most fragile:
+// the δ1 returned must give the requested gap to the solver's own precision
+// (its profile re-integrated), on the stable branch. A δ1 chosen by a looser
+// search would miss by (δ1 error)² |d''|/2, far above 1e-13.
+TEST(BridgeSolver, SolvesToTheGapRightUpToRupture) {
+  BridgeSolver solver;
+  for (const BridgeParams& params : {BridgeParams{3, degrees(20), 5}, BridgeParams{1, 0, 0},
+                                     BridgeParams{20, degrees(60), 3000}}) {
+    const Rupture fold = solver.rupture(params);
+    ASSERT_EQ(fold.status, Status::kOk) << fold.reason;
+    for (double below : {1e-3, 1e-6, 1e-9}) {
+      const double gap = fold.gap * (1 - below);
+      const BridgeResult result = solver.solve(params, gap, fold);
+      ASSERT_EQ(result.status, Status::kOk) << result.reason << " at 1 - " << below;
+      EXPECT_GE(result.quantities.delta1, fold.delta1);
+      const Profile check = solver.integrate_profile(params, result.quantities.delta1);
+      EXPECT_NEAR(check.gap, gap, 1e-13 * (1 + gap)) << "at 1 - " << below;
+      EXPECT_LE(result.stats.force_drift, 1e-11);  // a full-tolerance profile
+    }
+  }
 }
 
 // The stable branch has the larger δ1 and the larger volume (physics.md §1).

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -69,6 +70,43 @@ INSTANTIATE_TEST_SUITE_P(Dop853, OscillatorTolerance, testing::Values(1e-6, 1e-9
                            return "tol1em" + std::to_string(static_cast<int>(
                                                  -std::log10(param_info.param) + 0.5));
                          });
+
+// The tableau itself: row sums give the nodes, and the quadrature conditions
+// Σ b_j c_j^(q−1) = 1/q hold to q = 8 for the solution, to q = 5 for the
+// embedded b − e5 and to q = 3 for the 3rd-order weights bhh. A mistyped digit breaks one of
+// them far above rounding (the oscillator test sees only some combinations).
+TEST(Dop853, TableauSatisfiesOrderConditions) {
+  using namespace dop853;
+  for (int i = 0; i < kStages; ++i) {
+    double row = 0.0;
+    for (int j = 0; j < i; ++j) row += kA[i][j];
+    EXPECT_NEAR(row, kC[i], 1e-14) << "row " << i;
+  }
+  std::array<double, kStages> b5{};
+  std::array<double, kStages> b3{};
+  for (int j = 0; j < kStages; ++j) {
+    b5[j] = kB[j] - kE5[j];
+  }
+  b3[0] = kBhh[0];  // the 3rd-order weights sit on stages 0, 8 and 11 only
+  b3[8] = kBhh[1];
+  b3[11] = kBhh[2];
+  auto moment = [](const std::array<double, kStages>& w, int q) {
+    double sum = 0.0;
+    for (int j = 0; j < kStages; ++j) sum += w[j] * std::pow(kC[j], q - 1);
+    return sum;
+  };
+  std::array<double, kStages> b{};
+  std::copy(std::begin(kB), std::end(kB), b.begin());
+  for (int q = 1; q <= 8; ++q) EXPECT_NEAR(moment(b, q), 1.0 / q, 1e-13) << "b, q = " << q;
+  for (int q = 1; q <= 5; ++q) EXPECT_NEAR(moment(b5, q), 1.0 / q, 1e-13) << "b5, q = " << q;
+  for (int q = 1; q <= 3; ++q) EXPECT_NEAR(moment(b3, q), 1.0 / q, 1e-13) << "b3, q = " << q;
+  // A second-level condition: Σ b_i a_ij c_j = 1/6.
+  double tree = 0.0;
+  for (int i = 0; i < kStages; ++i) {
+    for (int j = 0; j < i; ++j) tree += kB[i] * kA[i][j] * kC[j];
+  }
+  EXPECT_NEAR(tree, 1.0 / 6.0, 1e-13);
+}
 
 // x = cos t rises through 0.5 first at t = 2π − π/3 (it starts at 1, falls).
 TEST(Dop853, LocatesTheUpwardCrossing) {

@@ -49,14 +49,14 @@ enum class Status {
   kOk,                 ///< a stable bridge exists and was solved
   kNoBridge,           ///< gap beyond the rupture gap: no bridge (not an error)
   kFillingAngleLimit,  ///< the gap needs δ1 > delta1_max (too deep an overlap)
-  kSolverFailure,      ///< CVODES or the search failed; see `reason`
+  kSolverFailure,      ///< the integrator or the search failed; see `reason`
 };
 const char* to_string(Status status);
 
 /// Cost and self-check of one solve.
 struct SolverStats {
   long profiles = 0;         ///< profile integrations
-  long steps = 0;            ///< CVODES steps, all profiles
+  long steps = 0;            ///< integrator steps, all profiles
   long rhs_evals = 0;        ///< right-hand-side evaluations, all profiles
   double force_drift = 0.0;  ///< max |F(σ) - F(0)|/F(0) along the final profile
 };
@@ -96,7 +96,7 @@ struct FamilyPoint {
   bool stable = false;  ///< δ1 above the fold: the physical branch under imposed suction
 };
 
-/// Owns one CVODES integrator and reuses it across solves. Not thread-safe:
+/// Owns its profile integrators and reuses them across solves. Not thread-safe:
 /// use one solver per thread.
 class BridgeSolver {
  public:
