@@ -157,6 +157,7 @@ tables::TableSet generate_tables(const TableOptions& options, const TableProgres
         std::string(s.integrator == Integrator::kCvodes
                         ? "CVODES Adams, fixed-point corrector (bridgegen)"
                         : "DOP853 Dormand-Prince 8(5,3), end located on the step (bridgegen)");
+    attributes["solver_integrator"] = std::string(to_string(s.integrator));
     attributes["solver_rel_tol"] = s.rel_tol;
     attributes["solver_abs_tol"] = s.abs_tol;
     attributes["solver_gap_rel_tol"] = s.gap_rel_tol;

@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <variant>
+
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -52,6 +55,14 @@ tables::TableSet* GeneratedTable::set_ = nullptr;
 TEST_F(GeneratedTable, EveryNodeSolved) {
   ASSERT_EQ(set().size(), 2u);
   for (const auto& table : set().tables()) EXPECT_EQ(table.failed_node_count(), 0u);
+}
+
+// The provenance a reader needs to trust (or redo) a table.
+TEST_F(GeneratedTable, RecordsTheSolverThatMadeIt) {
+  const auto& attributes = set().tables().front().attributes();
+  ASSERT_TRUE(attributes.count("solver_integrator"));
+  EXPECT_EQ(std::get<std::string>(attributes.at("solver_integrator")), "dop853");
+  EXPECT_EQ(std::get<double>(attributes.at("solver_rel_tol")), SolverOptions{}.rel_tol);
 }
 
 // A node of the table is a direct solve at the node's gap.
