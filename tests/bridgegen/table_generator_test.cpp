@@ -6,13 +6,12 @@
 
 #include <gtest/gtest.h>
 
-#include <string>
-#include <variant>
-
 #include <cmath>
 #include <filesystem>
 #include <numbers>
 #include <random>
+#include <string>
+#include <variant>
 
 #include "tables/interpolator.hpp"
 #include "tables/table_file.hpp"
