@@ -39,3 +39,13 @@ add_executable(bridgegen
 target_include_directories(bridgegen PRIVATE cli)
 target_link_libraries(bridgegen PRIVATE bridgegen_core bridgegen_tables pendular_options pendular_version
   CLI11::CLI11 fmt::fmt OpenMP::OpenMP_CXX)
+
+# `bridgegen table --scene`: the slice a DEM scene needs, derived by dem's own code (dem_app:
+# scene parsing, the sample's radii, dem::capillary_range and dem::setup_capillarity). dem_app
+# depends on bridgegen_tables, never on this executable, so linking it here makes no cycle.
+if(PENDULAR_WITH_DEM)
+  target_link_libraries(bridgegen PRIVATE dem_app)
+  target_compile_definitions(bridgegen PRIVATE BRIDGEGEN_WITH_DEM=1)
+else()
+  target_compile_definitions(bridgegen PRIVATE BRIDGEGEN_WITH_DEM=0)
+endif()

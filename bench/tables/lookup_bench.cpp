@@ -1,12 +1,20 @@
 // ns per lookup of tables::Interpolator: force only and all fields, random and
-// coherent access, for three resolutions of a synthetic table (r in [1, 3]
-// log-mapped, s in [0, 1000] log(s + 0.5), w uniform). Counters: MB = heap
-// bytes of the interpolator, file_MB = data bytes of the table (≈ HDF5 file).
+// coherent access, for four resolutions of a synthetic table (r log-mapped,
+// s log(s + s0), w uniform): 0-2 on r in [1, 3], s in [0, 1000], s0 = 0.5;
+// 3 = the shape of `bridgegen table`'s default preset (16 × 96 × 48 on
+// r in [1, 10], s in [0, 1e4], s0 = 0.01, overlap_factor 4). With
+// PENDULAR_BENCH_TABLE=file.h5 the BM_File* benchmarks time the first table of
+// that file (e.g. one kept by `bridgegen table-bench --keep DIR`). Counters:
+// MB = heap bytes of the interpolator, file_MB = data bytes of the table (≈ HDF5 file).
+//
+// This machine is shared: run with --benchmark_repetitions=5 and compare
+// medians of runs made in the same session.
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <random>
@@ -14,6 +22,7 @@
 
 #include "tables/interpolator.hpp"
 #include "tables/synthetic.hpp"
+#include "tables/table_file.hpp"
 
 namespace {
 
@@ -33,23 +42,46 @@ struct Fixture {
   double file_mb = 0;
 };
 
-// Resolutions: 0 coarse, 1 default (the README's suggestion), 2 fine.
+// Resolutions: 0 coarse, 1 default (the README's suggestion), 2 fine, 3 the
+// shape of the generated default preset.
 const Fixture& fixture(int resolution) {
   static std::map<int, Fixture> cache;
   auto [it, inserted] = cache.try_emplace(resolution);
   if (inserted) {
-    static constexpr int kNodes[3][3] = {{9, 33, 17}, {13, 129, 25}, {25, 257, 49}};
+    static constexpr int kNodes[4][3] = {{9, 33, 17}, {13, 129, 25}, {25, 257, 49}, {16, 96, 48}};
     const int* n = kNodes[resolution];
     Fixture& f = it->second;
     f.grid.theta = 0.2;
-    f.grid.ratio = Axis::log(1.0, 3.0, n[0], 0.0);
-    f.grid.suction = Axis::log(0.0, 1000.0, n[1], 0.5);
+    if (resolution == 3) {
+      f.grid.ratio = Axis::log(1.0, 10.0, n[0], 0.0);
+      f.grid.suction = Axis::log(0.0, 1e4, n[1], 0.01);
+      f.grid.overlap_factor = 4.0;
+    } else {
+      f.grid.ratio = Axis::log(1.0, 3.0, n[0], 0.0);
+      f.grid.suction = Axis::log(0.0, 1000.0, n[1], 0.5);
+    }
     f.grid.w = Axis::linear(0.0, 1.0, n[2]);
     const tables::BridgeTable table = tables::synthetic::make_table(f.grid);
     f.interp = std::make_unique<Interpolator>(table);
     f.file_mb = static_cast<double>(table.node_count()) * 16 * 8 / 1e6;
   }
   return it->second;
+}
+
+// The first table of $PENDULAR_BENCH_TABLE (nullptr when unset).
+const Fixture* file_fixture() {
+  static const std::unique_ptr<Fixture> fixture = []() -> std::unique_ptr<Fixture> {
+    const char* path = std::getenv("PENDULAR_BENCH_TABLE");
+    if (path == nullptr || *path == '\0') return nullptr;
+    const tables::TableSet set = tables::read_table_file(path);
+    auto f = std::make_unique<Fixture>();
+    const tables::BridgeTable& table = set.tables().front();
+    f->grid = table.grid();
+    f->interp = std::make_unique<Interpolator>(table);
+    f->file_mb = static_cast<double>(table.node_count()) * 16 * 8 / 1e6;
+    return f;
+  }();
+  return fixture.get();
 }
 
 // Random: independent points over the whole table (every lookup a cache miss
@@ -82,7 +114,8 @@ std::vector<Point> points(const Interpolator& interp, const TableGrid& grid, boo
         grid.suction.min(), grid.suction.max());
     double d_rupt = 0;
     interp.rupture_gap(p.r, p.s, d_rupt);
-    p.d = d_rupt - uw * uw * (d_rupt - grid.gap_min);
+    const double span = tables::gap_span(d_rupt, grid.gap_min, grid.overlap_factor);
+    p.d = d_rupt - uw * uw * span * (1.0 - 1e-12);
   }
   return out;
 }
@@ -92,9 +125,8 @@ void set_counters(benchmark::State& state, const Fixture& f) {
   state.counters["file_MB"] = f.file_mb;
 }
 
-void BM_Force(benchmark::State& state) {
-  const Fixture& f = fixture(static_cast<int>(state.range(0)));
-  const std::vector<Point> pts = points(*f.interp, f.grid, state.range(1) != 0);
+void force_loop(benchmark::State& state, const Fixture& f, bool coherent) {
+  const std::vector<Point> pts = points(*f.interp, f.grid, coherent);
   std::size_t i = 0;
   int failures = 0;
   for (auto _ : state) {
@@ -107,9 +139,8 @@ void BM_Force(benchmark::State& state) {
   set_counters(state, f);
 }
 
-void BM_AllFields(benchmark::State& state) {
-  const Fixture& f = fixture(static_cast<int>(state.range(0)));
-  const std::vector<Point> pts = points(*f.interp, f.grid, state.range(1) != 0);
+void all_fields_loop(benchmark::State& state, const Fixture& f, bool coherent) {
+  const std::vector<Point> pts = points(*f.interp, f.grid, coherent);
   std::size_t i = 0;
   int failures = 0;
   BridgeQuantities q;
@@ -122,10 +153,36 @@ void BM_AllFields(benchmark::State& state) {
   set_counters(state, f);
 }
 
+void BM_Force(benchmark::State& state) {
+  force_loop(state, fixture(static_cast<int>(state.range(0))), state.range(1) != 0);
+}
+
+void BM_AllFields(benchmark::State& state) {
+  all_fields_loop(state, fixture(static_cast<int>(state.range(0))), state.range(1) != 0);
+}
+
+// A generated table ($PENDULAR_BENCH_TABLE), default resolution and real data.
+void BM_FileForce(benchmark::State& state) {
+  const Fixture* f = file_fixture();
+  if (f == nullptr) {
+    state.SkipWithError("PENDULAR_BENCH_TABLE is not set");
+    return;
+  }
+  force_loop(state, *f, state.range(0) != 0);
+}
+
+void BM_FileAllFields(benchmark::State& state) {
+  const Fixture* f = file_fixture();
+  if (f == nullptr) {
+    state.SkipWithError("PENDULAR_BENCH_TABLE is not set");
+    return;
+  }
+  all_fields_loop(state, *f, state.range(0) != 0);
+}
+
 // The (r, s) half precomputed per pair (a DEM bridge at constant suction).
-void BM_ForcePrepared(benchmark::State& state) {
-  const Fixture& f = fixture(static_cast<int>(state.range(0)));
-  const std::vector<Point> pts = points(*f.interp, f.grid, state.range(1) != 0);
+void prepared_loop(benchmark::State& state, const Fixture& f, bool coherent) {
+  const std::vector<Point> pts = points(*f.interp, f.grid, coherent);
   std::vector<tables::PairPoint> pairs(pts.size());
   for (std::size_t k = 0; k < pts.size(); ++k) pairs[k] = f.interp->prepare(pts[k].r, pts[k].s);
   std::size_t i = 0;
@@ -138,6 +195,19 @@ void BM_ForcePrepared(benchmark::State& state) {
   }
   if (failures > 0) state.SkipWithError("lookups failed");
   set_counters(state, f);
+}
+
+void BM_ForcePrepared(benchmark::State& state) {
+  prepared_loop(state, fixture(static_cast<int>(state.range(0))), state.range(1) != 0);
+}
+
+void BM_FileForcePrepared(benchmark::State& state) {
+  const Fixture* f = file_fixture();
+  if (f == nullptr) {
+    state.SkipWithError("PENDULAR_BENCH_TABLE is not set");
+    return;
+  }
+  prepared_loop(state, *f, state.range(0) != 0);
 }
 
 // A paper-like scene: diameters 21-25 μm (r in [1, 25/21]), one suction, a
@@ -176,14 +246,14 @@ void BM_SceneSlice(benchmark::State& state) {
   state.counters["MB"] = static_cast<double>(slice.memory_bytes()) / 1e6;
 }
 
-// This machine is shared: run with --benchmark_repetitions=5 and read "_min".
+// Besides the default mean/median/stddev: the minimum, the least disturbed run.
 double minimum(const std::vector<double>& v) {
   return *std::min_element(v.begin(), v.end());
 }
 
 void resolutions_and_access(benchmark::internal::Benchmark* b) {
   b->ArgNames({"res", "coherent"})->ComputeStatistics("min", minimum);
-  for (int res : {0, 1, 2}) {
+  for (int res : {0, 1, 2, 3}) {
     for (int coherent : {0, 1}) b->Args({res, coherent});
   }
 }
@@ -192,6 +262,13 @@ BENCHMARK(BM_Force)->Apply(resolutions_and_access);
 BENCHMARK(BM_AllFields)->Apply(resolutions_and_access);
 BENCHMARK(BM_ForcePrepared)->Apply(resolutions_and_access);
 BENCHMARK(BM_SceneSlice)->ArgName("all_fields")->Arg(0)->Arg(1)->ComputeStatistics("min", minimum);
+BENCHMARK(BM_FileForce)->ArgName("coherent")->Arg(0)->Arg(1)->ComputeStatistics("min", minimum);
+BENCHMARK(BM_FileAllFields)->ArgName("coherent")->Arg(0)->Arg(1)->ComputeStatistics("min", minimum);
+BENCHMARK(BM_FileForcePrepared)
+    ->ArgName("coherent")
+    ->Arg(0)
+    ->Arg(1)
+    ->ComputeStatistics("min", minimum);
 
 }  // namespace
 

@@ -39,7 +39,8 @@ struct TableBenchArgs {
   int threads = 0;
   unsigned seed = 2024;
   std::string csv;
-  std::string keep;  // directory to keep the generated tables in
+  std::string keep;   // directory to keep the generated tables in
+  std::string table;  // an existing table file instead of generated presets
 };
 
 enum class Subset { kUniform, kNearContact, kNearRupture };
@@ -227,7 +228,85 @@ void run_table_bench(const TableBenchArgs& args) {
     rows.push_back(row);
   }
 
-  std::stringstream preset_list(args.presets);
+  // Error and ns per lookup of one table, with ln and with linear value mapping.
+  auto bench_table = [&](const tables::BridgeTable& source, const std::string& label,
+                         MethodRow row) {
+    for (const auto mapping :
+         {tables::ValueMapping::kLogWhereSigned, tables::ValueMapping::kLinear}) {
+      const bool log_values = mapping == tables::ValueMapping::kLogWhereSigned;
+      row.method = fmt::format("{} {}x{}x{}{}", label, source.ratio_size(), source.suction_size(),
+                               source.w_size(), log_values ? " ln" : " lin");
+      const tables::Interpolator table(source, tables::FieldMask::all(), mapping);
+      std::vector<double> f(samples.size(), NAN), v(samples.size(), NAN);
+      double worst_rupture = 0;
+      for (std::size_t i = 0; i < samples.size(); ++i) {
+        const BridgeParams& p = samples[i].point.params;
+        tables::BridgeQuantities q;
+        if (table.lookup(p.ratio, p.suction, samples[i].point.gap, q) ==
+            tables::LookupStatus::kOk) {
+          f[i] = q.force;
+          v[i] = q.volume;
+        }
+        double d_rupt = 0;
+        if (exact[i].status == Status::kOk &&
+            table.rupture_gap(p.ratio, p.suction, d_rupt) == tables::LookupStatus::kOk) {
+          const double ex = exact[i].quantities.rupture_gap;
+          worst_rupture = std::max(worst_rupture, std::abs(d_rupt - ex) / ex);
+        }
+      }
+      row.rupture_error = worst_rupture;
+      add_errors(row, samples, exact, f, v);
+
+      // Timing: random order (the sample order hops between pairs) and coherent
+      // (one pair's gap creeping, as a DEM contact does between steps).
+      const long n = static_cast<long>(samples.size());
+      const long repeats = std::max(1L, 2000000 / n);
+      row.ns_force_random = ns_per_call(repeats * n, [&](long i) {
+        const Sample& s = samples[static_cast<std::size_t>(i % n)];
+        double force = 0;
+        table.force(s.point.params.ratio, s.point.params.suction, s.point.gap, force);
+        return force;
+      });
+      row.ns_all_random = ns_per_call(repeats * n, [&](long i) {
+        const Sample& s = samples[static_cast<std::size_t>(i % n)];
+        tables::BridgeQuantities q;
+        table.lookup(s.point.params.ratio, s.point.params.suction, s.point.gap, q);
+        return q.volume;
+      });
+      const Sample& pair = samples.front();
+      const double d0 = -0.01, span = 0.9 * exact.front().quantities.rupture_gap + 0.01;
+      const long coherent_calls = repeats * n;
+      auto coherent_gap = [&](long i) {
+        return d0 + span * static_cast<double>(i % 100000) / 100000.0;
+      };
+      row.ns_force_coherent = ns_per_call(coherent_calls, [&](long i) {
+        double force = 0;
+        table.force(pair.point.params.ratio, pair.point.params.suction, coherent_gap(i), force);
+        return force;
+      });
+      row.ns_all_coherent = ns_per_call(coherent_calls, [&](long i) {
+        tables::BridgeQuantities q;
+        table.lookup(pair.point.params.ratio, pair.point.params.suction, coherent_gap(i), q);
+        return q.volume;
+      });
+      rows.push_back(row);
+    }
+  };
+
+  if (!args.table.empty()) {
+    // An existing table (e.g. one kept by --keep): the same comparison without generating.
+    const tables::TableSet set = tables::read_table_file(args.table);
+    const tables::BridgeTable* table = set.find(args.theta_deg * kPi / 180.0, 1e-9);
+    if (table == nullptr) {
+      throw UsageError(
+          fmt::format("--table {}: no table for --theta {} deg", args.table, args.theta_deg));
+    }
+    fmt::print("# table file: {}\n", args.table);
+    MethodRow row;
+    row.size_mb = static_cast<double>(std::filesystem::file_size(args.table)) / 1e6;
+    bench_table(*table, "table file", row);
+  }
+  std::stringstream preset_list(args.table.empty() ? args.presets : std::string());
   std::string preset;
   while (std::getline(preset_list, preset, ',')) {
     TableOptions options;
@@ -252,65 +331,7 @@ void run_table_bench(const TableBenchArgs& args) {
     tables::write_table_file(file, set);
     row.size_mb = static_cast<double>(std::filesystem::file_size(file)) / 1e6;
     if (args.keep.empty()) std::filesystem::remove(file);
-
-    for (const auto mapping : {tables::ValueMapping::kLogWhereSigned, tables::ValueMapping::kLinear}) {
-    const bool log_values = mapping == tables::ValueMapping::kLogWhereSigned;
-    row.method = fmt::format("table {} {}x{}x{}{}", preset, options.ratio_nodes,
-                             options.suction_nodes, options.gap_nodes, log_values ? " ln" : " lin");
-    const tables::Interpolator table(set.tables().front(), tables::FieldMask::all(), mapping);
-    std::vector<double> f(samples.size(), NAN), v(samples.size(), NAN);
-    double worst_rupture = 0;
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-      const BridgeParams& p = samples[i].point.params;
-      tables::BridgeQuantities q;
-      if (table.lookup(p.ratio, p.suction, samples[i].point.gap, q) == tables::LookupStatus::kOk) {
-        f[i] = q.force;
-        v[i] = q.volume;
-      }
-      double d_rupt = 0;
-      if (exact[i].status == Status::kOk &&
-          table.rupture_gap(p.ratio, p.suction, d_rupt) == tables::LookupStatus::kOk) {
-        const double ex = exact[i].quantities.rupture_gap;
-        worst_rupture = std::max(worst_rupture, std::abs(d_rupt - ex) / ex);
-      }
-    }
-    row.rupture_error = worst_rupture;
-    add_errors(row, samples, exact, f, v);
-
-    // Timing: random order (the sample order hops between pairs) and coherent
-    // (one pair's gap creeping, as a DEM contact does between steps).
-    const long n = static_cast<long>(samples.size());
-    const long repeats = std::max(1L, 2000000 / n);
-    row.ns_force_random = ns_per_call(repeats * n, [&](long i) {
-      const Sample& s = samples[static_cast<std::size_t>(i % n)];
-      double force = 0;
-      table.force(s.point.params.ratio, s.point.params.suction, s.point.gap, force);
-      return force;
-    });
-    row.ns_all_random = ns_per_call(repeats * n, [&](long i) {
-      const Sample& s = samples[static_cast<std::size_t>(i % n)];
-      tables::BridgeQuantities q;
-      table.lookup(s.point.params.ratio, s.point.params.suction, s.point.gap, q);
-      return q.volume;
-    });
-    const Sample& pair = samples.front();
-    const double d0 = -0.01, span = 0.9 * exact.front().quantities.rupture_gap + 0.01;
-    const long coherent_calls = repeats * n;
-    auto coherent_gap = [&](long i) {
-      return d0 + span * static_cast<double>(i % 100000) / 100000.0;
-    };
-    row.ns_force_coherent = ns_per_call(coherent_calls, [&](long i) {
-      double force = 0;
-      table.force(pair.point.params.ratio, pair.point.params.suction, coherent_gap(i), force);
-      return force;
-    });
-    row.ns_all_coherent = ns_per_call(coherent_calls, [&](long i) {
-      tables::BridgeQuantities q;
-      table.lookup(pair.point.params.ratio, pair.point.params.suction, coherent_gap(i), q);
-      return q.volume;
-    });
-    rows.push_back(row);
-    }
+    bench_table(set.tables().front(), "table " + preset, row);
   }
 
   fmt::print("# exact solutions: {} of {} points have a bridge; direct solves took {:.1f} s on "
@@ -386,6 +407,9 @@ void register_table_bench_command(CLI::App& app) {
   command->add_option("--seed", args->seed, "random seed")->capture_default_str();
   command->add_option("--csv", args->csv, "also write the rows as CSV (scripts/plot_pareto.py)");
   command->add_option("--keep", args->keep, "directory where the generated tables are kept");
+  command->add_option("--table", args->table,
+                      "benchmark this table file (its --theta table) instead of generating "
+                      "--presets, e.g. one kept by --keep");
   command->callback([args] {
     if (args->points < 100) throw UsageError("--points must be >= 100");
     run_table_bench(*args);

@@ -12,12 +12,21 @@
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <tuple>
 
 #include "bridgegen/table_generator.hpp"
 #include "commands.hpp"
 #include "io.hpp"
 #include "tables/interpolator.hpp"
 #include "tables/table_file.hpp"
+
+#if BRIDGEGEN_WITH_DEM
+#include <filesystem>
+
+#include "dem/protocol.hpp"
+#include "dem/scene.hpp"
+#include "dem/wet.hpp"
+#endif
 
 namespace bridge::cli {
 
@@ -83,6 +92,7 @@ std::vector<double> parse_theta_list(const std::string& list) {
 
 struct TableArgs {
   std::string output;
+  std::string scene;  // --scene: the slice a DEM scene needs
   std::string preset = "default";
   std::string theta = "10";
   std::optional<double> ratio_max, suction_min, suction_max, suction_offset, gap_min,
@@ -92,7 +102,109 @@ struct TableArgs {
   SolverOptions solver;
 };
 
-void run_table(const TableArgs& args) {
+// --- `bridgegen table --scene SCENE.toml` ---
+
+/// Why an option conflicts with --scene: where the scene sets what it would.
+std::string scene_conflict(const std::string& option) {
+  auto sets = [](const char* keys) { return std::string("the scene sets it through ") + keys; };
+  if (option == "--theta") return sets("capillary.contact_angle");
+  if (option == "--ratio-max") return sets("the radii of its sample and capillary.generate.margin");
+  if (option == "--suction-min" || option == "--suction-max" || option == "--suction-offset") {
+    return sets("capillary.suction, capillary.surface_tension and the radii of its sample");
+  }
+  if (option == "--ratio-nodes") return sets("capillary.generate.ratio_nodes");
+  if (option == "--suction-nodes") return sets("capillary.generate.suction_nodes");
+  if (option == "--gap-nodes") return sets("capillary.generate.gap_nodes");
+  if (option == "--gap-min") return sets("capillary.generate.gap_min");
+  if (option == "--overlap-factor") return sets("capillary.generate.overlap_factor");
+  if (option == "--preset") return sets("capillary.generate.ratio_nodes, suction_nodes, gap_nodes");
+  return "a scene's slice is solved with the default solver options, as dem does";
+}
+
+/// With --scene only --output and --threads may be given: the table must be the
+/// one `dem` would generate for the scene, so every axis and resolution comes
+/// from the scene file. Throws UsageError naming the first other option.
+void check_scene_options(const CLI::App& command) {
+  for (const CLI::Option* option : command.get_options()) {
+    if (option->count() == 0) continue;
+    const std::string name = option->get_name();
+    if (name == "--scene" || name == "--output" || name == "--threads" || name == "--help") {
+      continue;
+    }
+    throw UsageError(name + " cannot be combined with --scene: " + scene_conflict(name) +
+                     " (edit the scene, or drop --scene)");
+  }
+}
+
+void run_scene_table(const TableArgs& args, const CLI::App& command) {
+  check_scene_options(command);
+#if BRIDGEGEN_WITH_DEM
+  namespace fs = std::filesystem;
+  dem::Scene scene;
+  try {
+    scene = dem::load_scene(args.scene);
+  } catch (const dem::SceneError& e) {
+    throw UsageError("--scene " + args.scene + ": " + e.what());
+  }
+  if (!scene.capillary.enabled) {
+    throw UsageError("--scene " + args.scene +
+                     ": no [capillary] section: a dry scene needs no table");
+  }
+  dem::CapillarySpec spec = scene.capillary;
+  if (command.count("--threads") > 0) spec.generate_threads = resolve_threads(args.threads);
+  // dem's own derivation, unchanged: the radii of the scene's sample, capillary_range() for
+  // the (r, s) rectangle and setup_capillarity() for the widened slice it generates and
+  // checks, into a temporary name first (setup_capillarity reads a file that exists).
+  const auto start = std::chrono::steady_clock::now();
+  double r_min = 0.0, r_max = 0.0;
+  try {
+    const dem::Simulation sim = dem::make_simulation(scene);
+    std::tie(r_min, r_max) = dem::radius_range(sim.particles());
+  } catch (const dem::SceneError& e) {
+    throw UsageError("--scene " + args.scene + ": " + e.what());
+  }
+  const tables::SceneRange need = dem::capillary_range(spec, r_min, r_max);
+  fmt::print(stderr,
+             "bridgegen table: scene {}: theta = {:g} deg, radii {:g} to {:g} m, needs r in "
+             "[1, {:.6g}] and s in [{:.6g}, {:.6g}]; generating its slice as dem does\n",
+             args.scene, spec.contact_angle, r_min, r_max, need.ratio_max, need.suction_min,
+             need.suction_max);
+  const fs::path output(args.output);
+  const fs::path partial = output.string() + ".scene-partial.h5";
+  fs::remove(partial);
+  spec.table = partial.string();
+  dem::CapillarySetup setup;
+  try {
+    setup = dem::setup_capillarity(spec, r_min, r_max, ".", false);
+  } catch (const dem::SceneError& e) {
+    fs::remove(partial);
+    throw UsageError("--scene " + args.scene + ": " + e.what());
+  } catch (...) {
+    fs::remove(partial);
+    throw;
+  }
+  fs::rename(partial, output);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const tables::TableSet set = tables::read_table_file(output);
+  const tables::BridgeTable& table = set.tables().front();
+  fmt::print(
+      "wrote {}: scene {}, theta = {:g} deg\n  ratio:   {}\n  suction: {}\n  w:       {}\n"
+      "  {} nodes, {} failed; largest rupture distance {:.6g} m; {:.1f} s\n",
+      args.output, args.scene, spec.contact_angle, table.ratio_axis().describe(),
+      table.suction_axis().describe(), table.w_axis().describe(), table.node_count(),
+      table.failed_node_count(), setup.rupture_distance_max, seconds);
+#else
+  throw UsageError("--scene " + args.scene +
+                   ": needs bridgegen built with dem (PENDULAR_WITH_DEM=ON)");
+#endif
+}
+
+void run_table(const TableArgs& args, const CLI::App& command) {
+  if (!args.scene.empty()) {
+    run_scene_table(args, command);
+    return;
+  }
   TableOptions options = TableOptions::preset(args.preset);
   options.theta_deg = parse_theta_list(args.theta);
   if (args.ratio_max) options.ratio_max = *args.ratio_max;
@@ -248,6 +360,10 @@ void register_table_commands(CLI::App& app) {
         "table", "Generate an HDF5 table (one group per contact angle) of exact bridges over "
                  "(r, s, gap), in parallel");
     command->add_option("--output,-o", args->output, "HDF5 file to write")->required();
+    command->add_option("--scene", args->scene,
+                        "DEM scene (TOML) with a [capillary] section: generate the slice it "
+                        "needs (theta, r and s ranges, nodes of [capillary.generate]) as dem "
+                        "does; only --output and --threads may be given with it");
     command->add_option("--preset", args->preset, "resolution: coarse, default, fine")
         ->capture_default_str();
     command->add_option("--theta", args->theta, "contact angles [degrees], comma-separated")
@@ -266,7 +382,7 @@ void register_table_commands(CLI::App& app) {
                         "to gap-min)");
     command->add_option("--threads", args->threads, "0 = all cores")->capture_default_str();
     add_solver_options(*command, args->solver);
-    command->callback([args] { run_table(*args); });
+    command->callback([args, command] { run_table(*args, *command); });
   }
   {
     auto args = std::make_shared<QueryArgs>();

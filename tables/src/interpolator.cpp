@@ -1,15 +1,21 @@
 #include "tables/interpolator.hpp"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <new>
 #include <numbers>
 #include <stdexcept>
 
-#if defined(__SSE2__)
+#if defined(__x86_64__)
+#include <immintrin.h>
+#elif defined(__SSE2__)
 #include <emmintrin.h>
 #endif
 
+#include "fast_math.hpp"
 #include "text.hpp"
 
 namespace tables {
@@ -36,199 +42,30 @@ const char* to_string(LookupStatus status) noexcept {
 
 namespace {
 
-constexpr int kMaxStride = 16;  // 14 interpolated quantities (rupture_gap comes from the
-                                // surface), padded to the AVX2 lane count
-
-/// 4-point Lagrange weights for nodes at 0, 1, 2, 3 evaluated at t. At an
-/// integer t one factor is exactly 0 and the others small integers whose
-/// products are 0, ±2 or ±6, and 2 · 0.5 = 6 · fl(1/6) = 1 exactly: the weights
-/// are exactly 0 or 1 there, so lookups reproduce node values whenever t is
-/// exact (e.g. w = 0, the rupture nodes).
-inline void lagrange4(double t, double* w) noexcept {
-  constexpr double kSixth = 1.0 / 6.0;
-  const double a = t;
-  const double b = t - 1.0;
-  const double c = t - 2.0;
-  const double e = t - 3.0;
-  w[0] = -(b * c * e) * kSixth;
-  w[1] = (a * c * e) * 0.5;
-  w[2] = -(a * b * e) * 0.5;
-  w[3] = (a * b * c) * kSixth;
-}
-
-// The contraction of a 4×4×4 stencil, Σ_i wr_i Σ_j ws_j Σ_k ww_k f_ijk, done as
-//   g_k = (ws_0 f_i0k + ws_1 f_i1k) + (ws_2 f_i2k + ws_3 f_i3k),
-//   h_k = (wr_0 g_0k + wr_1 g_1k) + (wr_2 g_2k + wr_3 g_3k),
-//   out = (ww_0 h_0 + ww_1 h_1) + (ww_2 h_2 + ww_3 h_3),
-// pairwise so that the dependency chains are short (a lookup is latency-bound).
-// Every kernel below follows exactly this order for each (field, k) lane, so
-// the force-only path and the all-fields path give bit-identical forces, and a
-// slice the same bits as its table. SSE2 (the x86-64 baseline) does two lanes
-// per instruction; the AVX2 kernels four, with a*b + c fused.
-
-#if defined(__SSE2__)
-inline __m128d pair_sum(__m128d w0, __m128d x0, __m128d w1, __m128d x1, __m128d w2, __m128d x2,
-                        __m128d w3, __m128d x3) noexcept {
-  return _mm_add_pd(_mm_add_pd(_mm_mul_pd(w0, x0), _mm_mul_pd(w1, x1)),
-                    _mm_add_pd(_mm_mul_pd(w2, x2), _mm_mul_pd(w3, x3)));
-}
-#endif
-
-/// Force alone: the 4 gap nodes of a stencil row are adjacent, lanes = k.
-inline double contract_single(const double* p, std::size_t stride_r, std::size_t stride_s,
-                              const double* wr, const double* ws, const double* ww) noexcept {
-#if defined(__SSE2__)
-  const __m128d s0 = _mm_set1_pd(ws[0]), s1 = _mm_set1_pd(ws[1]), s2 = _mm_set1_pd(ws[2]),
-                s3 = _mm_set1_pd(ws[3]);
-  __m128d g_lo[4], g_hi[4];
-  for (int i = 0; i < 4; ++i) {
-    const double* q = p + static_cast<std::size_t>(i) * stride_r;
-    g_lo[i] = pair_sum(s0, _mm_loadu_pd(q), s1, _mm_loadu_pd(q + stride_s), s2,
-                       _mm_loadu_pd(q + 2 * stride_s), s3, _mm_loadu_pd(q + 3 * stride_s));
-    g_hi[i] = pair_sum(s0, _mm_loadu_pd(q + 2), s1, _mm_loadu_pd(q + stride_s + 2), s2,
-                       _mm_loadu_pd(q + 2 * stride_s + 2), s3, _mm_loadu_pd(q + 3 * stride_s + 2));
-  }
-  const __m128d r0 = _mm_set1_pd(wr[0]), r1 = _mm_set1_pd(wr[1]), r2 = _mm_set1_pd(wr[2]),
-                r3 = _mm_set1_pd(wr[3]);
-  const __m128d h_lo = pair_sum(r0, g_lo[0], r1, g_lo[1], r2, g_lo[2], r3, g_lo[3]);
-  const __m128d h_hi = pair_sum(r0, g_hi[0], r1, g_hi[1], r2, g_hi[2], r3, g_hi[3]);
-  alignas(16) double t[4];
-  _mm_store_pd(t, _mm_mul_pd(_mm_loadu_pd(ww), h_lo));
-  _mm_store_pd(t + 2, _mm_mul_pd(_mm_loadu_pd(ww + 2), h_hi));
-  return (t[0] + t[1]) + (t[2] + t[3]);
-#else
-  double h[4];
-  for (int k = 0; k < 4; ++k) {
-    double g[4];
-    for (int i = 0; i < 4; ++i) {
-      const double* q = p + static_cast<std::size_t>(i) * stride_r + k;
-      g[i] = (ws[0] * q[0] + ws[1] * q[stride_s]) +
-             (ws[2] * q[2 * stride_s] + ws[3] * q[3 * stride_s]);
-    }
-    h[k] = (wr[0] * g[0] + wr[1] * g[1]) + (wr[2] * g[2] + wr[3] * g[3]);
-  }
-  return (ww[0] * h[0] + ww[1] * h[1]) + (ww[2] * h[2] + ww[3] * h[3]);
-#endif
-}
-
-/// `Stride` interleaved fields per node (even, ≥ 2): lanes = pairs of fields.
-template <int Stride>
-inline void contract_packed(const double* p, std::size_t stride_r, std::size_t stride_s,
-                            const double* wr, const double* ws, const double* ww,
-                            double* out) noexcept {
-  static_assert(Stride % 2 == 0);
-#if defined(__SSE2__)
-  const __m128d s0 = _mm_set1_pd(ws[0]), s1 = _mm_set1_pd(ws[1]), s2 = _mm_set1_pd(ws[2]),
-                s3 = _mm_set1_pd(ws[3]);
-  const __m128d r0 = _mm_set1_pd(wr[0]), r1 = _mm_set1_pd(wr[1]), r2 = _mm_set1_pd(wr[2]),
-                r3 = _mm_set1_pd(wr[3]);
-  const __m128d w0 = _mm_set1_pd(ww[0]), w1 = _mm_set1_pd(ww[1]), w2 = _mm_set1_pd(ww[2]),
-                w3 = _mm_set1_pd(ww[3]);
-  for (int f = 0; f < Stride; f += 2) {
-    __m128d h[4];
-    for (int k = 0; k < 4; ++k) {
-      __m128d g[4];
-      for (int i = 0; i < 4; ++i) {
-        const double* q =
-            p + static_cast<std::size_t>(i) * stride_r + static_cast<std::size_t>(k * Stride + f);
-        g[i] = pair_sum(s0, _mm_loadu_pd(q), s1, _mm_loadu_pd(q + stride_s), s2,
-                        _mm_loadu_pd(q + 2 * stride_s), s3, _mm_loadu_pd(q + 3 * stride_s));
-      }
-      h[k] = pair_sum(r0, g[0], r1, g[1], r2, g[2], r3, g[3]);
-    }
-    _mm_storeu_pd(out + f, pair_sum(w0, h[0], w1, h[1], w2, h[2], w3, h[3]));
-  }
-#else
-  for (int f = 0; f < Stride; ++f) {
-    double h[4];
-    for (int k = 0; k < 4; ++k) {
-      double g[4];
-      for (int i = 0; i < 4; ++i) {
-        const double* q =
-            p + static_cast<std::size_t>(i) * stride_r + static_cast<std::size_t>(k * Stride + f);
-        g[i] = (ws[0] * q[0] + ws[1] * q[stride_s]) +
-               (ws[2] * q[2 * stride_s] + ws[3] * q[3 * stride_s]);
-      }
-      h[k] = (wr[0] * g[0] + wr[1] * g[1]) + (wr[2] * g[2] + wr[3] * g[3]);
-    }
-    out[f] = (ww[0] * h[0] + ww[1] * h[1]) + (ww[2] * h[2] + ww[3] * h[3]);
-  }
-#endif
-}
-
-#if defined(__x86_64__) || defined(__i386__)
-#define TABLES_HAVE_AVX2_KERNELS 1
-#include <immintrin.h>
-
-[[gnu::target("avx2,fma")]] inline __m256d fused_pair_sum(__m256d w0, __m256d x0, __m256d w1,
-                                                          __m256d x1, __m256d w2, __m256d x2,
-                                                          __m256d w3, __m256d x3) noexcept {
-  return _mm256_add_pd(_mm256_fmadd_pd(w1, x1, _mm256_mul_pd(w0, x0)),
-                       _mm256_fmadd_pd(w3, x3, _mm256_mul_pd(w2, x2)));
-}
-
-[[gnu::target("avx2,fma")]] double contract_single_avx2(const double* p, std::size_t stride_r,
-                                                        std::size_t stride_s, const double* wr,
-                                                        const double* ws,
-                                                        const double* ww) noexcept {
-  const __m256d s0 = _mm256_set1_pd(ws[0]), s1 = _mm256_set1_pd(ws[1]), s2 = _mm256_set1_pd(ws[2]),
-                s3 = _mm256_set1_pd(ws[3]);
-  __m256d g[4];
-  for (int i = 0; i < 4; ++i) {
-    const double* q = p + static_cast<std::size_t>(i) * stride_r;
-    g[i] = fused_pair_sum(s0, _mm256_loadu_pd(q), s1, _mm256_loadu_pd(q + stride_s), s2,
-                          _mm256_loadu_pd(q + 2 * stride_s), s3, _mm256_loadu_pd(q + 3 * stride_s));
-  }
-  const __m256d h = fused_pair_sum(_mm256_set1_pd(wr[0]), g[0], _mm256_set1_pd(wr[1]), g[1],
-                                   _mm256_set1_pd(wr[2]), g[2], _mm256_set1_pd(wr[3]), g[3]);
-  alignas(32) double t[4];
-  _mm256_store_pd(t, h);
-  return std::fma(ww[1], t[1], ww[0] * t[0]) + std::fma(ww[3], t[3], ww[2] * t[2]);
-}
-
-/// `Stride` interleaved fields per node (a multiple of 4): lanes = 4 fields.
-template <int Stride>
-[[gnu::target("avx2,fma")]] void contract_packed_avx2(const double* p, std::size_t stride_r,
-                                                      std::size_t stride_s, const double* wr,
-                                                      const double* ws, const double* ww,
-                                                      double* out) noexcept {
-  static_assert(Stride % 4 == 0);
-  const __m256d s0 = _mm256_set1_pd(ws[0]), s1 = _mm256_set1_pd(ws[1]), s2 = _mm256_set1_pd(ws[2]),
-                s3 = _mm256_set1_pd(ws[3]);
-  const __m256d r0 = _mm256_set1_pd(wr[0]), r1 = _mm256_set1_pd(wr[1]), r2 = _mm256_set1_pd(wr[2]),
-                r3 = _mm256_set1_pd(wr[3]);
-  for (int f = 0; f < Stride; f += 4) {
-    __m256d h[4];
-    for (int k = 0; k < 4; ++k) {
-      __m256d g[4];
-      for (int i = 0; i < 4; ++i) {
-        const double* q =
-            p + static_cast<std::size_t>(i) * stride_r + static_cast<std::size_t>(k * Stride + f);
-        g[i] = fused_pair_sum(s0, _mm256_loadu_pd(q), s1, _mm256_loadu_pd(q + stride_s), s2,
-                              _mm256_loadu_pd(q + 2 * stride_s), s3,
-                              _mm256_loadu_pd(q + 3 * stride_s));
-      }
-      h[k] = fused_pair_sum(r0, g[0], r1, g[1], r2, g[2], r3, g[3]);
-    }
-    _mm256_storeu_pd(out + f,
-                     fused_pair_sum(_mm256_set1_pd(ww[0]), h[0], _mm256_set1_pd(ww[1]), h[1],
-                                    _mm256_set1_pd(ww[2]), h[2], _mm256_set1_pd(ww[3]), h[3]));
-  }
+bool env_set(const char* name) {
+  const char* value = std::getenv(name);
+  return value != nullptr && *value != '\0' && *value != '0';
 }
 
 bool cpu_has_avx2_fma() {
-  if (const char* off = std::getenv("PENDULAR_TABLES_NO_AVX2");
-      off != nullptr && *off != '\0' && *off != '0') {
-    return false;
-  }
+#if defined(__x86_64__)
+  if (env_set("PENDULAR_TABLES_NO_AVX2")) return false;
   __builtin_cpu_init();
   return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-}
 #else
-bool cpu_has_avx2_fma() {
   return false;
-}
 #endif
+}
+
+bool cpu_has_avx512f() {
+#if defined(__x86_64__)
+  if (env_set("PENDULAR_TABLES_NO_AVX512")) return false;
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx512f");
+#else
+  return false;
+#endif
+}
 
 void zero(FieldMask mask, BridgeQuantities& out) noexcept {
   for (std::size_t i = 0; i < kQuantityCount; ++i) {
@@ -236,33 +73,84 @@ void zero(FieldMask mask, BridgeQuantities& out) noexcept {
   }
 }
 
-}  // namespace
-
-// The w half of a stencil.
-struct Interpolator::GapStencil {
-  int base = 0;
-  double weight[4] = {0, 0, 0, 0};
-};
-
-namespace {
-
-// Shared by the constructor (choosing the held nodes) and every lookup, so that
-// both see the same cell for the same value.
-struct AxisCoordinate {
-  double u;  // position in units of the full table's node spacing
-  int base;  // full-table index of the stencil's first node
-};
-
-template <class Map>
-inline AxisCoordinate axis_coordinate(const Map& m, double v) noexcept {
-  const double x = m.log ? std::log(v + m.offset) : v;
-  const double u = (x - m.x0) * m.inv_h;
-  // u >= 0 up to rounding, so truncation is floor (and -tiny truncates to 0).
-  const int base = std::clamp(static_cast<int>(u) - 1, 0, m.last_base);
-  return {u, base};
+/// A PairPoint that fails, with every member defined (off the fast path).
+void fail_pair(PairPoint& p, LookupStatus status) noexcept {
+  p = PairPoint{status, 0, 0, 0.0, 0.0, 0.0, 0.0, {0, 0, 0, 0}, {0, 0, 0, 0}};
 }
 
+#define TABLES_HOT [[gnu::always_inline]] inline
+
+// The lookup kernels, once per instruction set (interpolator_kernels.inc).
+namespace kernels_sse2 {
+#define TABLES_KERNELS_AVX2 0
+#include "interpolator_kernels.inc"
+#undef TABLES_KERNELS_AVX2
+}  // namespace kernels_sse2
+
+#if defined(__x86_64__)
+#pragma GCC push_options
+#pragma GCC target("avx2,fma")
+namespace kernels_avx2 {
+#define TABLES_KERNELS_AVX2 1
+#include "interpolator_kernels.inc"
+#undef TABLES_KERNELS_AVX2
+}  // namespace kernels_avx2
+#pragma GCC pop_options
+#pragma GCC push_options
+#pragma GCC target("avx2,fma,avx512f")
+// GCC 12's AVX-512 intrinsics warn on their own _mm512_undefined_*() (GCC bug 105593).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+namespace kernels_avx512 {
+#define TABLES_KERNELS_AVX2 1
+#define TABLES_KERNELS_AVX512 1
+#include "interpolator_kernels.inc"
+#undef TABLES_KERNELS_AVX512
+#undef TABLES_KERNELS_AVX2
+}  // namespace kernels_avx512
+#pragma GCC diagnostic pop
+#pragma GCC pop_options
+#else
+namespace kernels_avx2 = kernels_sse2;
+namespace kernels_avx512 = kernels_sse2;
+#endif
+
+// Calls `function` of the kernel set chosen at construction.
+#define TABLES_DISPATCH(function, ...)             \
+  (avx512_ ? kernels_avx512::function(__VA_ARGS__) \
+   : avx2_ ? kernels_avx2::function(__VA_ARGS__)   \
+           : kernels_sse2::function(__VA_ARGS__))
+
 }  // namespace
+
+namespace detail {
+
+namespace {
+constexpr std::size_t kHugePage = std::size_t{2} << 20;
+constexpr std::size_t kHugeFrom = 2 * kHugePage;  // smaller arrays: plain 64-byte alignment
+}  // namespace
+
+template <class T>
+T* NodeAllocator<T>::allocate(std::size_t n) {
+  const std::size_t bytes = n * sizeof(T);
+  const std::size_t align = bytes >= kHugeFrom ? kHugePage : 64;
+  const std::size_t rounded = (bytes + align - 1) / align * align;
+  void* p = std::aligned_alloc(align, rounded);
+  if (p == nullptr) throw std::bad_alloc();
+#if defined(MADV_HUGEPAGE)
+  if (align == kHugePage) madvise(p, rounded, MADV_HUGEPAGE);  // a hint: failure is harmless
+#endif
+  return static_cast<T*>(p);
+}
+
+template <class T>
+void NodeAllocator<T>::deallocate(T* p, std::size_t) noexcept {
+  std::free(p);
+}
+
+template struct NodeAllocator<double>;
+
+}  // namespace detail
 
 Interpolator::Interpolator(const BridgeTable& table, FieldMask fields, ValueMapping mapping) {
   build(table,
@@ -276,19 +164,23 @@ Interpolator::Interpolator(const BridgeTable& table, const SceneRange& range, Fi
   build(table, range, fields, mapping);
 }
 
-Interpolator::AxisMap Interpolator::make_axis_map(const Axis& axis, double lo, double hi,
-                                                  int& first, int& count) {
-  AxisMap m;
+detail::AxisMap Interpolator::make_axis_map(const Axis& axis, double lo, double hi, int& first,
+                                            int& count) const {
+  detail::AxisMap m;
   m.lo = lo;
   m.hi = hi;
-  m.x0 = axis.mapped_min();
-  m.inv_h = axis.inv_spacing();
   m.offset = axis.offset();
   m.log = axis.mapping() == AxisMapping::kLog;
+  // The end points mapped with the lookups' own log, so that a value at the
+  // first node maps exactly to it.
+  auto map = [&](double v) { return TABLES_DISPATCH(mapped_value, m, v); };
+  m.x0 = map(axis.min());
+  m.inv_h = (axis.size() - 1) / (map(axis.max()) - m.x0);
   m.last_base = axis.size() - 4;
   // Hold exactly the nodes of the stencils of values in [lo, hi].
-  first = axis_coordinate(m, lo).base;
-  const int last = axis_coordinate(m, hi).base + 3;
+  auto base = [&](double v) { return TABLES_DISPATCH(stencil_base, m, v); };
+  first = base(lo);
+  const int last = base(hi) + 3;
   count = last - first + 1;
   m.first = first;
   m.local_last = count - 4;
@@ -307,9 +199,11 @@ bool table_volume_includes_lens(const BridgeTable& table) {
 void Interpolator::build(const BridgeTable& table, const SceneRange& range, FieldMask fields,
                          ValueMapping mapping) {
   table.validate();
+  avx2_ = cpu_has_avx2_fma();
+  avx512_ = avx2_ && cpu_has_avx512f();
   theta_ = table.theta();
-  gap_min_ = table.gap_min();
-  overlap_factor_ = table.overlap_factor();
+  t_.gap_min = table.gap_min();
+  t_.overlap_factor = table.overlap_factor();
   const Axis& ratio = table.ratio_axis();
   const Axis& suction = table.suction_axis();
   const bool ordered = range.ratio_min <= range.ratio_max && range.suction_min <= range.suction_max;
@@ -323,63 +217,75 @@ void Interpolator::build(const BridgeTable& table, const SceneRange& range, Fiel
   }
   int first_r = 0;
   int first_s = 0;
-  map_r_ = make_axis_map(ratio, range.ratio_min, range.ratio_max, first_r, m_r_);
-  map_s_ = make_axis_map(suction, range.suction_min, range.suction_max, first_s, m_s_);
-  n_w_ = table.w_size();
-  inv_h_w_ = table.w_axis().inv_spacing();
+  t_.map_r = make_axis_map(ratio, range.ratio_min, range.ratio_max, first_r, t_.m_r);
+  t_.map_s = make_axis_map(suction, range.suction_min, range.suction_max, first_s, t_.m_s);
+  t_.n_w = table.w_size();
+  t_.inv_h_w = table.w_axis().inv_spacing();
+  t_.w_base.clear();
+  if (t_.n_w <= 64) {
+    const int last = t_.n_w - 1;
+    t_.w_base.resize(static_cast<std::size_t>(last * last + 1));
+    int root = 0;  // floor(sqrt(q))
+    for (int q = 0; q <= last * last; ++q) {
+      while ((root + 1) * (root + 1) <= q) ++root;
+      t_.w_base[static_cast<std::size_t>(q)] =
+          static_cast<std::uint8_t>(std::clamp(root - 1, 0, t_.n_w - 4));
+    }
+  }
 
   fields_ = fields.with(Field::kRuptureGap);
-  packed_count_ = 0;
-  force_slot_ = -1;
-  volume_slot_ = -1;
+  t_.packed_count = 0;
+  t_.force_slot = -1;
+  t_.volume_slot = -1;
   for (std::size_t i = 0; i < kQuantityCount; ++i) {
     const Field f = field_at(i);
     if (f == Field::kRuptureGap || !fields_.contains(f)) continue;
-    if (f == Field::kForce) force_slot_ = packed_count_;
-    if (f == Field::kVolume && table_volume_includes_lens(table)) volume_slot_ = packed_count_;
-    packed_fields_[packed_count_++] = static_cast<std::uint8_t>(i);
+    if (f == Field::kForce) t_.force_slot = t_.packed_count;
+    if (f == Field::kVolume && table_volume_includes_lens(table)) t_.volume_slot = t_.packed_count;
+    t_.packed_fields[t_.packed_count++] = static_cast<std::uint8_t>(i);
   }
-  avx2_ = cpu_has_avx2_fma();
   // Pad to the kernel's lane count (the padding slots hold zeros).
   const int lanes = avx2_ ? 4 : 2;
-  packed_stride_ = packed_count_ <= 1 ? packed_count_ : (packed_count_ + lanes - 1) / lanes * lanes;
+  t_.packed_stride =
+      t_.packed_count <= 1 ? t_.packed_count : (t_.packed_count + lanes - 1) / lanes * lanes;
 
-  const auto m_r = static_cast<std::size_t>(m_r_);
-  const auto m_s = static_cast<std::size_t>(m_s_);
-  const auto n_w = static_cast<std::size_t>(n_w_);
-  const auto stride = static_cast<std::size_t>(packed_stride_);
-  const bool force_alone = packed_count_ == 1 && force_slot_ == 0;  // then packed_ is force_
-  rupture_.assign(m_r * m_s, 0.0);
-  force_.assign(force_slot_ >= 0 ? m_r * m_s * n_w : 0, 0.0);
-  packed_.assign(force_alone ? 0 : m_r * m_s * n_w * stride, 0.0);
+  const auto m_r = static_cast<std::size_t>(t_.m_r);
+  const auto m_s = static_cast<std::size_t>(t_.m_s);
+  const auto n_w = static_cast<std::size_t>(t_.n_w);
+  const auto stride = static_cast<std::size_t>(t_.packed_stride);
+  const bool force_alone =
+      t_.packed_count == 1 && t_.force_slot == 0;  // then t_.packed is t_.force
+  t_.rupture.assign(m_r * m_s, 0.0);
+  t_.force.assign(t_.force_slot >= 0 ? m_r * m_s * n_w : 0, 0.0);
+  t_.packed.assign(force_alone ? 0 : m_r * m_s * n_w * stride, 0.0);
   std::vector<std::uint8_t> node_bad(m_r * m_s * n_w, 0);
   std::vector<std::uint8_t> column_bad(m_r * m_s, 0);
-  has_failures_ = false;
+  t_.has_failures = false;
   for (std::size_t lr = 0; lr < m_r; ++lr) {
     for (std::size_t ls = 0; ls < m_s; ++ls) {
       const int gr = first_r + static_cast<int>(lr);
       const int gs = first_s + static_cast<int>(ls);
       const std::size_t column = lr * m_s + ls;
       const double d_rupt = table.rupture_gap(gr, gs);
-      rupture_[column] = std::isfinite(d_rupt) ? d_rupt : 0.0;
+      t_.rupture[column] = std::isfinite(d_rupt) ? d_rupt : 0.0;
       column_bad[column] = !std::isfinite(d_rupt);
       for (std::size_t iw = 0; iw < n_w; ++iw) {
         const std::size_t node = column * n_w + iw;
         const int i_w = static_cast<int>(iw);
         if (table.node_status(gr, gs, i_w) != NodeStatus::kOk) {
           node_bad[node] = 1;  // values stay 0: never used, the failure map guards them
-          has_failures_ = true;
+          t_.has_failures = true;
           continue;
         }
         const BridgeQuantities& q = table.node_quantities(gr, gs, i_w);
-        if (force_slot_ >= 0) force_[node] = q.force;
+        if (t_.force_slot >= 0) t_.force[node] = q.force;
         if (force_alone) continue;
-        for (int k = 0; k < packed_count_; ++k) {
-          packed_[node * stride + static_cast<std::size_t>(k)] =
-              q.*kQuantities[packed_fields_[k]].member;
+        for (int k = 0; k < t_.packed_count; ++k) {
+          t_.packed[node * stride + static_cast<std::size_t>(k)] =
+              q.*kQuantities[t_.packed_fields[k]].member;
         }
-        if (volume_slot_ >= 0) {
-          packed_[node * stride + static_cast<std::size_t>(volume_slot_)] -=
+        if (t_.volume_slot >= 0) {
+          t_.packed[node * stride + static_cast<std::size_t>(t_.volume_slot)] -=
               lens_volume(table.ratio_axis().value(gr), table.gap_at(gr, gs, i_w));
         }
       }
@@ -390,7 +296,7 @@ void Interpolator::build(const BridgeTable& table, const SceneRange& range, Fiel
   // same strict sign.
   auto sign_of_field = [&](std::size_t field) -> std::int8_t {
     if (mapping == ValueMapping::kLinear) return 0;
-    const bool lens = field == field_index(Field::kVolume) && volume_slot_ >= 0;
+    const bool lens = field == field_index(Field::kVolume) && t_.volume_slot >= 0;
     bool positive = true;
     bool negative = true;
     for (int i_r = 0; i_r < table.ratio_size(); ++i_r) {
@@ -407,11 +313,11 @@ void Interpolator::build(const BridgeTable& table, const SceneRange& range, Fiel
     return positive ? 1 : negative ? -1 : 0;
   };
   auto to_log = [](double v, std::int8_t sign) { return std::log(sign * v); };
-  if (force_slot_ >= 0) {
-    force_log_ = sign_of_field(field_index(Field::kForce));
-    if (force_log_ != 0) {
-      for (std::size_t node = 0; node < force_.size(); ++node) {
-        if (node_bad[node] == 0) force_[node] = to_log(force_[node], force_log_);
+  if (t_.force_slot >= 0) {
+    t_.force_log = sign_of_field(field_index(Field::kForce));
+    if (t_.force_log != 0) {
+      for (std::size_t node = 0; node < t_.force.size(); ++node) {
+        if (node_bad[node] == 0) t_.force[node] = to_log(t_.force[node], t_.force_log);
       }
     }
   }
@@ -434,40 +340,51 @@ void Interpolator::build(const BridgeTable& table, const SceneRange& range, Fiel
     return positive ? 1 : negative ? -1 : 0;
   };
   const std::size_t columns = m_r * m_s;
-  scale_.clear();
+  t_.scale.clear();
   if (!force_alone) {
-    for (int k = 0; k < packed_count_; ++k) {
+    for (int k = 0; k < t_.packed_count; ++k) {
       const auto slot = static_cast<std::size_t>(k);
-      packed_log_[k] = sign_of_field(packed_fields_[k]);
-      packed_scaled_[k] = packed_log_[k] == 0 ? rupture_sign_of_field(packed_fields_[k]) : 0;
-      if (packed_scaled_[k] != 0) {
-        packed_scale_offset_[k] = static_cast<std::uint32_t>(scale_.size());
-        scale_.resize(scale_.size() + columns, 0.0);
+      t_.packed_log[k] = sign_of_field(t_.packed_fields[k]);
+      t_.packed_scaled[k] = t_.packed_log[k] == 0 ? rupture_sign_of_field(t_.packed_fields[k]) : 0;
+      if (t_.packed_scaled[k] != 0) {
+        t_.packed_scale_offset[k] = static_cast<std::uint32_t>(t_.scale.size());
+        t_.scale.resize(t_.scale.size() + columns, 0.0);
         for (std::size_t column = 0; column < columns; ++column) {
           if (column_bad[column] != 0) continue;
-          const double v0 = packed_[column * n_w * stride + slot];
-          scale_[packed_scale_offset_[k] + column] = std::log(packed_scaled_[k] * v0);
+          const double v0 = t_.packed[column * n_w * stride + slot];
+          t_.scale[t_.packed_scale_offset[k] + column] = std::log(t_.packed_scaled[k] * v0);
           for (std::size_t iw = 0; iw < n_w; ++iw) {
             const std::size_t node = column * n_w + iw;
-            if (node_bad[node] == 0) packed_[node * stride + slot] /= v0;
+            if (node_bad[node] == 0) t_.packed[node * stride + slot] /= v0;
           }
         }
       }
-      if (packed_log_[k] == 0) continue;
+      if (t_.packed_log[k] == 0) continue;
       for (std::size_t node = 0; node < node_bad.size(); ++node) {
         if (node_bad[node] == 0) {
-          packed_[node * stride + slot] = to_log(packed_[node * stride + slot], packed_log_[k]);
+          t_.packed[node * stride + slot] =
+              to_log(t_.packed[node * stride + slot], t_.packed_log[k]);
         }
       }
     }
   } else {
-    packed_log_[0] = force_log_;
+    t_.packed_log[0] = t_.force_log;
   }
-  rupture_log_ = mapping == ValueMapping::kLogWhereSigned;
-  for (double d_rupt : table.rupture_surface()) rupture_log_ &= !(d_rupt <= 0.0);  // NaN: failed
-  if (rupture_log_) {
-    for (std::size_t c = 0; c < rupture_.size(); ++c) {
-      if (column_bad[c] == 0) rupture_[c] = std::log(rupture_[c]);
+  constexpr std::uint64_t kSignBit = 0x8000000000000000ULL;
+  t_.force_sign = t_.force_log < 0 ? kSignBit : 0;
+  t_.scaled_count = 0;
+  for (int k = 0; k < detail::kMaxPackedStride; ++k) {
+    t_.log_lanes[k] = t_.packed_log[k] != 0 ? ~0ULL : 0;
+    t_.sign_lanes[k] = t_.packed_log[k] < 0 ? kSignBit : 0;
+    if (k < t_.packed_count && t_.packed_scaled[k] != 0) {
+      t_.scaled_slots[t_.scaled_count++] = static_cast<std::uint8_t>(k);
+    }
+  }
+  t_.rupture_log = mapping == ValueMapping::kLogWhereSigned;
+  for (double d_rupt : table.rupture_surface()) t_.rupture_log &= !(d_rupt <= 0.0);  // NaN: failed
+  if (t_.rupture_log) {
+    for (std::size_t c = 0; c < t_.rupture.size(); ++c) {
+      if (column_bad[c] == 0) t_.rupture[c] = std::log(t_.rupture[c]);
     }
   }
   // Failure maps per stencil start: one byte read tells whether a lookup's
@@ -475,19 +392,19 @@ void Interpolator::build(const BridgeTable& table, const SceneRange& range, Fiel
   const std::size_t c_r = m_r - 3;
   const std::size_t c_s = m_s - 3;
   const std::size_t c_w = n_w - 3;
-  bad_rs_.assign(has_failures_ ? c_r * c_s : 0, 0);
-  bad_rsw_.assign(has_failures_ ? c_r * c_s * c_w : 0, 0);
-  if (!has_failures_) return;
+  t_.bad_rs.assign(t_.has_failures ? c_r * c_s : 0, 0);
+  t_.bad_rsw.assign(t_.has_failures ? c_r * c_s * c_w : 0, 0);
+  if (!t_.has_failures) return;
   for (std::size_t br = 0; br < c_r; ++br) {
     for (std::size_t bs = 0; bs < c_s; ++bs) {
       const std::size_t cell = br * c_s + bs;
       for (std::size_t i = 0; i < 4; ++i) {
         for (std::size_t j = 0; j < 4; ++j) {
           const std::size_t column = (br + i) * m_s + bs + j;
-          bad_rs_[cell] |= column_bad[column];
+          t_.bad_rs[cell] |= column_bad[column];
           for (std::size_t bw = 0; bw < c_w; ++bw) {
             for (std::size_t k = 0; k < 4; ++k) {
-              bad_rsw_[cell * c_w + bw] |= node_bad[column * n_w + bw + k];
+              t_.bad_rsw[cell * c_w + bw] |= node_bad[column * n_w + bw + k];
             }
           }
         }
@@ -497,270 +414,63 @@ void Interpolator::build(const BridgeTable& table, const SceneRange& range, Fiel
 }
 
 SceneRange Interpolator::range() const {
-  return {map_r_.lo, map_r_.hi, map_s_.lo, map_s_.hi};
+  return {t_.map_r.lo, t_.map_r.hi, t_.map_s.lo, t_.map_s.hi};
 }
 
 std::size_t Interpolator::memory_bytes() const {
-  return (rupture_.size() + force_.size() + packed_.size() + scale_.size()) * sizeof(double) +
-         bad_rs_.size() +
-         bad_rsw_.size();
+  return (t_.rupture.size() + t_.force.size() + t_.packed.size() + t_.scale.size()) *
+             sizeof(double) +
+         t_.w_base.size() + t_.bad_rs.size() + t_.bad_rsw.size();
 }
 
 bool Interpolator::covers(const SceneRange& r) const {
-  return r.ratio_min <= r.ratio_max && r.suction_min <= r.suction_max && r.ratio_min >= map_r_.lo &&
-         r.ratio_max <= map_r_.hi && r.suction_min >= map_s_.lo && r.suction_max <= map_s_.hi;
+  return r.ratio_min <= r.ratio_max && r.suction_min <= r.suction_max &&
+         r.ratio_min >= t_.map_r.lo && r.ratio_max <= t_.map_r.hi && r.suction_min >= t_.map_s.lo &&
+         r.suction_max <= t_.map_s.hi;
 }
 
 void Interpolator::require_covers(const SceneRange& r) const {
   if (covers(r)) return;
   throw std::runtime_error(concat("the bridge table for theta = ", theta_ * 180 / std::numbers::pi,
-                                  " deg covers r in [", map_r_.lo, ", ", map_r_.hi, "] and s in [",
-                                  map_s_.lo, ", ", map_s_.hi, "], but the scene needs r in [",
-                                  r.ratio_min, ", ", r.ratio_max, "] and s in [", r.suction_min,
-                                  ", ", r.suction_max, "]"));
+                                  " deg covers r in [", t_.map_r.lo, ", ", t_.map_r.hi,
+                                  "] and s in [", t_.map_s.lo, ", ", t_.map_s.hi,
+                                  "], but the scene needs r in [", r.ratio_min, ", ", r.ratio_max,
+                                  "] and s in [", r.suction_min, ", ", r.suction_max, "]"));
 }
 
-#define TABLES_HOT [[gnu::always_inline]] inline
-
-namespace {
-/// A PairPoint that fails, with every member defined (off the fast path).
-void fail_pair(PairPoint& p, LookupStatus status) noexcept {
-  p = PairPoint{status, 0, 0, 0.0, 0.0, 0.0, {0, 0, 0, 0}, {0, 0, 0, 0}};
-}
-}  // namespace
-
-TABLES_HOT void Interpolator::prepare_into(double r, double s, PairPoint& p) const noexcept {
-  // Written so that NaN fails the test.
-  if (!(r >= map_r_.lo && r <= map_r_.hi && s >= map_s_.lo && s <= map_s_.hi)) {
-    fail_pair(p, LookupStatus::kOutOfRange);
-    return;
-  }
-  const AxisCoordinate cr = axis_coordinate(map_r_, r);
-  const AxisCoordinate cs = axis_coordinate(map_s_, s);
-  lagrange4(cr.u - cr.base, p.weight_r);
-  lagrange4(cs.u - cs.base, p.weight_s);
-  // The clamps are no-ops inside the range; they keep memory safe regardless.
-  const int br = std::clamp(cr.base - map_r_.first, 0, map_r_.local_last);
-  const int bs = std::clamp(cs.base - map_s_.first, 0, map_s_.local_last);
-  p.row = static_cast<std::uint32_t>(br * m_s_ + bs);
-  p.cell = static_cast<std::uint32_t>(br * (m_s_ - 3) + bs);
-  if (has_failures_ && bad_rs_[p.cell] != 0) {
-    fail_pair(p, LookupStatus::kFailedNode);
-    return;
-  }
-  // d_rupt = Σ_j ws_j Σ_i wr_i D_ij: the 4 values of a row (fixed i) are
-  // adjacent, so lanes = j and each row is two loads.
-  const double* q = rupture_.data() + p.row;
-  const auto m_s = static_cast<std::size_t>(m_s_);
-#if defined(__SSE2__)
-  const __m128d r0 = _mm_set1_pd(p.weight_r[0]), r1 = _mm_set1_pd(p.weight_r[1]),
-                r2 = _mm_set1_pd(p.weight_r[2]), r3 = _mm_set1_pd(p.weight_r[3]);
-  const __m128d lo = pair_sum(r0, _mm_loadu_pd(q), r1, _mm_loadu_pd(q + m_s), r2,
-                              _mm_loadu_pd(q + 2 * m_s), r3, _mm_loadu_pd(q + 3 * m_s));
-  const __m128d hi = pair_sum(r0, _mm_loadu_pd(q + 2), r1, _mm_loadu_pd(q + m_s + 2), r2,
-                              _mm_loadu_pd(q + 2 * m_s + 2), r3, _mm_loadu_pd(q + 3 * m_s + 2));
-  alignas(16) double t[4];
-  _mm_store_pd(t, _mm_mul_pd(_mm_loadu_pd(p.weight_s), lo));
-  _mm_store_pd(t + 2, _mm_mul_pd(_mm_loadu_pd(p.weight_s + 2), hi));
-  const double d_rupt = (t[0] + t[1]) + (t[2] + t[3]);
-#else
-  double h[4];
-  for (std::size_t j = 0; j < 4; ++j) {
-    h[j] = (p.weight_r[0] * q[j] + p.weight_r[1] * q[m_s + j]) +
-           (p.weight_r[2] * q[2 * m_s + j] + p.weight_r[3] * q[3 * m_s + j]);
-  }
-  const double d_rupt =
-      (p.weight_s[0] * h[0] + p.weight_s[1] * h[1]) + (p.weight_s[2] * h[2] + p.weight_s[3] * h[3]);
-#endif
-  p.rupture_gap = rupture_log_ ? std::exp(d_rupt) : d_rupt;
-  p.span = gap_span(p.rupture_gap, gap_min_, overlap_factor_);
-  p.ratio = r;
-  p.status = LookupStatus::kOk;
-}
+// --- Lookups: one branch on the kernel set, then one call. ---
 
 PairPoint Interpolator::prepare(double r, double s) const noexcept {
   PairPoint p;
-  prepare_into(r, s, p);
+  TABLES_DISPATCH(prepare_pair, t_, r, s, p);
   return p;
 }
 
-TABLES_HOT LookupStatus Interpolator::locate_gap(const PairPoint& pair, double d,
-                                                 GapStencil& g) const noexcept {
-  if (d > pair.rupture_gap) return LookupStatus::kNoBridge;
-  const double num = pair.rupture_gap - d;
-  if (!(num <= pair.span)) return LookupStatus::kGapBelowRange;  // NaN too
-  // The gap is mapped with the interpolated d_rupt: w = 0 exactly at the
-  // interpolated rupture surface, and w <= 1 by the test above.
-  const double w = num > 0.0 ? std::sqrt(num / pair.span) : 0.0;
-  const double u = w * inv_h_w_;
-  g.base = std::clamp(static_cast<int>(u) - 1, 0, n_w_ - 4);
-  lagrange4(u - g.base, g.weight);
-  if (has_failures_ &&
-      bad_rsw_[static_cast<std::size_t>(pair.cell) * static_cast<std::size_t>(n_w_ - 3) +
-               static_cast<std::size_t>(g.base)] != 0) {
-    return LookupStatus::kFailedNode;
-  }
-  return LookupStatus::kOk;
-}
-
-TABLES_HOT LookupStatus Interpolator::force_at(const PairPoint& pair, double d,
-                                               double& force) const noexcept {
-  force = 0.0;
-  if (force_slot_ < 0) return LookupStatus::kFieldNotStored;
-  if (pair.status != LookupStatus::kOk) return pair.status;
-  GapStencil g;
-  const LookupStatus status = locate_gap(pair, d, g);
-  if (status != LookupStatus::kOk) return status;
-  const auto n_w = static_cast<std::size_t>(n_w_);
-  const double* p =
-      force_.data() + static_cast<std::size_t>(pair.row) * n_w + static_cast<std::size_t>(g.base);
-  const std::size_t stride_r = static_cast<std::size_t>(m_s_) * n_w;
-#if defined(TABLES_HAVE_AVX2_KERNELS)
-  if (avx2_) {
-    force = contract_single_avx2(p, stride_r, n_w, pair.weight_r, pair.weight_s, g.weight);
-    if (force_log_ != 0) force = force_log_ * std::exp(force);
-    return LookupStatus::kOk;
-  }
-#endif
-  force = contract_single(p, stride_r, n_w, pair.weight_r, pair.weight_s, g.weight);
-  if (force_log_ != 0) force = force_log_ * std::exp(force);
-  return LookupStatus::kOk;
-}
-
 LookupStatus Interpolator::force(const PairPoint& pair, double d, double& force) const noexcept {
-  return force_at(pair, d, force);
+  return TABLES_DISPATCH(force_pair, t_, pair, d, force);
 }
 
 LookupStatus Interpolator::force(double r, double s, double d, double& force) const noexcept {
-  PairPoint pair;
-  prepare_into(r, s, pair);
-  return force_at(pair, d, force);
-}
-
-TABLES_HOT LookupStatus Interpolator::evaluate(const PairPoint& pair, double d,
-                                               double* values) const noexcept {
-  if (pair.status != LookupStatus::kOk) return pair.status;
-  GapStencil g;
-  const LookupStatus status = locate_gap(pair, d, g);
-  if (status != LookupStatus::kOk || packed_count_ == 0) return status;
-  const auto n_w = static_cast<std::size_t>(n_w_);
-  const auto stride = static_cast<std::size_t>(packed_stride_);
-  const double* base = packed_.empty() ? force_.data() : packed_.data();
-  const double* p =
-      base + (static_cast<std::size_t>(pair.row) * n_w + static_cast<std::size_t>(g.base)) * stride;
-  const std::size_t stride_s = n_w * stride;
-  const std::size_t stride_r = static_cast<std::size_t>(m_s_) * stride_s;
-  const double* wr = pair.weight_r;
-  const double* ws = pair.weight_s;
-  // One instantiation per stride, so that each is fully unrolled.
-#if defined(TABLES_HAVE_AVX2_KERNELS)
-  if (avx2_) {
-    switch (packed_stride_) {
-      case 1:
-        values[0] = contract_single_avx2(p, stride_r, stride_s, wr, ws, g.weight);
-        break;
-      case 4:
-        contract_packed_avx2<4>(p, stride_r, stride_s, wr, ws, g.weight, values);
-        break;
-      case 8:
-        contract_packed_avx2<8>(p, stride_r, stride_s, wr, ws, g.weight, values);
-        break;
-      case 12:
-        contract_packed_avx2<12>(p, stride_r, stride_s, wr, ws, g.weight, values);
-        break;
-      default:
-        contract_packed_avx2<kMaxStride>(p, stride_r, stride_s, wr, ws, g.weight, values);
-        break;
-    }
-    return LookupStatus::kOk;
-  }
-#endif
-  switch (packed_stride_) {
-    case 1:
-      values[0] = contract_single(p, stride_r, stride_s, wr, ws, g.weight);
-      break;
-    case 2:
-      contract_packed<2>(p, stride_r, stride_s, wr, ws, g.weight, values);
-      break;
-    case 4:
-      contract_packed<4>(p, stride_r, stride_s, wr, ws, g.weight, values);
-      break;
-    case 6:
-      contract_packed<6>(p, stride_r, stride_s, wr, ws, g.weight, values);
-      break;
-    case 8:
-      contract_packed<8>(p, stride_r, stride_s, wr, ws, g.weight, values);
-      break;
-    case 10:
-      contract_packed<10>(p, stride_r, stride_s, wr, ws, g.weight, values);
-      break;
-    case 12:
-      contract_packed<12>(p, stride_r, stride_s, wr, ws, g.weight, values);
-      break;
-    default:
-      contract_packed<14>(p, stride_r, stride_s, wr, ws, g.weight, values);
-      break;
-  }
-  return LookupStatus::kOk;
-}
-
-TABLES_HOT LookupStatus Interpolator::lookup_at(const PairPoint& pair, double d, FieldMask mask,
-                                                BridgeQuantities& out) const noexcept {
-  if (!fields_.contains(mask)) {
-    zero(mask, out);
-    return LookupStatus::kFieldNotStored;
-  }
-  double values[kMaxStride];
-  const LookupStatus status = evaluate(pair, d, values);
-  if (status != LookupStatus::kOk) {
-    zero(mask, out);
-    return status;
-  }
-  for (int k = 0; k < packed_count_; ++k) {
-    const std::size_t i = packed_fields_[k];
-    if (!mask.contains(field_at(i))) continue;
-    double v = packed_log_[k] != 0 ? packed_log_[k] * std::exp(values[k]) : values[k];
-    if (packed_scaled_[k] != 0) {
-      // The column scale, interpolated in (r, s) like d_rupt.
-      const double* c = scale_.data() + packed_scale_offset_[k] + pair.row;
-      const auto m_s = static_cast<std::size_t>(m_s_);
-      double ln_scale = 0.0;
-      for (std::size_t a = 0; a < 4; ++a) {
-        const double* row = c + a * m_s;
-        ln_scale += pair.weight_r[a] * ((pair.weight_s[0] * row[0] + pair.weight_s[1] * row[1]) +
-                                        (pair.weight_s[2] * row[2] + pair.weight_s[3] * row[3]));
-      }
-      v *= packed_scaled_[k] * std::exp(ln_scale);
-    }
-    out.*kQuantities[i].member = v;
-  }
-  if (volume_slot_ >= 0 && mask.contains(Field::kVolume)) out.volume += lens_volume(pair.ratio, d);
-  if (mask.contains(Field::kRuptureGap)) out.rupture_gap = pair.rupture_gap;
-  return LookupStatus::kOk;
+  return TABLES_DISPATCH(force_rsd, t_, r, s, d, force);
 }
 
 LookupStatus Interpolator::lookup(const PairPoint& pair, double d, FieldMask mask,
                                   BridgeQuantities& out) const noexcept {
-  return lookup_at(pair, d, mask, out);
+  return TABLES_DISPATCH(lookup_pair, t_, fields_, pair, d, mask, out);
 }
 
 LookupStatus Interpolator::lookup(double r, double s, double d, FieldMask mask,
                                   BridgeQuantities& out) const noexcept {
-  PairPoint pair;
-  prepare_into(r, s, pair);
-  return lookup_at(pair, d, mask, out);
+  return TABLES_DISPATCH(lookup_rsd, t_, fields_, r, s, d, mask, out);
 }
 
 LookupStatus Interpolator::lookup(double r, double s, double d,
                                   BridgeQuantities& out) const noexcept {
-  PairPoint pair;
-  prepare_into(r, s, pair);
-  return lookup_at(pair, d, fields_, out);
+  return lookup(r, s, d, fields_, out);
 }
 
 LookupStatus Interpolator::rupture_gap(double r, double s, double& rupture_gap) const noexcept {
-  PairPoint p;
-  prepare_into(r, s, p);
+  const PairPoint p = prepare(r, s);
   rupture_gap = p.status == LookupStatus::kOk ? p.rupture_gap : 0.0;
   return p.status;
 }

@@ -12,3 +12,12 @@ pendular_bridgegen_test(table_generator_test bridgegen_tables)
 # The integrator is private to bridgegen_core: its header is included directly.
 pendular_bridgegen_test(dop853_test pendular_options)
 target_include_directories(dop853_test PRIVATE ${PROJECT_SOURCE_DIR}/bridgegen/src)
+
+# `bridgegen table --scene`: the slice of a small wet scene is the table `dem tables` generates
+# for it; options the scene sets are refused, and so is a dry scene (table_scene_test.sh).
+if(TARGET dem)
+  add_test(NAME bridgegen.cli_table_scene
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/table_scene_test.sh $<TARGET_FILE:bridgegen>
+      $<TARGET_FILE:dem> ${CMAKE_CURRENT_SOURCE_DIR}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()

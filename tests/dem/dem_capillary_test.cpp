@@ -270,8 +270,10 @@ TEST_F(Wet, ThePairsAtTheCornersOfTheScenesRangeGetTheirForce) {
 
 TEST_F(Wet, AnOverlapDeeperThanTabulatedHoldsTheDeepestValue) {
   const double ra = 11.0e-6, rb = 12.0e-6;
+  // s = (u_c / γ) R1, rounded as the engine and collect_bridges() do, so that `deepest` is
+  // theirs to the last bit.
   const tables::PairPoint point =
-      setup_.table->prepare(rb / ra, spec_.suction_at(0.0) * ra / spec_.surface_tension);
+      setup_.table->prepare(rb / ra, spec_.suction_at(0.0) / spec_.surface_tension * ra);
   ASSERT_EQ(point.status, tables::LookupStatus::kOk);
   const double deepest = deepest_gap(point);
   double f_deepest = 0.0;

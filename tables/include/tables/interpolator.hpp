@@ -22,7 +22,10 @@
 // v(w = 0), itself interpolated in ln.
 //
 // Lookups never allocate, throw or dispatch virtually; each costs one log per
-// log-mapped axis, one sqrt, one division and 64 nodes per field.
+// log-mapped axis, one sqrt, one division and 64 nodes per field. The kernels
+// (interpolator_kernels.inc) are compiled for SSE2, AVX2+FMA and AVX-512F and
+// chosen once, at construction; their exp and log are inline
+// (fast_math.hpp: within 1 ulp of libm), all fields' exps in SIMD registers.
 
 #include <cstddef>
 #include <cstdint>
@@ -72,16 +75,93 @@ struct PairPoint {
   LookupStatus status = LookupStatus::kOutOfRange;
   // The members below are meaningful only when status is kOk. A default-built
   // PairPoint leaves them uninitialised, because every lookup builds one and
-  // zero-filling 112 bytes was a measurable part of its cost; prepare() zeroes
-  // them on its failure paths.
+  // zero-filling its 112 bytes was a measurable part of its cost; prepare()
+  // zeroes them on its failure paths. force(pair, d) needs no division: the
+  // span's is in gap_scale.
   std::uint32_t row;   ///< index of the stencil's first (r, s) node in the held grid
   std::uint32_t cell;  ///< index of the (r, s) stencil in the failed-node map
   double rupture_gap;  ///< interpolated d_rupt(r, s) = D_rupt/R1
   double span;         ///< gap_span(d_rupt, gap_min, overlap_factor): d_rupt - deepest gap
+  double gap_scale;    ///< (n_w - 1)² / span: w-node coordinate = sqrt((d_rupt - d) gap_scale)
   double ratio;        ///< r, for the lens volume added back to volume
   double weight_r[4];  ///< Lagrange weights of the 4 ratio nodes
   double weight_s[4];  ///< Lagrange weights of the 4 suction nodes
 };
+
+namespace detail {
+
+/// Per axis: where the held nodes sit in the full table's mapped coordinate.
+/// Cells are located in full-table coordinates so that a slice picks the same
+/// stencil, with the same local coordinate, as the full table.
+struct AxisMap {
+  double lo = 0, hi = 0;     ///< accepted range of the physical value
+  double x0 = 0, inv_h = 0;  ///< full table: first mapped node, 1 / spacing
+  double offset = 0;         ///< log mapping offset
+  bool log = false;
+  int last_base = 0;   ///< full table: n - 4 (last stencil start)
+  int first = 0;       ///< full-table index of the first held node
+  int local_last = 0;  ///< held nodes - 4
+};
+
+inline constexpr int kMaxPackedStride = 16;  ///< 14 interpolated fields, padded to 4 lanes
+
+/// Allocator of the node arrays: 64-byte aligned, and arrays of several MB on
+/// transparent huge pages where the system offers them (madvise), so that a
+/// random lookup's 16 stencil rows do not each cost a TLB miss.
+template <class T>
+struct NodeAllocator {
+  using value_type = T;
+  NodeAllocator() = default;
+  template <class U>
+  NodeAllocator(const NodeAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n);
+  void deallocate(T* p, std::size_t n) noexcept;
+  bool operator==(const NodeAllocator&) const = default;
+};
+using NodeVector = std::vector<double, NodeAllocator<double>>;
+
+/// What lookups read: an Interpolator's nodes and parameters (internal; the
+/// lookup kernels in interpolator.cpp take it whole).
+struct LookupData {
+  AxisMap map_r, map_s;
+  int m_r = 0, m_s = 0, n_w = 0;  // held nodes per axis
+  double inv_h_w = 0;             // n_w - 1 (w is uniform on [0, 1])
+  double gap_min = 0;
+  double overlap_factor = 0;
+  int packed_count = 0;   // fields interpolated from packed (all held but rupture_gap)
+  int packed_stride = 0;  // packed_count rounded up to the kernel's lanes (2 or 4)
+  std::uint8_t packed_fields[kQuantityCount] = {};  // kQuantities index per packed slot
+  int force_slot = -1;                              // slot of force in packed, -1 if not held
+  bool has_failures = false;
+  // Log mode per packed slot: +1 nodes hold ln v, -1 ln(-v), 0 v itself. Padded
+  // to kMaxPackedStride with 0 (the padding lanes hold zeros).
+  std::int8_t packed_log[kMaxPackedStride] = {};
+  std::int8_t force_log = 0;
+  // The same as lane masks for the kernels: all ones where packed_log != 0, and
+  // the sign bit where packed_log < 0 (v = -exp, an exact sign flip).
+  alignas(32) std::uint64_t log_lanes[kMaxPackedStride] = {};
+  alignas(32) std::uint64_t sign_lanes[kMaxPackedStride] = {};
+  std::uint64_t force_sign = 0;  // sign bit when force_log < 0
+  int scaled_count = 0;          // packed slots with packed_scaled != 0, listed in scaled_slots
+  std::uint8_t scaled_slots[kQuantityCount] = {};
+  // Scaled mode per packed slot (±1: nodes hold v / v(w = 0), sign of v(w = 0)).
+  std::int8_t packed_scaled[kQuantityCount] = {};
+  std::uint32_t packed_scale_offset[kQuantityCount] = {};  // first entry in scale
+  int volume_slot = -1;  // packed slot of volume (interpolated as volume - lens), -1 if not held
+  bool rupture_log = false;
+
+  std::vector<double> rupture;  // m_r × m_s
+  NodeVector force;             // m_r × m_s × n_w; force alone, for the fast path
+  NodeVector packed;            // m_r × m_s × n_w × packed_stride, fields of a node adjacent
+  std::vector<double> scale;    // per scaled slot, m_r × m_s: ln|v(w = 0)|
+  // The w stencil start clamp(floor(sqrt(q)) - 1, 0, n_w - 4) by integer q = floor(u²), for
+  // n_w <= 64: the stencil rows load without waiting for the sqrt (empty: computed from u).
+  std::vector<std::uint8_t> w_base;
+  std::vector<std::uint8_t> bad_rs;   // per (r, s) stencil: a column without d_rupt
+  std::vector<std::uint8_t> bad_rsw;  // per (r, s, w) stencil: a node not ok
+};
+
+}  // namespace detail
 
 /// Holds, in a layout made for lookups, the nodes of a BridgeTable in an (r, s)
 /// range for a set of fields. Immutable; lookups are const, noexcept and
@@ -101,21 +181,24 @@ class Interpolator {
                ValueMapping mapping = ValueMapping::kLogWhereSigned);
 
   double theta() const { return theta_; }
-  double gap_min() const { return gap_min_; }
+  double gap_min() const { return t_.gap_min; }
   /// Fields available to lookups (rupture_gap always is).
   FieldMask fields() const { return fields_; }
   /// The (r, s) range lookups accept.
   SceneRange range() const;
   /// (r, s) nodes held (a slice holds fewer than its table).
-  int ratio_nodes() const { return m_r_; }
-  int suction_nodes() const { return m_s_; }
-  int w_nodes() const { return n_w_; }
-  /// Heap bytes held (node arrays, rupture surface, failure maps).
+  int ratio_nodes() const { return t_.m_r; }
+  int suction_nodes() const { return t_.m_s; }
+  int w_nodes() const { return t_.n_w; }
+  /// Heap bytes held (node arrays, rupture surface, failure and stencil maps).
   std::size_t memory_bytes() const;
   /// True when lookups use the AVX2+FMA kernels (chosen at construction from
   /// the CPU; PENDULAR_TABLES_NO_AVX2=1 forces SSE2). Results differ from the
   /// SSE2 kernels only by rounding (~1e-16 relative).
   bool uses_avx2() const { return avx2_; }
+  /// True when, on top of AVX2, the all-fields lookups use 8-lane AVX-512F
+  /// registers (PENDULAR_TABLES_NO_AVX512=1 turns them off). Same bits as AVX2.
+  bool uses_avx512() const { return avx512_; }
 
   bool covers(const SceneRange& range) const;
   /// Scene-setup check: throws std::runtime_error naming θ, the needed and the
@@ -143,59 +226,16 @@ class Interpolator {
                       BridgeQuantities& out) const noexcept;
 
  private:
-  // Per axis: where the held nodes sit in the full table's mapped coordinate.
-  // Cells are located in full-table coordinates so that a slice picks the same
-  // stencil, with the same local coordinate, as the full table.
-  struct AxisMap {
-    double lo = 0, hi = 0;     // accepted range of the physical value
-    double x0 = 0, inv_h = 0;  // full table: first mapped node, 1 / spacing
-    double offset = 0;         // log mapping offset
-    bool log = false;
-    int last_base = 0;   // full table: n - 4 (last stencil start)
-    int first = 0;       // full-table index of the first held node
-    int local_last = 0;  // held nodes - 4
-  };
-  struct GapStencil;
-
   void build(const BridgeTable& table, const SceneRange& range, FieldMask fields,
              ValueMapping mapping);
-  static AxisMap make_axis_map(const Axis& axis, double lo, double hi, int& first, int& count);
-  // Bodies of the public lookups, forced inline into each of them.
-  void prepare_into(double r, double s, PairPoint& p) const noexcept;
-  LookupStatus locate_gap(const PairPoint& pair, double d, GapStencil& g) const noexcept;
-  LookupStatus force_at(const PairPoint& pair, double d, double& force) const noexcept;
-  LookupStatus lookup_at(const PairPoint& pair, double d, FieldMask mask,
-                         BridgeQuantities& out) const noexcept;
-  LookupStatus evaluate(const PairPoint& pair, double d, double* values) const noexcept;
+  detail::AxisMap make_axis_map(const Axis& axis, double lo, double hi, int& first,
+                                int& count) const;
 
   double theta_ = 0;
-  double gap_min_ = 0;
-  double overlap_factor_ = 0;
   FieldMask fields_;
-  AxisMap map_r_, map_s_;
-  int m_r_ = 0, m_s_ = 0, n_w_ = 0;  // held nodes per axis
-  double inv_h_w_ = 0;
-  int packed_count_ = 0;   // fields interpolated from packed_ (all held but rupture_gap)
-  int packed_stride_ = 0;  // packed_count_ rounded up to the kernel's lanes (2 or 4)
-  std::uint8_t packed_fields_[kQuantityCount] = {};  // kQuantities index per packed slot
-  int force_slot_ = -1;                              // slot of force in packed_, -1 if not held
-  bool has_failures_ = false;
-  bool avx2_ = false;  // AVX2+FMA kernels (CPU check at construction)
-  // Log mode per packed slot: +1 nodes hold ln v, -1 ln(-v), 0 v itself.
-  std::int8_t packed_log_[kQuantityCount] = {};
-  std::int8_t force_log_ = 0;
-  // Scaled mode per packed slot (±1: nodes hold v / v(w = 0), sign of v(w = 0)).
-  std::int8_t packed_scaled_[kQuantityCount] = {};
-  std::uint32_t packed_scale_offset_[kQuantityCount] = {};  // first entry in scale_
-  std::vector<double> scale_;  // per scaled slot, m_r × m_s: ln|v(w = 0)|
-  int volume_slot_ = -1;  // packed slot of volume (interpolated as volume - lens), -1 if not held
-  bool rupture_log_ = false;
-
-  std::vector<double> rupture_;  // m_r × m_s
-  std::vector<double> force_;    // m_r × m_s × n_w; force alone, for the fast path
-  std::vector<double> packed_;   // m_r × m_s × n_w × packed_stride_, fields of a node adjacent
-  std::vector<std::uint8_t> bad_rs_;   // per (r, s) stencil: a column without d_rupt
-  std::vector<std::uint8_t> bad_rsw_;  // per (r, s, w) stencil: a node not ok
+  bool avx2_ = false;    // AVX2+FMA kernels (CPU check at construction)
+  bool avx512_ = false;  // and AVX-512F for the all-fields contraction
+  detail::LookupData t_;
 };
 
 }  // namespace tables

@@ -1,0 +1,616 @@
+// The lookup kernels of interpolator.cpp, compiled three times (no include guard):
+//   TABLES_KERNELS_AVX2 = 0: namespace kernels_sse2, the x86-64 baseline (plain C++ elsewhere);
+//   TABLES_KERNELS_AVX2 = 1: namespace kernels_avx2, inside #pragma GCC target("avx2,fma");
+//   TABLES_KERNELS_AVX512 = 1 too: namespace kernels_avx512, target("avx2,fma,avx512f"): the
+//     AVX2 kernels with the all-fields contraction and exps on 8 lanes (zmm), the same
+//     operations per lane, so the same bits as kernels_avx2.
+// Each public lookup of Interpolator is one call into the namespace chosen at
+// construction, and everything below is inlined into it: the two logs, the
+// Lagrange weights, the d_rupt contraction and exp, the gap mapping, the
+// stencil contraction and the exps of the ln-interpolated fields.
+//
+// The contraction of a 4×4×4 stencil, Σ_i wr_i Σ_j ws_j Σ_k ww_k f_ijk, is done as
+//   g_k = (ws_0 f_i0k + ws_1 f_i1k) + (ws_2 f_i2k + ws_3 f_i3k),
+//   h_k = (wr_0 g_0k + wr_1 g_1k) + (wr_2 g_2k + wr_3 g_3k),
+//   out = (ww_0 h_0 + ww_1 h_1) + (ww_2 h_2 + ww_3 h_3),
+// pairwise so that the dependency chains are short (a lookup is latency-bound).
+// Every kernel follows exactly this order for each (field, k) lane, so the
+// force-only path and the all-fields path give bit-identical forces, and a
+// slice the same bits as its table. SSE2 does two lanes per instruction; AVX2
+// four, with a*b + c fused. The exps (fast_math.hpp) are lane for lane the
+// scalar ones, so the same argument gives the same bits on every path.
+
+#if TABLES_KERNELS_AVX2
+constexpr bool kFma = true;
+#else
+constexpr bool kFma = false;
+#endif
+
+struct AxisCoordinate {
+  double u;  // position in units of the full table's node spacing
+  int base;  // full-table index of the stencil's first node
+  double t;  // u - base: the Lagrange coordinate in the stencil, in [0, 3]
+};
+
+/// The mapped coordinate of an axis value (the fast log of this kernel set).
+TABLES_HOT double mapped(const detail::AxisMap& m, double v) noexcept {
+  return m.log ? fast_math::log<kFma>(v + m.offset) : v;
+}
+
+/// The stencil [base, base + 3] of a node coordinate u among last + 4 nodes:
+/// the cell of u and its neighbours, shifted inwards at the ends.
+TABLES_HOT AxisCoordinate stencil_at(double u, int last) noexcept {
+  // u >= 0 up to rounding, so truncation is floor (and -tiny truncates to 0).
+  const int base = std::clamp(static_cast<int>(u) - 1, 0, last);
+#if TABLES_KERNELS_AVX2
+  // The same base as a double without the int round trip (u - base comes
+  // sooner; the int base feeds the addresses, in parallel).
+  double fb = std::floor(u) - 1.0;
+  fb = fb < 0.0 ? 0.0 : fb;
+  fb = fb > last ? static_cast<double>(last) : fb;
+  return {u, base, u - fb};
+#else
+  return {u, base, u - base};
+#endif
+}
+
+/// Shared by the constructor (choosing the held nodes) and every lookup, so
+/// that both see the same cell for the same value.
+TABLES_HOT AxisCoordinate axis_coordinate(const detail::AxisMap& m, double v) noexcept {
+  return stencil_at((mapped(m, v) - m.x0) * m.inv_h, m.last_base);
+}
+
+/// 4-point Lagrange weights for nodes at 0, 1, 2, 3 evaluated at t:
+///   w = (t - {1,0,0,0}) (t - {2,2,1,1}) (t - {3,3,3,2}) {-1/6, 1/2, -1/2, 1/6}.
+/// At an integer t one factor is exactly 0 and the others small integers whose
+/// products are 0, ±2 or ±6, and 2 · 0.5 = 6 · fl(1/6) = 1 exactly: the weights
+/// are exactly 0 or 1 there, so lookups reproduce node values whenever t is
+/// exact (e.g. w = 0, the rupture nodes).
+///
+/// The AVX2 form is one multiply shorter: one factor per lane takes the
+/// constant by an FMA, (t - e) c = t c - e c, with e c exact ({2, 3, 3, 2} times
+/// {-fl(1/6), 1/2, -1/2, fl(1/6)}: never 3 fl(1/6), which is not a double), so
+/// that factor is still exactly 0 at its node and the weights exactly 0 or 1
+/// at integers.
+TABLES_HOT void lagrange4(double t, double* w) noexcept {
+  constexpr double kSixth = 1.0 / 6.0;
+#if TABLES_KERNELS_AVX2
+  const __m256d tv = _mm256_set1_pd(t);
+  const __m256d scaled = _mm256_fmadd_pd(tv, _mm256_setr_pd(-kSixth, 0.5, -0.5, kSixth),
+                                         _mm256_setr_pd(2.0 * kSixth, -1.5, 1.5, -2.0 * kSixth));
+  const __m256d p = _mm256_mul_pd(_mm256_sub_pd(tv, _mm256_setr_pd(1.0, 0.0, 0.0, 0.0)),
+                                  _mm256_sub_pd(tv, _mm256_setr_pd(3.0, 2.0, 1.0, 1.0)));
+  _mm256_storeu_pd(w, _mm256_mul_pd(p, scaled));
+#else
+  const double a = t;
+  const double b = t - 1.0;
+  const double c = t - 2.0;
+  const double e = t - 3.0;
+  w[0] = (b * c * e) * -kSixth;
+  w[1] = (a * c * e) * 0.5;
+  w[2] = (a * b * e) * -0.5;
+  w[3] = (a * b * c) * kSixth;
+#endif
+}
+
+#if TABLES_KERNELS_AVX2
+TABLES_HOT __m256d fused_pair_sum(__m256d w0, __m256d x0, __m256d w1, __m256d x1, __m256d w2,
+                                  __m256d x2, __m256d w3, __m256d x3) noexcept {
+  return _mm256_add_pd(_mm256_fmadd_pd(w1, x1, _mm256_mul_pd(w0, x0)),
+                       _mm256_fmadd_pd(w3, x3, _mm256_mul_pd(w2, x2)));
+}
+/// (w0 h0 + w1 h1) + (w2 h2 + w3 h3) over the 4 lanes of h, fused.
+TABLES_HOT double fused_dot4(const double* w, __m256d h) noexcept {
+  const __m128d lo = _mm256_castpd256_pd128(h);
+  const __m128d hi = _mm256_extractf128_pd(h, 1);
+  const double h0 = _mm_cvtsd_f64(lo), h1 = _mm_cvtsd_f64(_mm_unpackhi_pd(lo, lo));
+  const double h2 = _mm_cvtsd_f64(hi), h3 = _mm_cvtsd_f64(_mm_unpackhi_pd(hi, hi));
+  return std::fma(w[1], h1, w[0] * h0) + std::fma(w[3], h3, w[2] * h2);
+}
+#elif defined(__SSE2__)
+TABLES_HOT __m128d pair_sum(__m128d w0, __m128d x0, __m128d w1, __m128d x1, __m128d w2, __m128d x2,
+                            __m128d w3, __m128d x3) noexcept {
+  return _mm_add_pd(_mm_add_pd(_mm_mul_pd(w0, x0), _mm_mul_pd(w1, x1)),
+                    _mm_add_pd(_mm_mul_pd(w2, x2), _mm_mul_pd(w3, x3)));
+}
+#endif
+
+/// Σ_j ws_j Σ_i wr_i q[i m_s + j]: an (r, s) field (d_rupt, column scales),
+/// the 4 values of a row (fixed i) adjacent, lanes = j.
+TABLES_HOT double contract_rs(const double* q, std::size_t m_s, const double* wr,
+                              const double* ws) noexcept {
+#if TABLES_KERNELS_AVX2
+  const __m256d h =
+      fused_pair_sum(_mm256_set1_pd(wr[0]), _mm256_loadu_pd(q), _mm256_set1_pd(wr[1]),
+                     _mm256_loadu_pd(q + m_s), _mm256_set1_pd(wr[2]), _mm256_loadu_pd(q + 2 * m_s),
+                     _mm256_set1_pd(wr[3]), _mm256_loadu_pd(q + 3 * m_s));
+  return fused_dot4(ws, h);
+#elif defined(__SSE2__)
+  const __m128d r0 = _mm_set1_pd(wr[0]), r1 = _mm_set1_pd(wr[1]), r2 = _mm_set1_pd(wr[2]),
+                r3 = _mm_set1_pd(wr[3]);
+  const __m128d lo = pair_sum(r0, _mm_loadu_pd(q), r1, _mm_loadu_pd(q + m_s), r2,
+                              _mm_loadu_pd(q + 2 * m_s), r3, _mm_loadu_pd(q + 3 * m_s));
+  const __m128d hi = pair_sum(r0, _mm_loadu_pd(q + 2), r1, _mm_loadu_pd(q + m_s + 2), r2,
+                              _mm_loadu_pd(q + 2 * m_s + 2), r3, _mm_loadu_pd(q + 3 * m_s + 2));
+  alignas(16) double t[4];
+  _mm_store_pd(t, _mm_mul_pd(_mm_loadu_pd(ws), lo));
+  _mm_store_pd(t + 2, _mm_mul_pd(_mm_loadu_pd(ws + 2), hi));
+  return (t[0] + t[1]) + (t[2] + t[3]);
+#else
+  double h[4];
+  for (std::size_t j = 0; j < 4; ++j) {
+    h[j] = (wr[0] * q[j] + wr[1] * q[m_s + j]) + (wr[2] * q[2 * m_s + j] + wr[3] * q[3 * m_s + j]);
+  }
+  return (ws[0] * h[0] + ws[1] * h[1]) + (ws[2] * h[2] + ws[3] * h[3]);
+#endif
+}
+
+/// Force alone: the 4 gap nodes of a stencil row are adjacent, lanes = k.
+TABLES_HOT double contract_single(const double* p, std::size_t stride_r, std::size_t stride_s,
+                                  const double* wr, const double* ws, const double* ww) noexcept {
+#if TABLES_KERNELS_AVX2
+  const __m256d s0 = _mm256_set1_pd(ws[0]), s1 = _mm256_set1_pd(ws[1]), s2 = _mm256_set1_pd(ws[2]),
+                s3 = _mm256_set1_pd(ws[3]);
+  __m256d g[4];
+  for (std::size_t i = 0; i < 4; ++i) {
+    const double* q = p + i * stride_r;
+    g[i] = fused_pair_sum(s0, _mm256_loadu_pd(q), s1, _mm256_loadu_pd(q + stride_s), s2,
+                          _mm256_loadu_pd(q + 2 * stride_s), s3, _mm256_loadu_pd(q + 3 * stride_s));
+  }
+  const __m256d h = fused_pair_sum(_mm256_set1_pd(wr[0]), g[0], _mm256_set1_pd(wr[1]), g[1],
+                                   _mm256_set1_pd(wr[2]), g[2], _mm256_set1_pd(wr[3]), g[3]);
+  return fused_dot4(ww, h);
+#elif defined(__SSE2__)
+  const __m128d s0 = _mm_set1_pd(ws[0]), s1 = _mm_set1_pd(ws[1]), s2 = _mm_set1_pd(ws[2]),
+                s3 = _mm_set1_pd(ws[3]);
+  __m128d g_lo[4], g_hi[4];
+  for (std::size_t i = 0; i < 4; ++i) {
+    const double* q = p + i * stride_r;
+    g_lo[i] = pair_sum(s0, _mm_loadu_pd(q), s1, _mm_loadu_pd(q + stride_s), s2,
+                       _mm_loadu_pd(q + 2 * stride_s), s3, _mm_loadu_pd(q + 3 * stride_s));
+    g_hi[i] = pair_sum(s0, _mm_loadu_pd(q + 2), s1, _mm_loadu_pd(q + stride_s + 2), s2,
+                       _mm_loadu_pd(q + 2 * stride_s + 2), s3, _mm_loadu_pd(q + 3 * stride_s + 2));
+  }
+  const __m128d r0 = _mm_set1_pd(wr[0]), r1 = _mm_set1_pd(wr[1]), r2 = _mm_set1_pd(wr[2]),
+                r3 = _mm_set1_pd(wr[3]);
+  const __m128d h_lo = pair_sum(r0, g_lo[0], r1, g_lo[1], r2, g_lo[2], r3, g_lo[3]);
+  const __m128d h_hi = pair_sum(r0, g_hi[0], r1, g_hi[1], r2, g_hi[2], r3, g_hi[3]);
+  alignas(16) double t[4];
+  _mm_store_pd(t, _mm_mul_pd(_mm_loadu_pd(ww), h_lo));
+  _mm_store_pd(t + 2, _mm_mul_pd(_mm_loadu_pd(ww + 2), h_hi));
+  return (t[0] + t[1]) + (t[2] + t[3]);
+#else
+  double h[4];
+  for (std::size_t k = 0; k < 4; ++k) {
+    double g[4];
+    for (std::size_t i = 0; i < 4; ++i) {
+      const double* q = p + i * stride_r + k;
+      g[i] = (ws[0] * q[0] + ws[1] * q[stride_s]) +
+             (ws[2] * q[2 * stride_s] + ws[3] * q[3 * stride_s]);
+    }
+    h[k] = (wr[0] * g[0] + wr[1] * g[1]) + (wr[2] * g[2] + wr[3] * g[3]);
+  }
+  return (ww[0] * h[0] + ww[1] * h[1]) + (ww[2] * h[2] + ww[3] * h[3]);
+#endif
+}
+
+/// `Stride` interleaved fields per node (a multiple of the lane count): lanes = fields.
+#if TABLES_KERNELS_AVX512
+TABLES_HOT __m512d fused_pair_sum(__m512d w0, __m512d x0, __m512d w1, __m512d x1, __m512d w2,
+                                  __m512d x2, __m512d w3, __m512d x3) noexcept {
+  return _mm512_add_pd(_mm512_fmadd_pd(w1, x1, _mm512_mul_pd(w0, x0)),
+                       _mm512_fmadd_pd(w3, x3, _mm512_mul_pd(w2, x2)));
+}
+#endif
+
+template <int Stride>
+TABLES_HOT void contract_packed(const double* p, std::size_t stride_r, std::size_t stride_s,
+                                const double* wr, const double* ws, const double* ww,
+                                double* out) noexcept {
+#if TABLES_KERNELS_AVX512
+  static_assert(Stride % 4 == 0);
+  // 8 fields per zmm (32 registers: the 12 broadcast weights stay in them),
+  // the same operations per lane as the AVX2 form below.
+  constexpr int kWide = Stride / 8 * 8;
+  if constexpr (kWide > 0) {
+    const __m512d s0 = _mm512_set1_pd(ws[0]), s1 = _mm512_set1_pd(ws[1]),
+                  s2 = _mm512_set1_pd(ws[2]), s3 = _mm512_set1_pd(ws[3]);
+    const __m512d r0 = _mm512_set1_pd(wr[0]), r1 = _mm512_set1_pd(wr[1]),
+                  r2 = _mm512_set1_pd(wr[2]), r3 = _mm512_set1_pd(wr[3]);
+    const __m512d w0 = _mm512_set1_pd(ww[0]), w1 = _mm512_set1_pd(ww[1]),
+                  w2 = _mm512_set1_pd(ww[2]), w3 = _mm512_set1_pd(ww[3]);
+    for (int f = 0; f < kWide; f += 8) {
+      __m512d h[4];
+      for (int k = 0; k < 4; ++k) {
+        __m512d g[4];
+        for (std::size_t i = 0; i < 4; ++i) {
+          const double* q = p + i * stride_r + static_cast<std::size_t>(k * Stride + f);
+          g[i] = fused_pair_sum(s0, _mm512_loadu_pd(q), s1, _mm512_loadu_pd(q + stride_s), s2,
+                                _mm512_loadu_pd(q + 2 * stride_s), s3,
+                                _mm512_loadu_pd(q + 3 * stride_s));
+        }
+        h[k] = fused_pair_sum(r0, g[0], r1, g[1], r2, g[2], r3, g[3]);
+      }
+      _mm512_storeu_pd(out + f, fused_pair_sum(w0, h[0], w1, h[1], w2, h[2], w3, h[3]));
+    }
+  }
+  constexpr int kFirst = kWide;
+#elif TABLES_KERNELS_AVX2
+  constexpr int kFirst = 0;
+#endif
+#if TABLES_KERNELS_AVX2
+  static_assert(Stride % 4 == 0);
+  const __m256d s0 = _mm256_set1_pd(ws[0]), s1 = _mm256_set1_pd(ws[1]), s2 = _mm256_set1_pd(ws[2]),
+                s3 = _mm256_set1_pd(ws[3]);
+  const __m256d r0 = _mm256_set1_pd(wr[0]), r1 = _mm256_set1_pd(wr[1]), r2 = _mm256_set1_pd(wr[2]),
+                r3 = _mm256_set1_pd(wr[3]);
+  const __m256d w0 = _mm256_set1_pd(ww[0]), w1 = _mm256_set1_pd(ww[1]), w2 = _mm256_set1_pd(ww[2]),
+                w3 = _mm256_set1_pd(ww[3]);
+  for (int f = kFirst; f < Stride; f += 4) {
+    __m256d h[4];
+    for (int k = 0; k < 4; ++k) {
+      __m256d g[4];
+      for (std::size_t i = 0; i < 4; ++i) {
+        const double* q = p + i * stride_r + static_cast<std::size_t>(k * Stride + f);
+        g[i] = fused_pair_sum(s0, _mm256_loadu_pd(q), s1, _mm256_loadu_pd(q + stride_s), s2,
+                              _mm256_loadu_pd(q + 2 * stride_s), s3,
+                              _mm256_loadu_pd(q + 3 * stride_s));
+      }
+      h[k] = fused_pair_sum(r0, g[0], r1, g[1], r2, g[2], r3, g[3]);
+    }
+    _mm256_storeu_pd(out + f, fused_pair_sum(w0, h[0], w1, h[1], w2, h[2], w3, h[3]));
+  }
+#elif defined(__SSE2__)
+  static_assert(Stride % 2 == 0);
+  const __m128d s0 = _mm_set1_pd(ws[0]), s1 = _mm_set1_pd(ws[1]), s2 = _mm_set1_pd(ws[2]),
+                s3 = _mm_set1_pd(ws[3]);
+  const __m128d r0 = _mm_set1_pd(wr[0]), r1 = _mm_set1_pd(wr[1]), r2 = _mm_set1_pd(wr[2]),
+                r3 = _mm_set1_pd(wr[3]);
+  const __m128d w0 = _mm_set1_pd(ww[0]), w1 = _mm_set1_pd(ww[1]), w2 = _mm_set1_pd(ww[2]),
+                w3 = _mm_set1_pd(ww[3]);
+  for (int f = 0; f < Stride; f += 2) {
+    __m128d h[4];
+    for (int k = 0; k < 4; ++k) {
+      __m128d g[4];
+      for (std::size_t i = 0; i < 4; ++i) {
+        const double* q = p + i * stride_r + static_cast<std::size_t>(k * Stride + f);
+        g[i] = pair_sum(s0, _mm_loadu_pd(q), s1, _mm_loadu_pd(q + stride_s), s2,
+                        _mm_loadu_pd(q + 2 * stride_s), s3, _mm_loadu_pd(q + 3 * stride_s));
+      }
+      h[k] = pair_sum(r0, g[0], r1, g[1], r2, g[2], r3, g[3]);
+    }
+    _mm_storeu_pd(out + f, pair_sum(w0, h[0], w1, h[1], w2, h[2], w3, h[3]));
+  }
+#else
+  for (int f = 0; f < Stride; ++f) {
+    double h[4];
+    for (int k = 0; k < 4; ++k) {
+      double g[4];
+      for (std::size_t i = 0; i < 4; ++i) {
+        const double* q = p + i * stride_r + static_cast<std::size_t>(k * Stride + f);
+        g[i] = (ws[0] * q[0] + ws[1] * q[stride_s]) +
+               (ws[2] * q[2 * stride_s] + ws[3] * q[3 * stride_s]);
+      }
+      h[k] = (wr[0] * g[0] + wr[1] * g[1]) + (wr[2] * g[2] + wr[3] * g[3]);
+    }
+    out[f] = (ww[0] * h[0] + ww[1] * h[1]) + (ww[2] * h[2] + ww[3] * h[3]);
+  }
+#endif
+}
+
+/// exp of n lanes (n a multiple of the lane count), the scalar exp's bits.
+TABLES_HOT void exp_lanes(const double* x, double* out, int n) noexcept {
+#if TABLES_KERNELS_AVX512
+  fast_math::exp_lanes_avx512(x, out, n);
+#elif TABLES_KERNELS_AVX2
+  fast_math::exp_lanes_avx2(x, out, n);
+#elif defined(__SSE2__)
+  fast_math::exp_lanes_sse2(x, out, n);
+#else
+  for (int k = 0; k < n; ++k) out[k] = fast_math::exp<kFma>(x[k]);
+#endif
+}
+
+/// args = values where `log` is all ones, else 0 (n lanes, a multiple of the lane count).
+TABLES_HOT void log_arguments(const double* values, const std::uint64_t* log, double* args,
+                              int n) noexcept {
+#if TABLES_KERNELS_AVX2
+  for (int k = 0; k < n; k += 4) {
+    _mm256_storeu_pd(args + k,
+                     _mm256_and_pd(_mm256_loadu_pd(values + k),
+                                   _mm256_loadu_pd(reinterpret_cast<const double*>(log + k))));
+  }
+#elif defined(__SSE2__)
+  for (int k = 0; k < n; k += 2) {
+    _mm_storeu_pd(args + k, _mm_and_pd(_mm_loadu_pd(values + k),
+                                       _mm_loadu_pd(reinterpret_cast<const double*>(log + k))));
+  }
+#else
+  for (int k = 0; k < n; ++k) {
+    args[k] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(values[k]) & log[k]);
+  }
+#endif
+}
+
+/// result = (exps with `sign` flipped) where `log` is all ones, else values.
+TABLES_HOT void merge_lanes(const double* values, const double* exps, const std::uint64_t* log,
+                            const std::uint64_t* sign, double* result, int n) noexcept {
+#if TABLES_KERNELS_AVX2
+  for (int k = 0; k < n; k += 4) {
+    const __m256d m = _mm256_loadu_pd(reinterpret_cast<const double*>(log + k));
+    const __m256d e = _mm256_xor_pd(_mm256_loadu_pd(exps + k),
+                                    _mm256_loadu_pd(reinterpret_cast<const double*>(sign + k)));
+    _mm256_storeu_pd(result + k, _mm256_or_pd(_mm256_and_pd(m, e),
+                                              _mm256_andnot_pd(m, _mm256_loadu_pd(values + k))));
+  }
+#elif defined(__SSE2__)
+  for (int k = 0; k < n; k += 2) {
+    const __m128d m = _mm_loadu_pd(reinterpret_cast<const double*>(log + k));
+    const __m128d e =
+        _mm_xor_pd(_mm_loadu_pd(exps + k), _mm_loadu_pd(reinterpret_cast<const double*>(sign + k)));
+    _mm_storeu_pd(result + k,
+                  _mm_or_pd(_mm_and_pd(m, e), _mm_andnot_pd(m, _mm_loadu_pd(values + k))));
+  }
+#else
+  for (int k = 0; k < n; ++k) {
+    const std::uint64_t e = std::bit_cast<std::uint64_t>(exps[k]) ^ sign[k];
+    result[k] =
+        std::bit_cast<double>((e & log[k]) | (std::bit_cast<std::uint64_t>(values[k]) & ~log[k]));
+  }
+#endif
+}
+
+/// The (r, s) half of a lookup.
+TABLES_HOT void prepare(const detail::LookupData& t, double r, double s, PairPoint& p) noexcept {
+  // Written so that NaN fails the test.
+  if (!(r >= t.map_r.lo && r <= t.map_r.hi && s >= t.map_s.lo && s <= t.map_s.hi)) {
+    fail_pair(p, LookupStatus::kOutOfRange);
+    return;
+  }
+  const AxisCoordinate cr = axis_coordinate(t.map_r, r);
+  const AxisCoordinate cs = axis_coordinate(t.map_s, s);
+  lagrange4(cr.t, p.weight_r);
+  lagrange4(cs.t, p.weight_s);
+  // The clamps are no-ops inside the range; they keep memory safe regardless.
+  const int br = std::clamp(cr.base - t.map_r.first, 0, t.map_r.local_last);
+  const int bs = std::clamp(cs.base - t.map_s.first, 0, t.map_s.local_last);
+  p.row = static_cast<std::uint32_t>(br * t.m_s + bs);
+  p.cell = static_cast<std::uint32_t>(br * (t.m_s - 3) + bs);
+  if (t.has_failures && t.bad_rs[p.cell] != 0) {
+    fail_pair(p, LookupStatus::kFailedNode);
+    return;
+  }
+  const double x = contract_rs(t.rupture.data() + p.row, static_cast<std::size_t>(t.m_s),
+                               p.weight_r, p.weight_s);
+  const double d_rupt = t.rupture_log ? fast_math::exp<kFma>(x) : x;
+  p.rupture_gap = d_rupt;
+  p.span = gap_span(d_rupt, t.gap_min, t.overlap_factor);
+  // (n_w - 1)² / span with span = b / a (gap_span: a = g + k d_rupt,
+  // b = d_rupt a + g k d_rupt; a = 1 and b = span without overlap_factor):
+  // one division, not two in a row.
+  const double kd = t.overlap_factor * d_rupt;
+  const double g_depth = -t.gap_min;
+  const bool smooth = t.overlap_factor > 0.0 && kd > 0.0;
+  const double a = smooth ? g_depth + kd : 1.0;
+  const double b = smooth ? d_rupt * a + g_depth * kd : d_rupt + g_depth;
+  p.gap_scale = (t.inv_h_w * t.inv_h_w * a) / b;
+  p.ratio = r;
+  p.status = LookupStatus::kOk;
+}
+
+// The w half of a stencil.
+struct GapStencil {
+  int base;
+  double weight[4];
+};
+
+TABLES_HOT LookupStatus locate_gap(const detail::LookupData& t, const PairPoint& pair, double d,
+                                   GapStencil& g) noexcept {
+  if (d > pair.rupture_gap) return LookupStatus::kNoBridge;
+  const double num = pair.rupture_gap - d;
+  if (!(num <= pair.span)) return LookupStatus::kGapBelowRange;  // NaN too
+  // The gap is mapped with the interpolated d_rupt: w = 0 exactly at the
+  // interpolated rupture surface, and the deepest gap is exactly the last node
+  // (u = sqrt(num gap_scale) would be an ulp off there).
+  // q = u², in [0, (n_w - 1)²] up to rounding; exactly (n_w - 1)² at the
+  // deepest gap, so that it is exactly the last node (a select without a branch).
+  const std::uint64_t deepest = 0 - static_cast<std::uint64_t>(num == pair.span);
+  const double q = std::bit_cast<double>(
+      (std::bit_cast<std::uint64_t>(num * pair.gap_scale) & ~deepest) |
+      (std::bit_cast<std::uint64_t>(t.inv_h_w * t.inv_h_w) & deepest));
+  const double u = std::sqrt(q);
+  if (!t.w_base.empty()) {
+    // The stencil start from floor(q), while the sqrt runs. It is the one from
+    // u except when u rounds up to an integer k with q < k²: then the two
+    // stencils meet at node k and both give its value exactly (t = 2 or 1).
+    const auto qi = static_cast<std::int64_t>(q);
+    const auto last = static_cast<std::int64_t>(t.w_base.size()) - 1;
+    g.base = t.w_base[static_cast<std::size_t>(qi < last ? qi : last)];
+    lagrange4(u - g.base, g.weight);
+  } else {
+    const AxisCoordinate c = stencil_at(u, t.n_w - 4);
+    g.base = c.base;
+    lagrange4(c.t, g.weight);
+  }
+  if (t.has_failures &&
+      t.bad_rsw[static_cast<std::size_t>(pair.cell) * static_cast<std::size_t>(t.n_w - 3) +
+                static_cast<std::size_t>(g.base)] != 0) {
+    return LookupStatus::kFailedNode;
+  }
+  return LookupStatus::kOk;
+}
+
+/// v = ±exp(x): the sign as a bit flip (exactly the product by ±1).
+TABLES_HOT double signed_exp(double x, std::uint64_t sign) noexcept {
+  return std::bit_cast<double>(std::bit_cast<std::uint64_t>(fast_math::exp<kFma>(x)) ^ sign);
+}
+
+TABLES_HOT LookupStatus force_at(const detail::LookupData& t, const PairPoint& pair, double d,
+                                 double& force) noexcept {
+  force = 0.0;
+  if (t.force_slot < 0) return LookupStatus::kFieldNotStored;
+  if (pair.status != LookupStatus::kOk) return pair.status;
+  GapStencil g;
+  const LookupStatus status = locate_gap(t, pair, d, g);
+  if (status != LookupStatus::kOk) return status;
+  const auto n_w = static_cast<std::size_t>(t.n_w);
+  const double* p =
+      t.force.data() + static_cast<std::size_t>(pair.row) * n_w + static_cast<std::size_t>(g.base);
+  const double x = contract_single(p, static_cast<std::size_t>(t.m_s) * n_w, n_w, pair.weight_r,
+                                   pair.weight_s, g.weight);
+  force = t.force_log != 0 ? signed_exp(x, t.force_sign) : x;
+  return LookupStatus::kOk;
+}
+
+/// The packed fields at (pair, d) into values[0, packed_stride), still mapped
+/// (ln|v|, v / v(w = 0)).
+TABLES_HOT LookupStatus evaluate(const detail::LookupData& t, const PairPoint& pair, double d,
+                                 double* values) noexcept {
+  if (pair.status != LookupStatus::kOk) return pair.status;
+  GapStencil g;
+  const LookupStatus status = locate_gap(t, pair, d, g);
+  if (status != LookupStatus::kOk || t.packed_count == 0) return status;
+  const auto n_w = static_cast<std::size_t>(t.n_w);
+  const auto stride = static_cast<std::size_t>(t.packed_stride);
+  const double* base = t.packed.empty() ? t.force.data() : t.packed.data();
+  const double* p =
+      base + (static_cast<std::size_t>(pair.row) * n_w + static_cast<std::size_t>(g.base)) * stride;
+  const std::size_t stride_s = n_w * stride;
+  const std::size_t stride_r = static_cast<std::size_t>(t.m_s) * stride_s;
+  const double* wr = pair.weight_r;
+  const double* ws = pair.weight_s;
+  // One instantiation per stride, so that each is fully unrolled.
+  switch (t.packed_stride) {
+    case 1:
+      values[0] = contract_single(p, stride_r, stride_s, wr, ws, g.weight);
+      break;
+#if !TABLES_KERNELS_AVX2
+    case 2:
+      contract_packed<2>(p, stride_r, stride_s, wr, ws, g.weight, values);
+      break;
+    case 6:
+      contract_packed<6>(p, stride_r, stride_s, wr, ws, g.weight, values);
+      break;
+    case 10:
+      contract_packed<10>(p, stride_r, stride_s, wr, ws, g.weight, values);
+      break;
+    case 14:
+      contract_packed<14>(p, stride_r, stride_s, wr, ws, g.weight, values);
+      break;
+#endif
+    case 4:
+      contract_packed<4>(p, stride_r, stride_s, wr, ws, g.weight, values);
+      break;
+    case 8:
+      contract_packed<8>(p, stride_r, stride_s, wr, ws, g.weight, values);
+      break;
+    case 12:
+      contract_packed<12>(p, stride_r, stride_s, wr, ws, g.weight, values);
+      break;
+    default:
+      contract_packed<detail::kMaxPackedStride>(p, stride_r, stride_s, wr, ws, g.weight, values);
+      break;
+  }
+  return LookupStatus::kOk;
+}
+
+TABLES_HOT LookupStatus lookup_at(const detail::LookupData& t, FieldMask held,
+                                  const PairPoint& pair, double d, FieldMask mask,
+                                  BridgeQuantities& out) noexcept {
+  if (!held.contains(mask)) {
+    zero(mask, out);
+    return LookupStatus::kFieldNotStored;
+  }
+  double values[detail::kMaxPackedStride];
+  const LookupStatus status = evaluate(t, pair, d, values);
+  if (status != LookupStatus::kOk) {
+    zero(mask, out);
+    return status;
+  }
+  // ln|v| back to ±v, every lane at once: exp of the log lanes (0 elsewhere),
+  // the sign as a bit flip, the other lanes as they are. The ln of the column
+  // scales of scaled fields, interpolated in (r, s) like d_rupt, ride in the
+  // padding lanes when there is room.
+  double result[detail::kMaxPackedStride];
+  double exps[detail::kMaxPackedStride];
+  bool scales_in_lanes = false;
+  if (t.packed_stride == 1) {
+    result[0] = t.packed_log[0] != 0 ? signed_exp(values[0], t.sign_lanes[0]) : values[0];
+  } else {
+    double args[detail::kMaxPackedStride];
+    log_arguments(values, t.log_lanes, args, t.packed_stride);
+    scales_in_lanes = t.scaled_count <= t.packed_stride - t.packed_count;
+    if (scales_in_lanes) {
+      for (int q = 0; q < t.scaled_count; ++q) {
+        args[t.packed_count + q] =
+            contract_rs(t.scale.data() + t.packed_scale_offset[t.scaled_slots[q]] + pair.row,
+                        static_cast<std::size_t>(t.m_s), pair.weight_r, pair.weight_s);
+      }
+    }
+    exp_lanes(args, exps, t.packed_stride);
+    merge_lanes(values, exps, t.log_lanes, t.sign_lanes, result, t.packed_stride);
+  }
+  for (int q = 0; q < t.scaled_count; ++q) {
+    const int k = t.scaled_slots[q];
+    const double scale = scales_in_lanes
+                             ? exps[t.packed_count + q]
+                             : fast_math::exp<kFma>(contract_rs(
+                                   t.scale.data() + t.packed_scale_offset[k] + pair.row,
+                                   static_cast<std::size_t>(t.m_s), pair.weight_r, pair.weight_s));
+    result[k] *= t.packed_scaled[k] * scale;
+  }
+  if (mask == held) {
+    for (int k = 0; k < t.packed_count; ++k) {
+      out.*kQuantities[t.packed_fields[k]].member = result[k];
+    }
+  } else {
+    for (int k = 0; k < t.packed_count; ++k) {
+      const std::size_t i = t.packed_fields[k];
+      if (mask.contains(field_at(i))) out.*kQuantities[i].member = result[k];
+    }
+  }
+  if (t.volume_slot >= 0 && mask.contains(Field::kVolume)) out.volume += lens_volume(pair.ratio, d);
+  if (mask.contains(Field::kRuptureGap)) out.rupture_gap = pair.rupture_gap;
+  return LookupStatus::kOk;
+}
+
+// --- Entry points: one call per public lookup. ---
+
+[[gnu::noinline]] void prepare_pair(const detail::LookupData& t, double r, double s,
+                                    PairPoint& p) noexcept {
+  prepare(t, r, s, p);
+}
+
+[[gnu::noinline]] LookupStatus force_rsd(const detail::LookupData& t, double r, double s, double d,
+                                         double& f) noexcept {
+  PairPoint pair;
+  prepare(t, r, s, pair);
+  return force_at(t, pair, d, f);
+}
+
+[[gnu::noinline]] LookupStatus force_pair(const detail::LookupData& t, const PairPoint& pair,
+                                          double d, double& f) noexcept {
+  return force_at(t, pair, d, f);
+}
+
+[[gnu::noinline]] LookupStatus lookup_rsd(const detail::LookupData& t, FieldMask held, double r,
+                                          double s, double d, FieldMask mask,
+                                          BridgeQuantities& out) noexcept {
+  PairPoint pair;
+  prepare(t, r, s, pair);
+  return lookup_at(t, held, pair, d, mask, out);
+}
+
+[[gnu::noinline]] LookupStatus lookup_pair(const detail::LookupData& t, FieldMask held,
+                                           const PairPoint& pair, double d, FieldMask mask,
+                                           BridgeQuantities& out) noexcept {
+  return lookup_at(t, held, pair, d, mask, out);
+}
+
+/// mapped() and axis_coordinate() for the constructor (this kernel set's log).
+double mapped_value(const detail::AxisMap& m, double v) noexcept {
+  return mapped(m, v);
+}
+int stencil_base(const detail::AxisMap& m, double v) noexcept {
+  return axis_coordinate(m, v).base;
+}
