@@ -9,6 +9,15 @@ target_include_directories(dem_engine PUBLIC include)
 target_link_libraries(dem_engine PUBLIC tables OpenMP::OpenMP_CXX PRIVATE pendular_options)
 # sqrt as one instruction (no errno branch); results are unchanged (IEEE sqrt is exact-rounded).
 target_compile_options(dem_engine PRIVATE -fno-math-errno)
+# Opt-in: code for the build machine's CPU (the contact kernel then runs 4 pairs per instruction
+# with AVX instead of 2 with SSE2; contact_lanes.hpp). Off by default: the binaries must run on
+# other machines (CI). -ffp-contract=off keeps a*b + c two rounded operations instead of one
+# fused multiply-add, so results stay bit-identical to the default build. Public, so that the
+# tests and the benchmark, which inline the kernels, are built the same way.
+option(PENDULAR_DEM_NATIVE "Build the DEM engine (and its users) with -march=native" OFF)
+if(PENDULAR_DEM_NATIVE)
+  target_compile_options(dem_engine PUBLIC -march=native -ffp-contract=off)
+endif()
 
 # Scenes, protocols and outputs on top of the engine. Table generation and exact bridge solves
 # come from bridgegen when it is built (PENDULAR_WITH_BRIDGEGEN); without it a wet scene needs

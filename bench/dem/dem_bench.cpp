@@ -1,6 +1,7 @@
 // Throughput of the engine on dense packings: million particle-steps per second, on 1 and
-// 2 threads, with the time split into neighbour search, forces, integration and output, dry
-// and wet (capillary bridges at u_c = 25 and 125 kPa on the same packing).
+// 2 threads, with the time split into neighbour search, the particle pass (contact forces and
+// the particles' leapfrog, fused: forces%), the walls (servo and motion: integr%) and output,
+// dry and wet (capillary bridges at u_c = 25 and 125 kPa on the same packing).
 //
 // The packings (frictionless fast servo compression of a seeded cloud to 10 kPa, then μ = 0.5)
 // are prepared on first use and cached next to the binary as packing_N.state. 100k spheres
@@ -81,7 +82,8 @@ Simulation& packing(std::size_t n) {
 // Wet variant: capillary bridges at u_c (kPa) = range(2) from a table slice generated on first
 // use (cached next to the binary), switched on at the contacts of the same packing; the
 // interaction margin covers the largest rupture distance as in the scenes. range(2) = 0: the
-// dry reference; range(3) = 1: the dry reference with the wet run's margin (list size effect).
+// dry reference; range(3) = 1: the dry reference with the wet run's margin (the list-size
+// effect; now nil, as only pairs with a bridge are listed beyond contact reach).
 struct WetSetup {
   dem::CapillarySpec spec;
   dem::CapillarySetup setup;

@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "dem/contact_lanes.hpp"
+
 namespace dem {
 
 namespace {
@@ -21,16 +23,15 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// Bytes of pair states above which the particle pass prefetches them (about an L2 cache).
+constexpr std::size_t kPrefetchStatesAbove = std::size_t{2} << 20;
+
+// Marks a candidate pair of the neighbour search that is listed only if it holds a bridge
+// (particle indices stay below 2^29).
+constexpr std::uint32_t kOnlyIfBridged = 0x80000000u;
+
 int team_size(int requested) {
   return requested > 0 ? requested : omp_get_max_threads();
-}
-
-// One Cundall-damped leapfrog update of a velocity component (Yade's NewtonIntegrator form:
-// the force is reduced by damping * |f| against the sign of the mid-step velocity).
-inline double damped_update(double v, double f, double inv_m, double damping, double dt) {
-  const double s = f * (v + 0.5 * dt * f * inv_m);
-  const double sign = static_cast<double>((s > 0.0) - (s < 0.0));  // branch-free
-  return v + dt * inv_m * f * (1.0 - damping * sign);
 }
 
 }  // namespace
@@ -74,29 +75,12 @@ Simulation::Simulation(Particles particles, Box box, ContactLaw law, Numerics nu
   need_rebuild_ = true;
 }
 
-void Simulation::step() {
-  if (need_rebuild_) {
-    const auto t0 = Clock::now();
-    rebuild_neighbours_();
-    timings_.neighbour_search += seconds_since(t0);
-    ++timings_.rebuilds;
-  }
-  auto t0 = Clock::now();
-  compute_forces_();
-  servo_walls_();
-  timings_.forces += seconds_since(t0);
-  t0 = Clock::now();
-  integrate_();
-  timings_.integration += seconds_since(t0);
-  ++step_;
-  time_ += numerics_.time_step;
-}
-
 void Simulation::rebuild_neighbours_() {
   const std::size_t n = particles_.size();
   const auto& x = particles_.position;
   const auto& rad = particles_.radius;
-  const double cut = numerics_.interaction_margin + numerics_.verlet_skin;
+  const double skin = numerics_.verlet_skin;
+  const double cut = numerics_.interaction_margin + skin;
   const double r_max = *std::max_element(rad.begin(), rad.end());
 
   Vec3 lo = x[0], hi = x[0];
@@ -138,7 +122,7 @@ void Simulation::rebuild_neighbours_() {
   }
   for (std::size_t c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
   {
-    std::vector<std::uint32_t>& fill = scratch_.adjacency_offset;  // reused as cursor
+    std::vector<std::uint32_t>& fill = scratch_.pair_offset;  // reused as cursor
     fill.assign(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t p = 0; p < n; ++p) cell_particle_[fill[cell_of_[p]]++] = p;
   }
@@ -161,10 +145,15 @@ void Simulation::rebuild_neighbours_() {
               const std::uint32_t j = cell_particle_[q];
               if (j <= i) continue;
               const double reach = rad[i] + rad[j] + cut;
-              if (norm2(x[j] - x[i]) < reach * reach) buf.push_back(j);
+              const double d2 = norm2(x[j] - x[i]);
+              if (d2 >= reach * reach) continue;
+              const double contact_reach = rad[i] + rad[j] + skin;
+              buf.push_back(d2 < contact_reach * contact_reach ? j : j | kOnlyIfBridged);
             }
           }
-      std::sort(buf.begin() + begin, buf.end());
+      std::sort(buf.begin() + begin, buf.end(), [](std::uint32_t a, std::uint32_t b) {
+        return (a & ~kOnlyIfBridged) < (b & ~kOnlyIfBridged);
+      });
       buf.push_back(0xffffffffu);  // end-of-particle marker
     }
   }
@@ -182,7 +171,7 @@ void Simulation::rebuild_neighbours_() {
           continue;
         }
         nw.first.push_back(i);
-        nw.second.push_back(j);
+        nw.second.push_back(j);  // kOnlyIfBridged kept for the merge below
       }
   }
   // Carry over the history (and bridges) of pairs found again (both lists sorted: linear merge).
@@ -216,25 +205,45 @@ void Simulation::rebuild_neighbours_() {
       ++lost;
     }
   };
-  std::size_t old_k = 0;
-  for (std::size_t a = 0; a < np && old_k < np_old;) {
-    const std::uint64_t ka = (std::uint64_t{nw.first[a]} << 32) | nw.second[a];
-    const std::uint64_t kb = (std::uint64_t{inter_.first[old_k]} << 32) | inter_.second[old_k];
-    if (ka == kb) {
-      if (old_points) nw.bridge_point[a] = inter_.bridge_point[old_k];
-      nw.state[a++] = inter_.state[old_k++];
-    } else if (ka < kb) {
-      ++a;
-    } else {
+  // Pairs marked kOnlyIfBridged (beyond contact reach before the next rebuild, but within the
+  // interaction margin) are kept only if they hold a bridge: without one they cannot interact
+  // before the next rebuild (a bridge forms only at contact), and a listed pair that exerts no
+  // force changes no result. Kept pairs are compacted to the front (index `kept`).
+  std::size_t old_k = 0, kept = 0;
+  for (std::size_t a = 0; a < np; ++a) {
+    const bool only_if_bridged = (nw.second[a] & kOnlyIfBridged) != 0 && !list_margin_pairs_;
+    const std::uint32_t j = nw.second[a] & ~kOnlyIfBridged;
+    const std::uint64_t ka = (std::uint64_t{nw.first[a]} << 32) | j;
+    while (old_k < np_old &&
+           ((std::uint64_t{inter_.first[old_k]} << 32) | inter_.second[old_k]) < ka) {
       if (wet) drop(old_k);
       ++old_k;
     }
+    const bool found =
+        old_k < np_old && ((std::uint64_t{inter_.first[old_k]} << 32) | inter_.second[old_k]) == ka;
+    if (only_if_bridged && !(found && inter_.state[old_k].has_bridge())) {
+      if (found) ++old_k;  // its state (no bridge, not in contact) needs no keeping
+      continue;
+    }
+    nw.first[kept] = nw.first[a];
+    nw.second[kept] = j;
+    if (found) {
+      if (old_points) nw.bridge_point[kept] = inter_.bridge_point[old_k];
+      nw.state[kept] = inter_.state[old_k++];
+    } else {
+      nw.state[kept] = PairState{};
+      if (wet) nw.bridge_point[kept] = tables::PairPoint{};
+    }
+    ++kept;
   }
   if (wet)
     for (; old_k < np_old; ++old_k) drop(old_k);
+  nw.first.resize(kept);
+  nw.second.resize(kept);
+  nw.state.resize(kept);
+  if (wet) nw.bridge_point.resize(kept);
   cap_counters_.lost_on_rebuild += lost;
   cap_counters_.ruptured += ruptured;
-  nw.out.assign(np, PairForce{});
 
   nw.wall_particle.clear();
   nw.wall_index.clear();
@@ -242,7 +251,7 @@ void Simulation::rebuild_neighbours_() {
     for (int w = 0; w < 6; ++w) {
       const int a = Box::axis_of(w);
       const double gap = Box::side_of(w) * (box_.walls[w].position - x[p][a]) - rad[p];
-      if (gap < cut) {
+      if (gap < skin) {  // bridges join spheres only: walls need the contact reach alone
         nw.wall_particle.push_back(p);
         nw.wall_index.push_back(w);
       }
@@ -262,124 +271,413 @@ void Simulation::rebuild_neighbours_() {
   }
   nw.wall_out.assign(nwall, PairForce{});
 
-  // Per-particle entry lists in a fixed order: pairs (as listed), then walls.
-  nw.adjacency_offset.assign(n + 1, 0);
-  for (std::size_t k = 0; k < np; ++k) {
-    ++nw.adjacency_offset[nw.first[k] + 1];
-    ++nw.adjacency_offset[nw.second[k] + 1];
-  }
-  for (std::size_t e = 0; e < nwall; ++e) ++nw.adjacency_offset[nw.wall_particle[e] + 1];
-  for (std::size_t p = 0; p < n; ++p) nw.adjacency_offset[p + 1] += nw.adjacency_offset[p];
-  nw.adjacency.resize(nw.adjacency_offset[n]);
-  cell_of_.assign(nw.adjacency_offset.begin(), nw.adjacency_offset.end() - 1);  // cursor
-  for (std::size_t k = 0; k < np; ++k) {
-    nw.adjacency[cell_of_[nw.first[k]]++] = static_cast<std::uint32_t>(k << 2);
-    nw.adjacency[cell_of_[nw.second[k]]++] = static_cast<std::uint32_t>((k << 2) | 1u);
-  }
-  for (std::size_t e = 0; e < nwall; ++e)
-    nw.adjacency[cell_of_[nw.wall_particle[e]]++] = static_cast<std::uint32_t>((e << 2) | 2u);
-
   std::swap(inter_, scratch_);
+  index_interactions_();
   reference_position_ = particles_.position;
   for (int w = 0; w < 6; ++w) reference_wall_[w] = box_.walls[w].position;
   need_rebuild_ = false;
 }
 
-void Simulation::compute_forces_() {
+void Simulation::index_interactions_() {
   const std::size_t n = particles_.size();
-  const std::size_t np = inter_.first.size();
-  const std::size_t nwall = inter_.wall_particle.size();
-  const Vec3* x = particles_.position.data();
-  const Vec3* v = particles_.velocity.data();
-  const Vec3* w = particles_.angular_velocity.data();
-  const double* rad = particles_.radius.data();
-  Vec3* f = particles_.force.data();
-  Vec3* tq = particles_.torque.data();
-  const std::uint32_t* first = inter_.first.data();
+  Interactions& in = inter_;
+  in.pair_offset.assign(n + 1, 0);
+  for (const std::uint32_t i : in.first) ++in.pair_offset[i + 1];
+  in.wall_offset.assign(n + 1, 0);
+  for (const std::uint32_t p : in.wall_particle) ++in.wall_offset[p + 1];
+  for (std::size_t p = 0; p < n; ++p) {
+    in.pair_offset[p + 1] += in.pair_offset[p];
+    in.wall_offset[p + 1] += in.wall_offset[p];
+  }
+  planned_threads_ = 0;  // the thread plan depends on the lists
+}
+
+void Simulation::plan_threads_(int threads) {
+  const std::size_t n = particles_.size();
+  const std::uint32_t* po = inter_.pair_offset.data();
   const std::uint32_t* second = inter_.second.data();
-  PairState* st = inter_.state.data();
-  PairForce* out = inter_.out.data();
-  const std::uint32_t* wp = inter_.wall_particle.data();
-  const std::uint8_t* wi = inter_.wall_index.data();
-  PairState* wst = inter_.wall_state.data();
-  PairForce* wout = inter_.wall_out.data();
-  const std::uint32_t* off = inter_.adjacency_offset.data();
-  const std::uint32_t* adj = inter_.adjacency.data();
-  const ContactLaw law = law_;
-  const double dt = numerics_.time_step;
-  const Box& box = box_;
+  // Contiguous particle ranges of about equal work, a particle costing about two pairs. A thread
+  // computes its cross pairs before the barrier, where the others wait for the slowest: so the
+  // work to balance is each thread's sweep without them. Two passes: the ranges by total work,
+  // then by work minus the cross pairs those ranges gave.
+  std::vector<double> weight(n);
+  for (std::size_t p = 0; p < n; ++p) weight[p] = static_cast<double>(po[p + 1] - po[p]) + 2.0;
+  auto split = [&] {
+    double total = 0.0;
+    for (const double wp : weight) total += wp;
+    thread_begin_.assign(threads + 1, static_cast<std::uint32_t>(n));
+    thread_begin_[0] = 0;
+    double sum = 0.0;
+    std::size_t p = 0;
+    for (int t = 1; t < threads; ++t) {
+      const double target = total * t / threads;
+      while (p < n && sum + weight[p] <= target) sum += weight[p++];
+      thread_begin_[t] = static_cast<std::uint32_t>(p);
+    }
+  };
+  auto find_cross = [&] {
+    cross_pair_.clear();
+    thread_cross_begin_.assign(threads + 1, 0);
+    for (int t = 0; t < threads; ++t) {
+      thread_cross_begin_[t] = cross_pair_.size();
+      const std::uint32_t end = thread_begin_[t + 1];
+      for (std::uint32_t k = po[thread_begin_[t]]; k < po[end]; ++k)
+        if (second[k] >= end) cross_pair_.push_back(k);
+    }
+    thread_cross_begin_[threads] = cross_pair_.size();
+  };
+  split();
+  if (threads > 1) {
+    find_cross();
+    for (const std::uint32_t k : cross_pair_) weight[inter_.first[k]] -= 1.0;
+    split();
+  }
+  find_cross();
+  cross_out_.resize(cross_pair_.size());
+  planned_threads_ = threads;
+}
 
-  // Capillary model: hoisted out of the loop so that the dry loop stays exactly as it was.
-  const tables::Interpolator* table = cap_.table.get();
-  if (table && inter_.bridge_point.size() != np) invalidate_bridge_points_();
-  tables::PairPoint* points = inter_.bridge_point.data();
-  const double suction_per_radius = table ? cap_.suction / cap_.surface_tension : 0.0;
-  const double gamma = cap_.surface_tension;
+void Simulation::step() {
+  if (need_rebuild_) {
+    const auto t0 = Clock::now();
+    rebuild_neighbours_();
+    timings_.neighbour_search += seconds_since(t0);
+    ++timings_.rebuilds;
+  }
+  auto t0 = Clock::now();
+  advance_particles_();
+  timings_.forces += seconds_since(t0);
+  t0 = Clock::now();
+  advance_walls_();
+  timings_.integration += seconds_since(t0);
+  ++step_;
+  time_ += numerics_.time_step;
+}
+
+// The particle pass: contact forces and the leapfrog update in one sweep over the particles.
+//
+// Every particle sums its interactions in one fixed order (pairs in list order, then walls),
+// whatever the thread count, so runs are bit-identical across thread counts. Pairs are listed
+// by (first, second), so sweeping the particles upwards and adding each pair's force to both
+// of its particles when it is computed produces exactly that order: a particle gets its
+// contributions as the second of a pair (from lower particles, already swept) before those as
+// the first. Its sum is then complete once its own pairs and walls are done, and no later pair
+// reads it, so it is integrated right away, while its data are in cache.
+//
+// Threads own contiguous particle ranges. A pair whose second particle belongs to a later
+// range (a cross pair, a thin layer at each boundary) is computed before the sweep, and its
+// contributions are read back in their place in the order.
+void Simulation::advance_particles_() {
+  const int nt = team_size(numerics_.threads);
+  const auto n = static_cast<std::uint32_t>(particles_.size());
+  if (planned_threads_ != nt) plan_threads_(nt);
+  if (particles_changed_ || inv_mass_.size() != n) {
+    // 1/m and 1/I, the divisions of every step, once (the same values).
+    inv_mass_.resize(n);
+    inv_inertia_.resize(n);
+    for (std::size_t p = 0; p < n; ++p) {
+      inv_mass_[p] = 1.0 / particles_.mass[p];
+      inv_inertia_[p] = 1.0 / particles_.inertia[p];
+    }
+    particles_changed_ = false;
+  }
+  const std::size_t n_cross = cross_pair_.size();
+  const bool wet = cap_.on();
+  if (wet && inter_.bridge_point.size() != inter_.first.size()) invalidate_bridge_points_();
+  double max_d2 = 0.0;
   std::int64_t created = 0, ruptured = 0, errors = 0, deep = 0;
-
-#pragma omp parallel num_threads(team_size(numerics_.threads))
+#pragma omp parallel num_threads(nt) reduction(max : max_d2) \
+    reduction(+ : created, ruptured, errors, deep)
   {
-    if (table) {
-      // Integer event counts: the reduction is exact, so the run stays deterministic.
-#pragma omp for schedule(static) reduction(+ : created, ruptured, errors, deep)
-      for (std::size_t k = 0; k < np; ++k) {
-        const std::uint32_t i = first[k], j = second[k];
-        const unsigned e =
-            sphere_sphere_wet(x[i], x[j], v[i], v[j], w[i], w[j], rad[i], rad[j], law, dt, *table,
-                              suction_per_radius, gamma, st[k], points[k], out[k]);
-        created += (e & bridge_event::kCreated) != 0;
-        ruptured += (e & bridge_event::kRuptured) != 0;
-        errors += (e & bridge_event::kError) != 0;
-        deep += (e & bridge_event::kDeepOverlap) != 0;
+    CapillaryCounters events;
+    if (omp_get_num_threads() != nt) {
+      // Fewer threads than planned (an OpenMP limit): one thread does it all, same results.
+      if (omp_get_thread_num() == 0) {
+        if (wet) {
+          advance_range_<true>(0, n, 0, 0, 0, max_d2, events);
+        } else {
+          advance_range_<false>(0, n, 0, 0, 0, max_d2, events);
+        }
       }
     } else {
-#pragma omp for schedule(static)
-      for (std::size_t k = 0; k < np; ++k) {
-        const std::uint32_t i = first[k], j = second[k];
-        sphere_sphere_contact(x[i], x[j], v[i], v[j], w[i], w[j], rad[i], rad[j], law, dt, st[k],
-                              out[k]);
+      const int t = omp_get_thread_num();
+      if (wet) {
+        advance_range_<true>(thread_begin_[t], thread_begin_[t + 1], n_cross,
+                             thread_cross_begin_[t], thread_cross_begin_[t + 1], max_d2, events);
+      } else {
+        advance_range_<false>(thread_begin_[t], thread_begin_[t + 1], n_cross,
+                              thread_cross_begin_[t], thread_cross_begin_[t + 1], max_d2, events);
       }
     }
-#pragma omp for schedule(static)
-    for (std::size_t e = 0; e < nwall; ++e) {
-      const std::uint32_t p = wp[e];
-      sphere_wall_contact(x[p], v[p], w[p], rad[p], wi[e], box.walls[wi[e]], law, dt, wst[e],
-                          wout[e]);
-    }
-#pragma omp for schedule(static)
-    for (std::size_t p = 0; p < n; ++p) {
-      Vec3 fp{}, tp{};
-      const double r = rad[p];
-      for (std::uint32_t a = off[p]; a < off[p + 1]; ++a) {
-        const std::uint32_t code = adj[a];
-        const std::uint32_t idx = code >> 2;
-        const std::uint32_t role = code & 3u;
-        const PairForce& o = (role == 2u) ? wout[idx] : out[idx];
-        if (role == 1u) {
-          fp -= o.force;
-        } else {
-          fp += o.force;
-        }
-        tp += (r - o.arm_reduction) * o.moment;
-      }
-      f[p] = fp;
-      tq[p] = tp;
-    }
+    // Integer event counts: the reduction is exact, so the run stays deterministic.
+    created += events.created;
+    ruptured += events.ruptured;
+    errors += events.lookup_errors;
+    deep += events.deep_overlaps;
   }
   cap_counters_.created += created;
   cap_counters_.ruptured += ruptured;
   cap_counters_.lookup_errors += errors;
   cap_counters_.deep_overlaps += deep;
+  const double skin = numerics_.verlet_skin;
+  if (2.0 * std::sqrt(max_d2) >= skin) need_rebuild_ = true;
+  max_displacement_ = std::sqrt(max_d2);
+}
+
+// One thread's part of the particle pass; with several threads it is entered by the whole
+// team (each thread computes its cross pairs [cross_begin, cross_end) of n_cross, then all meet
+// at a barrier, then each sweeps its range).
+//
+// The sweep goes through the range's pairs in chunks: classify them (touching, bridge, cross,
+// nothing), run the touching ones through the lane kernel (contact_lanes.hpp), add the bridges,
+// then add every chunk's forces to its particles in list order and integrate the particles
+// whose pairs are all done.
+template <bool kWet>
+void Simulation::advance_range_(std::uint32_t p_begin, std::uint32_t p_end, std::size_t n_cross,
+                                std::size_t cross_begin, std::size_t cross_end, double& max_d2,
+                                CapillaryCounters& events) {
+  using L = lanes::Wide;
+  constexpr int kW = lanes::kWidth<L>;
+  constexpr std::uint32_t kChunk = 32;  // pairs; the chunk's buffers stay in L1
+
+  Vec3* x = particles_.position.data();
+  Vec3* v = particles_.velocity.data();
+  Vec3* w = particles_.angular_velocity.data();
+  const double* rad = particles_.radius.data();
+  const double* inv_mass = inv_mass_.data();
+  const double* inv_inertia = inv_inertia_.data();
+  Vec3* f = particles_.force.data();
+  Vec3* tq = particles_.torque.data();
+  const std::uint32_t* first = inter_.first.data();
+  const std::uint32_t* second = inter_.second.data();
+  const std::uint32_t* pair_offset = inter_.pair_offset.data();
+  const std::uint32_t* wall_offset = inter_.wall_offset.data();
+  PairState* st = inter_.state.data();
+  const std::uint8_t* wall_index = inter_.wall_index.data();
+  PairState* wst = inter_.wall_state.data();
+  PairForce* wout = inter_.wall_out.data();
+  const Vec3* ref = reference_position_.data();
+  const std::uint32_t* cross = cross_pair_.data();
+  PairForce* cross_out = cross_out_.data();
+  const ContactLaw law = law_;
+  const double dt = numerics_.time_step;
+  const double damping = numerics_.damping;
+  const Box& box = box_;
+  const tables::Interpolator* table = cap_.table.get();
+  tables::PairPoint* points = inter_.bridge_point.data();
+  const double suction_per_radius = kWet ? cap_.suction / cap_.surface_tension : 0.0;
+  const double gamma = cap_.surface_tension;
+
+  // Chunk buffers, indexed by slot = k - k0, or by position in the touching list.
+  PairForce out[kChunk];
+  bool adds[kChunk];                    // the pair exerts a force (else its contribution is zero)
+  std::uint32_t touching[kChunk + kW];  // pairs in contact, padded to whole lane groups
+  std::uint32_t touch_pos[kChunk];      // slot -> position in `touching` (touching pairs)
+  double touch_dist[kChunk + kW];
+  Vec3 touch_n[kChunk + kW];
+  std::uint32_t bridged[kChunk];  // slots of pairs with a bridge (wet)
+
+  // Bridge events, counted in locals (registers) and added to `events` at the end.
+  std::int64_t created = 0, ruptured = 0, errors = 0, deep = 0;
+  auto count = [&](unsigned e) {
+    created += (e & bridge_event::kCreated) != 0;
+    ruptured += (e & bridge_event::kRuptured) != 0;
+    errors += (e & bridge_event::kError) != 0;
+    deep += (e & bridge_event::kDeepOverlap) != 0;
+  };
+
+  if (n_cross > 0) {
+    // Cross pairs first, each by the thread that owns its pair state (so that no state cache
+    // line is written by two threads), with the scalar kernels (few pairs; the same results).
+    // Nobody integrates a particle before the barrier.
+    for (std::size_t c = cross_begin; c < cross_end; ++c) {
+      const std::uint32_t k = cross[c], i = first[k], j = second[k];
+      if constexpr (kWet) {
+        count(sphere_sphere_wet(x[i], x[j], v[i], v[j], w[i], w[j], rad[i], rad[j], law, dt, *table,
+                                suction_per_radius, gamma, st[k], points[k], cross_out[c]));
+      } else {
+        sphere_sphere_contact(x[i], x[j], v[i], v[j], w[i], w[j], rad[i], rad[j], law, dt, st[k],
+                              cross_out[c]);
+      }
+    }
+#pragma omp barrier
+  }
+  for (std::uint32_t p = p_begin; p < p_end; ++p) {
+    f[p] = Vec3{};
+    tq[p] = Vec3{};
+  }
+  // Contributions of lower ranges' cross pairs come first in their second particle's order.
+  for (std::size_t c = 0; c < cross_begin; ++c) {
+    const std::uint32_t j = second[cross[c]];
+    if (j < p_begin || j >= p_end) continue;
+    const PairForce& o = cross_out[c];
+    f[j] -= o.force;
+    tq[j] += (rad[j] - o.arm_reduction) * o.moment;
+  }
+
+  // Walls, then the leapfrog with Cundall damping, of a particle whose pair sums are complete.
+  auto finish = [&](std::uint32_t p) [[gnu::always_inline]] {
+    Vec3 fp = f[p], tp = tq[p];
+    const double r = rad[p];
+    for (std::uint32_t e = wall_offset[p]; e < wall_offset[p + 1]; ++e) {
+      PairForce& o = wout[e];
+      sphere_wall_contact(x[p], v[p], w[p], r, wall_index[e], box.walls[wall_index[e]], law, dt,
+                          wst[e], o);
+      fp += o.force;
+      tp += (r - o.arm_reduction) * o.moment;
+    }
+    f[p] = fp;
+    tq[p] = tp;
+    // The six velocity components two at a time: (vx, vy), (vz, wx), (wy, wz).
+    using lanes::Lane2;
+    const double im = inv_mass[p], ii = inv_inertia[p];
+    const Lane2 a = lanes::damped_velocity(Lane2{v[p].x, v[p].y}, Lane2{fp.x, fp.y}, Lane2{im, im},
+                                           damping, dt);
+    const Lane2 b = lanes::damped_velocity(Lane2{v[p].z, w[p].x}, Lane2{fp.z, tp.x}, Lane2{im, ii},
+                                           damping, dt);
+    const Lane2 c = lanes::damped_velocity(Lane2{w[p].y, w[p].z}, Lane2{tp.y, tp.z}, Lane2{ii, ii},
+                                           damping, dt);
+    const Vec3 vp{a[0], a[1], b[0]};
+    v[p] = vp;
+    w[p] = Vec3{b[1], c[0], c[1]};
+    const Vec3 xp = x[p] + dt * vp;
+    x[p] = xp;
+    max_d2 = std::max(max_d2, norm2(xp - ref[p]));
+  };
+
+  std::size_t c = cross_begin;
+  std::uint32_t done = p_begin;  // particles below it are integrated
+  const std::uint32_t k_end = pair_offset[p_end];
+  // Pair states beyond the L2 cache come from memory: the hardware prefetcher loses their
+  // stream among the many others of this loop (measured: 3-9 % at 20k spheres; a small cost
+  // where they fit in cache).
+  const bool prefetch_states = inter_.state.size() * sizeof(PairState) > kPrefetchStatesAbove;
+  for (std::uint32_t k0 = pair_offset[p_begin]; k0 < k_end; k0 += kChunk) {
+    const std::uint32_t k1 = std::min(k0 + kChunk, k_end);
+    if (prefetch_states) {
+      const char* next = reinterpret_cast<const char*>(st + k1);
+      const char* next_end = reinterpret_cast<const char*>(st + std::min(k1 + kChunk, k_end));
+      for (; next < next_end; next += 64) __builtin_prefetch(next, 1);
+    }
+
+    // Classify.
+    std::uint32_t n_touch = 0, n_bridged = 0;
+    for (std::uint32_t k = k0; k < k1; ++k) {
+      const std::uint32_t slot = k - k0, i = first[k], j = second[k];
+      if (j >= p_end) {  // a cross pair, computed before the sweep
+        out[slot] = cross_out[c++];
+        adds[slot] = true;
+        continue;
+      }
+      const double rsum = rad[i] + rad[j];
+      const double dist2 = norm2(x[j] - x[i]);
+      const bool touch = dist2 < rsum * rsum;
+      bool bridge = false;
+      if constexpr (kWet) {
+        // sphere_sphere_wet: a bridge forms at D <= 0 and persists until rupture.
+        bridge = st[k].has_bridge() || dist2 <= rsum * rsum;
+        if (bridge && !st[k].has_bridge()) {
+          st[k].flags |= PairState::kBridge;
+          ++created;
+        }
+        if (bridge) bridged[n_bridged++] = slot;
+      }
+      adds[slot] = touch || bridge;
+      if (touch) {
+        touch_pos[slot] = n_touch;
+        touching[n_touch++] = k;
+      } else {
+        // detail::separate(), storing only what changes (most listed pairs stay apart).
+        if (st[k].in_contact()) {
+          st[k].flags &= ~PairState::kInContact;
+          st[k].shear_force = Vec3{};
+          st[k].normal_force = 0.0;
+        }
+        if (bridge) out[slot] = PairForce{};
+      }
+    }
+    // Contacts, kW at a time; the last group is padded with repeats of its last pair.
+    if (n_touch > 0) {
+      for (std::uint32_t t = n_touch; t % kW != 0; ++t) touching[t] = touching[n_touch - 1];
+      for (std::uint32_t t = 0; t < n_touch; t += kW) {
+        std::uint32_t li[kW], lj[kW];
+        PairState* ls[kW];
+        PairForce* lo[kW];
+        for (int l = 0; l < kW; ++l) {
+          const std::uint32_t k = touching[t + l];
+          li[l] = first[k];
+          lj[l] = second[k];
+          ls[l] = st + k;
+          lo[l] = out + (k - k0);
+        }
+        lanes::touching_contacts<L>(x, v, w, rad, li, lj, ls, lo, law, dt, touch_dist + t,
+                                    touch_n + t);
+      }
+    }
+    // Bridges (their lookups back to back: independent, so they overlap in the core).
+    if constexpr (kWet) {
+      for (std::uint32_t b = 0; b < n_bridged; ++b) {
+        const std::uint32_t slot = bridged[b], k = k0 + slot, i = first[k], j = second[k];
+        const double rsum = rad[i] + rad[j];
+        double dist;
+        Vec3 n;
+        if (st[k].in_contact()) {
+          dist = touch_dist[touch_pos[slot]];
+          n = touch_n[touch_pos[slot]];
+        } else {
+          const Vec3 d = x[j] - x[i];
+          dist = std::sqrt(norm2(d));
+          n = (1.0 / dist) * d;
+        }
+        count(detail::bridge_update(dist, n, rsum, rad[i], rad[j], *table, suction_per_radius,
+                                    gamma, st[k], points[k], out[slot]));
+      }
+    }
+    // Sums in list order.
+    for (std::uint32_t k = k0; k < k1; ++k) {
+      const std::uint32_t slot = k - k0;
+      if (!adds[slot]) continue;
+      const std::uint32_t i = first[k], j = second[k];
+      const PairForce& o = out[slot];
+      f[i] += o.force;
+      tq[i] += (rad[i] - o.arm_reduction) * o.moment;
+      if (j < p_end) {
+        f[j] -= o.force;
+        tq[j] += (rad[j] - o.arm_reduction) * o.moment;
+      }
+    }
+    while (done < p_end && pair_offset[done + 1] <= k1) finish(done++);
+  }
+  while (done < p_end) finish(done++);
+  events.created += created;
+  events.ruptured += ruptured;
+  events.lookup_errors += errors;
+  events.deep_overlaps += deep;
+}
+
+// Wall forces (sums over the wall entries in list order), servo, wall motion, list check.
+void Simulation::advance_walls_() {
   for (auto& wl : box_.walls) {
     wl.force = 0.0;
     wl.stiffness = 0.0;
   }
+  const std::size_t nwall = inter_.wall_particle.size();
   for (std::size_t e = 0; e < nwall; ++e) {
-    if (!wst[e].in_contact()) continue;
-    Wall& wl = box_.walls[wi[e]];
-    wl.force += wst[e].normal_force;
-    wl.stiffness += law.normal_stiffness(2.0 * rad[wp[e]]);
+    const PairState& s = inter_.wall_state[e];
+    if (!s.in_contact()) continue;
+    Wall& wl = box_.walls[inter_.wall_index[e]];
+    wl.force += s.normal_force;
+    wl.stiffness += law_.normal_stiffness(2.0 * particles_.radius[inter_.wall_particle[e]]);
   }
+  servo_walls_();
+  const double dt = numerics_.time_step;
+  double max_wall = 0.0;
+  for (int k = 0; k < 6; ++k) {
+    Wall& wl = box_.walls[k];
+    wl.position += dt * wl.velocity;
+    max_wall = std::max(max_wall, std::abs(wl.position - reference_wall_[k]));
+  }
+  if (max_displacement_ + max_wall >= numerics_.verlet_skin) need_rebuild_ = true;
 }
 
 void Simulation::invalidate_bridge_points_() {
@@ -419,10 +717,13 @@ void Simulation::clear_capillarity() {
 
 std::int64_t Simulation::create_bridges_within_rupture() {
   if (!cap_.on()) throw std::logic_error("create_bridges_within_rupture: capillarity is off");
-  // The list must hold every pair within the (possibly just enlarged) interaction margin.
-  if (need_rebuild_) {
+  // The list must hold every pair within the (possibly just enlarged) interaction margin, also
+  // those without a bridge, which rebuilds normally leave out.
+  {
     const auto t0 = Clock::now();
+    list_margin_pairs_ = true;
     rebuild_neighbours_();
+    list_margin_pairs_ = false;
     timings_.neighbour_search += seconds_since(t0);
     ++timings_.rebuilds;
   }
@@ -471,58 +772,16 @@ void Simulation::servo_walls_() {
   }
 }
 
-void Simulation::integrate_() {
-  const std::size_t n = particles_.size();
-  const double dt = numerics_.time_step;
-  const double damping = numerics_.damping;
-  Vec3* x = particles_.position.data();
-  Vec3* v = particles_.velocity.data();
-  Vec3* w = particles_.angular_velocity.data();
-  const Vec3* f = particles_.force.data();
-  const Vec3* tq = particles_.torque.data();
-  const double* m = particles_.mass.data();
-  const double* inertia = particles_.inertia.data();
-  const Vec3* ref = reference_position_.data();
-  double max_d2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max       \
-                                                    : max_d2) \
-    num_threads(team_size(numerics_.threads))
-  for (std::size_t p = 0; p < n; ++p) {
-    const double im = 1.0 / m[p];
-    const double ii = 1.0 / inertia[p];
-    Vec3 vp = v[p], wp = w[p];
-    vp.x = damped_update(vp.x, f[p].x, im, damping, dt);
-    vp.y = damped_update(vp.y, f[p].y, im, damping, dt);
-    vp.z = damped_update(vp.z, f[p].z, im, damping, dt);
-    wp.x = damped_update(wp.x, tq[p].x, ii, damping, dt);
-    wp.y = damped_update(wp.y, tq[p].y, ii, damping, dt);
-    wp.z = damped_update(wp.z, tq[p].z, ii, damping, dt);
-    v[p] = vp;
-    w[p] = wp;
-    const Vec3 xp = x[p] + dt * vp;
-    x[p] = xp;
-    max_d2 = std::max(max_d2, norm2(xp - ref[p]));
-  }
-  double max_wall = 0.0;
-  for (int k = 0; k < 6; ++k) {
-    Wall& wl = box_.walls[k];
-    wl.position += dt * wl.velocity;
-    max_wall = std::max(max_wall, std::abs(wl.position - reference_wall_[k]));
-  }
-  const double max_d = std::sqrt(max_d2);
-  const double skin = numerics_.verlet_skin;
-  if (2.0 * max_d >= skin || max_d + max_wall >= skin) need_rebuild_ = true;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Binary state: magic, version, then each array as (count, raw bytes). Native endianness: the
 // file is meant to move between runs of the same build family, not between architectures.
 
 namespace {
 constexpr char kMagic[8] = {'D', 'E', 'M', 'S', 'T', 'A', 'T', 'E'};
-// Version 2: PairState gained bridge_force (72 bytes). Version 1 files (64-byte PairState, dry
-// runs) are still read.
-constexpr std::uint32_t kStateVersion = 2;
+// Version 2: PairState gained bridge_force (72 bytes). Version 3: the per-pair force outputs
+// and the per-particle entry lists, derived data of the force loop, are no longer stored.
+// Version 1 (64-byte PairState, dry runs) and 2 files are still read.
+constexpr std::uint32_t kStateVersion = 3;
 
 struct PairStateV1 {
   Vec3 shear_force;
@@ -591,13 +850,10 @@ void Simulation::save(std::ostream& os) const {
   put_vec(os, inter_.first);
   put_vec(os, inter_.second);
   put_vec(os, inter_.state);
-  put_vec(os, inter_.out);
   put_vec(os, inter_.wall_particle);
   put_vec(os, inter_.wall_index);
   put_vec(os, inter_.wall_state);
   put_vec(os, inter_.wall_out);
-  put_vec(os, inter_.adjacency_offset);
-  put_vec(os, inter_.adjacency);
   put(os, step_);
   put(os, time_);
   put_vec(os, reference_position_);
@@ -615,10 +871,13 @@ Simulation Simulation::load(std::istream& is) {
   get(is, version);
   get(is, pair_size);
   const bool v1 = version == 1 && pair_size == sizeof(PairStateV1);
-  if (!v1 && (version != kStateVersion || pair_size != sizeof(PairState)))
+  if (!v1 && ((version != 2 && version != kStateVersion) || pair_size != sizeof(PairState)))
     throw std::runtime_error("state file version " + std::to_string(version) +
-                             " not supported (expected 1 or " + std::to_string(kStateVersion) +
+                             " not supported (expected 1 to " + std::to_string(kStateVersion) +
                              ")");
+  const bool derived_lists = version < 3;  // pair outputs and entry lists, skipped
+  std::vector<PairForce> skipped_out;
+  std::vector<std::uint32_t> skipped_offset, skipped_entries;
   auto get_states = [&is, v1](std::vector<PairState>& states) {
     if (!v1) {
       get_vec(is, states);
@@ -669,13 +928,15 @@ Simulation Simulation::load(std::istream& is) {
   get_vec(is, s.inter_.first);
   get_vec(is, s.inter_.second);
   get_states(s.inter_.state);
-  get_vec(is, s.inter_.out);
+  if (derived_lists) get_vec(is, skipped_out);
   get_vec(is, s.inter_.wall_particle);
   get_vec(is, s.inter_.wall_index);
   get_states(s.inter_.wall_state);
   get_vec(is, s.inter_.wall_out);
-  get_vec(is, s.inter_.adjacency_offset);
-  get_vec(is, s.inter_.adjacency);
+  if (derived_lists) {
+    get_vec(is, skipped_offset);
+    get_vec(is, skipped_entries);
+  }
   get(is, s.step_);
   get(is, s.time_);
   get_vec(is, s.reference_position_);
@@ -685,15 +946,33 @@ Simulation Simulation::load(std::istream& is) {
   s.need_rebuild_ = rebuild != 0;
   const std::size_t n = p.position.size();
   // A state saved before its first step has no lists yet (they are built on the first step).
-  const bool unlisted = s.need_rebuild_ && s.inter_.adjacency_offset.empty() &&
-                        s.reference_position_.empty() && s.inter_.first.empty();
+  const Interactions& in = s.inter_;
+  const bool unlisted = s.need_rebuild_ && s.reference_position_.empty() && in.first.empty() &&
+                        in.wall_particle.empty();
   if (n == 0 || p.radius.size() != n || p.mass.size() != n || p.velocity.size() != n ||
       p.angular_velocity.size() != n || p.force.size() != n || p.torque.size() != n ||
-      p.inertia.size() != n ||
-      (!unlisted &&
-       (s.reference_position_.size() != n || s.inter_.adjacency_offset.size() != n + 1)) ||
-      s.inter_.state.size() != s.inter_.first.size())
+      p.inertia.size() != n || (!unlisted && s.reference_position_.size() != n) ||
+      in.second.size() != in.first.size() || in.state.size() != in.first.size() ||
+      in.wall_index.size() != in.wall_particle.size() ||
+      in.wall_state.size() != in.wall_particle.size() ||
+      in.wall_out.size() != in.wall_particle.size())
     throw std::runtime_error("state file inconsistent");
+  // The force loop relies on the list order: pairs by (first, second), first < second, walls
+  // by (particle, wall).
+  for (std::size_t k = 0; k < in.first.size(); ++k) {
+    const bool ordered = k == 0 || in.first[k - 1] < in.first[k] ||
+                         (in.first[k - 1] == in.first[k] && in.second[k - 1] < in.second[k]);
+    if (!ordered || in.first[k] >= in.second[k] || in.second[k] >= n)
+      throw std::runtime_error("state file corrupt (pair list)");
+  }
+  for (std::size_t e = 0; e < in.wall_particle.size(); ++e) {
+    const bool ordered =
+        e == 0 || in.wall_particle[e - 1] < in.wall_particle[e] ||
+        (in.wall_particle[e - 1] == in.wall_particle[e] && in.wall_index[e - 1] < in.wall_index[e]);
+    if (!ordered || in.wall_particle[e] >= n || in.wall_index[e] >= 6)
+      throw std::runtime_error("state file corrupt (wall list)");
+  }
+  s.index_interactions_();
   return s;
 }
 

@@ -317,10 +317,12 @@ TEST_F(Wet, BridgeFormsAtContactPersistsAfterSeparationBreaksAtRuptureAndReforms
     sim.step();
     return pair(sim);
   };
+  // A pair without a bridge is listed only within contact reach (it cannot interact
+  // otherwise), so "no bridge" may also be "not listed".
+  auto bridged = [](const PairState* s) { return s != nullptr && s->has_bridge(); };
   // Within the rupture distance but never touched: no bridge.
   const PairState* s = at(0.5 * d_rupt);
-  ASSERT_NE(s, nullptr);          // listed (within the interaction margin) ...
-  EXPECT_FALSE(s->has_bridge());  // ... but dry
+  EXPECT_FALSE(bridged(s));
   EXPECT_EQ(sim.particles().force[0].x, 0.0);
   // Touching: it forms.
   s = at(-1e-3);
@@ -340,7 +342,8 @@ TEST_F(Wet, BridgeFormsAtContactPersistsAfterSeparationBreaksAtRuptureAndReforms
   EXPECT_EQ(sim.particles().force[0].x, 0.0);
   // Back within the rupture distance: still dry until the next contact.
   s = at(0.5 * d_rupt);
-  EXPECT_FALSE(s->has_bridge());
+  EXPECT_FALSE(bridged(s));
+  EXPECT_EQ(sim.particles().force[0].x, 0.0);
   s = at(0.0);  // D = 0 counts as touching
   EXPECT_TRUE(s->has_bridge());
   EXPECT_EQ(sim.capillary_counters().created, 2);
@@ -378,6 +381,35 @@ TEST_F(Wet, BridgeSurvivesListRebuildsOnlyWhenTheMarginCoversRupture) {
       EXPECT_EQ(sim.capillary_counters().lost_on_rebuild, 1);
     }
   }
+}
+
+// The interaction margin is for bridges: a pair without one is listed only within contact reach
+// (the skin), so the wet list is about as long as the dry one; with a bridge it stays listed up
+// to rupture; create_bridges_within_rupture() lists (and bridges) every pair within the margin.
+TEST_F(Wet, OnlyBridgedPairsAreListedBeyondContactReach) {
+  const double ra = 11.0e-6, rb = 12.0e-6;
+  double d_rupt = 0.0;
+  ASSERT_EQ(setup_.table->rupture_gap(rb / ra, spec_.suction_at(0.0) / spec_.surface_tension * ra,
+                                      d_rupt),
+            tables::LookupStatus::kOk);
+  ASSERT_GT(0.5 * d_rupt, 2.0 * 0.02);  // well beyond the skin of two_spheres()
+  Simulation sim = two_spheres(ra, rb, 0.5 * d_rupt * ra);
+  sim.step();
+  EXPECT_EQ(pair(sim), nullptr);  // within the margin, no bridge: not listed
+  place(sim, -1e-3 * ra);
+  sim.step();
+  ASSERT_NE(pair(sim), nullptr);
+  EXPECT_TRUE(pair(sim)->has_bridge());
+  place(sim, 0.5 * d_rupt * ra);
+  sim.step();
+  ASSERT_NE(pair(sim), nullptr);  // with its bridge: listed
+  EXPECT_TRUE(pair(sim)->has_bridge());
+
+  Simulation fresh = two_spheres(ra, rb, 0.5 * d_rupt * ra);
+  EXPECT_EQ(fresh.create_bridges_within_rupture(), 1);
+  fresh.step();
+  ASSERT_NE(pair(fresh), nullptr);
+  EXPECT_TRUE(pair(fresh)->has_bridge());
 }
 
 std::string wet_scene_text(const std::string& state, const std::string& table, double skin,

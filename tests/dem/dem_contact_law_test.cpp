@@ -3,8 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <numbers>
+#include <random>
+#include <vector>
 
+#include "dem/contact_lanes.hpp"
 #include "dem/model.hpp"
 
 namespace dem {
@@ -162,6 +167,107 @@ TEST(ShearSpring, TwistsWithTheMeanSpinAboutTheNormal) {
   EXPECT_NEAR(s.shear_force.y, f0 * std::cos(angle), 2e-7 * f0);
   EXPECT_NEAR(s.shear_force.z, f0 * std::sin(angle), 2e-7 * f0);
   EXPECT_NEAR(norm(s.shear_force), f0, 1e-12 * f0);
+}
+
+// The engine computes touching pairs with the lane kernels (contact_lanes.hpp); they must give
+// the scalar kernel's results bit for bit, in every branch: new and continuing contacts,
+// sticking and sliding springs, μ = 0, 0.5 and ∞.
+template <class L>
+void expect_lanes_match_scalar_kernel() {
+  constexpr int kW = lanes::kWidth<L>;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto vec = [&](double scale) { return Vec3{scale * u(rng), scale * u(rng), scale * u(rng)}; };
+  const double dt = 1e-7;
+  int kept = 0, fresh = 0, sliding = 0;
+  for (double friction : {0.0, 0.5, std::numeric_limits<double>::infinity()}) {
+    ContactLaw law = paper_law();
+    law.friction = friction;
+    for (int trial = 0; trial < 200; ++trial) {
+      std::vector<Vec3> x(2 * kW), v(2 * kW), w(2 * kW);
+      std::vector<double> rad(2 * kW);
+      std::uint32_t li[kW], lj[kW];
+      PairState s[kW], s_ref[kW];
+      PairForce o[kW], o_ref[kW];
+      PairState* ps[kW];
+      PairForce* po[kW];
+      for (int l = 0; l < kW; ++l) {
+        li[l] = 2 * l;
+        lj[l] = 2 * l + 1;
+        rad[li[l]] = 11e-6 + 1e-6 * u(rng);
+        rad[lj[l]] = 11e-6 + 1e-6 * u(rng);
+        x[li[l]] = vec(1e-4);
+        const Vec3 dir = (1.0 / norm(vec(1.0))) * vec(1.0);
+        const Vec3 n = (1.0 / norm(dir)) * dir;
+        x[lj[l]] = x[li[l]] + (rad[li[l]] + rad[lj[l]]) * (1.0 - 1e-3 * (0.5 + 0.5 * u(rng))) * n;
+        v[li[l]] = vec(0.1);
+        v[lj[l]] = vec(0.1);
+        w[li[l]] = vec(1e4);
+        w[lj[l]] = vec(1e4);
+        if (trial % 4 != 0) {  // a continuing contact: old normal nearby, spring in its plane
+          const Vec3 n_old = (1.0 / norm(n + vec(1e-3))) * (n + vec(1e-3));
+          Vec3 fs = vec(trial % 3 == 0 ? 1.0 : 1e-4);  // large springs slide
+          fs -= dot(fs, n_old) * n_old;
+          s[l].shear_force = fs;
+          s[l].normal = n_old;
+          s[l].flags = PairState::kInContact;
+        }
+        s_ref[l] = s[l];
+        ps[l] = s + l;
+        po[l] = o + l;
+      }
+      double dist[kW];
+      Vec3 n_out[kW];
+      lanes::touching_contacts<L>(x.data(), v.data(), w.data(), rad.data(), li, lj, ps, po, law, dt,
+                                  dist, n_out);
+      for (int l = 0; l < kW; ++l) {
+        const int i = li[l], j = lj[l];
+        (s_ref[l].in_contact() ? kept : fresh) += 1;
+        sphere_sphere_contact(x[i], x[j], v[i], v[j], w[i], w[j], rad[i], rad[j], law, dt, s_ref[l],
+                              o_ref[l]);
+        // A capped spring sits on the Coulomb limit (to rounding).
+        const double limit = law.friction * s_ref[l].normal_force;
+        sliding += friction == 0.5 && norm(s_ref[l].shear_force) >= (1.0 - 1e-9) * limit;
+        ASSERT_TRUE(s_ref[l].in_contact());
+        EXPECT_EQ(std::memcmp(&s[l], &s_ref[l], sizeof(PairState)), 0) << "state, lane " << l;
+        EXPECT_EQ(std::memcmp(&o[l], &o_ref[l], sizeof(PairForce)), 0) << "force, lane " << l;
+        const double dist_ref = std::sqrt(norm2(x[j] - x[i]));
+        EXPECT_EQ(dist[l], dist_ref);
+        const Vec3 n_ref = (1.0 / dist_ref) * (x[j] - x[i]);
+        EXPECT_EQ(std::memcmp(&n_out[l], &n_ref, sizeof(Vec3)), 0);
+      }
+    }
+  }
+  EXPECT_GT(kept, 100);
+  EXPECT_GT(fresh, 100);
+  EXPECT_GT(sliding, 20);
+}
+
+TEST(Lanes, TwoLaneContactKernelMatchesTheScalarKernelBitForBit) {
+  expect_lanes_match_scalar_kernel<lanes::Lane2>();
+}
+#if defined(__AVX__)
+TEST(Lanes, FourLaneContactKernelMatchesTheScalarKernelBitForBit) {
+  expect_lanes_match_scalar_kernel<lanes::Lane4>();
+}
+#endif
+
+TEST(Lanes, DampedVelocityMatchesTheScalarFormBitForBit) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (double damping : {0.0, 0.05, 0.7})
+    for (int trial = 0; trial < 1000; ++trial) {
+      // Every sign of s = f (v + dt f / 2m), zero included.
+      const double v0 = trial % 5 == 0 ? 0.0 : u(rng), v1 = u(rng);
+      const double f0 = trial % 7 == 0 ? 0.0 : 1e-6 * u(rng), f1 = 1e-6 * u(rng);
+      const double im0 = 1e9 * (1.5 + u(rng)), im1 = 1e9 * (1.5 + u(rng)), dt = 1e-7;
+      const lanes::Lane2 r = lanes::damped_velocity(lanes::Lane2{v0, v1}, lanes::Lane2{f0, f1},
+                                                    lanes::Lane2{im0, im1}, damping, dt);
+      const double e0 = damped_velocity(v0, f0, im0, damping, dt);
+      const double e1 = damped_velocity(v1, f1, im1, damping, dt);
+      EXPECT_EQ(std::memcmp(&r[0], &e0, sizeof(double)), 0) << v0 << " " << f0;
+      EXPECT_EQ(std::memcmp(&r[1], &e1, sizeof(double)), 0) << v1 << " " << f1;
+    }
 }
 
 }  // namespace

@@ -62,38 +62,17 @@ inline constexpr unsigned kError = 4u;        ///< no force: the lookup failed
 inline constexpr unsigned kDeepOverlap = 8u;  ///< overlap deeper than tabulated (value held)
 }  // namespace bridge_event
 
-/// A sphere pair (i first, j second) of a wet run: the contact of sphere_sphere_contact (same
-/// results bit for bit) plus its capillary bridge. A bridge forms when the spheres touch
-/// (D <= 0), is deleted beyond the interpolated rupture gap, and otherwise adds the table force
-/// F (attractive, along the branch) to `out`. `point` caches the (r, s) half of the lookup for
-/// this pair; it is prepared when its status is not kOk (first bridge of the pair, or suction
-/// changed). `suction_per_radius` = u_c/γ (1/m), so that s = suction_per_radius · R1; γ in
-/// N/m. Never throws or allocates.
-[[gnu::always_inline]] inline unsigned sphere_sphere_wet(
-    const Vec3& xi, const Vec3& xj, const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj,
-    double ri, double rj, const ContactLaw& law, double dt, const tables::Interpolator& table,
-    double suction_per_radius, double surface_tension, PairState& s, tables::PairPoint& point,
-    PairForce& out) {
-  const Vec3 d = xj - xi;
-  const double rsum = ri + rj;
-  const double dist2 = norm2(d);
+namespace detail {
+/// The bridge half of sphere_sphere_wet(), for a pair that has a bridge (set by the caller):
+/// centre distance `dist` (m), unit normal n (i -> j), radius sum `rsum` = ri + rj; `out` holds
+/// the contact part. Deletes the bridge beyond rupture, otherwise adds its force to `out`.
+[[gnu::always_inline]] inline unsigned bridge_update(double dist, const Vec3& n, double rsum,
+                                                     double ri, double rj,
+                                                     const tables::Interpolator& table,
+                                                     double suction_per_radius,
+                                                     double surface_tension, PairState& s,
+                                                     tables::PairPoint& point, PairForce& out) {
   unsigned event = 0;
-  if (!(s.flags & PairState::kBridge)) {
-    if (dist2 > rsum * rsum) {  // D > 0 and no bridge: a bridge only forms at contact
-      detail::separate(s, out);
-      return event;
-    }
-    s.flags |= PairState::kBridge;
-    event = bridge_event::kCreated;
-  }
-  // One square root and one normal for the contact and the bridge.
-  const double dist = std::sqrt(dist2);
-  const Vec3 n = (1.0 / dist) * d;
-  if (dist2 < rsum * rsum) {
-    detail::touching_contact(n, dist, vi, vj, wi, wj, ri, rj, law, dt, s, out);
-  } else {
-    detail::separate(s, out);
-  }
   const double r1 = ri < rj ? ri : rj;
   if (point.status != tables::LookupStatus::kOk)
     point = table.prepare(ri < rj ? rj / ri : ri / rj, suction_per_radius * r1);
@@ -121,6 +100,44 @@ inline constexpr unsigned kDeepOverlap = 8u;  ///< overlap deeper than tabulated
   s.bridge_force = fc;
   out.force += fc * n;  // on i, towards j: attractive
   return event;
+}
+}  // namespace detail
+
+/// A sphere pair (i first, j second) of a wet run: the contact of sphere_sphere_contact (same
+/// results bit for bit) plus its capillary bridge. A bridge forms when the spheres touch
+/// (D <= 0), is deleted beyond the interpolated rupture gap, and otherwise adds the table force
+/// F (attractive, along the branch) to `out`. `point` caches the (r, s) half of the lookup for
+/// this pair; it is prepared when its status is not kOk (first bridge of the pair, or suction
+/// changed). `suction_per_radius` = u_c/γ (1/m), so that s = suction_per_radius · R1; γ in
+/// N/m. Never throws or allocates. (The engine runs the same two halves, the contact part for
+/// several pairs at once: contact_lanes.hpp.)
+[[gnu::always_inline]] inline unsigned sphere_sphere_wet(
+    const Vec3& xi, const Vec3& xj, const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj,
+    double ri, double rj, const ContactLaw& law, double dt, const tables::Interpolator& table,
+    double suction_per_radius, double surface_tension, PairState& s, tables::PairPoint& point,
+    PairForce& out) {
+  const Vec3 d = xj - xi;
+  const double rsum = ri + rj;
+  const double dist2 = norm2(d);
+  unsigned event = 0;
+  if (!(s.flags & PairState::kBridge)) {
+    if (dist2 > rsum * rsum) {  // D > 0 and no bridge: a bridge only forms at contact
+      detail::separate(s, out);
+      return event;
+    }
+    s.flags |= PairState::kBridge;
+    event = bridge_event::kCreated;
+  }
+  // One square root and one normal for the contact and the bridge.
+  const double dist = std::sqrt(dist2);
+  const Vec3 n = (1.0 / dist) * d;
+  if (dist2 < rsum * rsum) {
+    detail::touching_contact(n, dist, vi, vj, wi, wj, ri, rj, law, dt, s, out);
+  } else {
+    detail::separate(s, out);
+  }
+  return event | detail::bridge_update(dist, n, rsum, ri, rj, table, suction_per_radius,
+                                       surface_tension, s, point, out);
 }
 
 }  // namespace dem

@@ -112,18 +112,23 @@ struct PairForce {
 };
 
 namespace detail {
+// rotate_between and twist are templates over the vector type so that the lane kernels
+// (contact_lanes.hpp, V = several contacts per instruction) share their exact expressions.
+
 /// Rotates v (assumed orthogonal to a) by the minimal rotation taking unit a onto unit b.
-inline Vec3 rotate_between(const Vec3& v, const Vec3& a, const Vec3& b) {
-  const Vec3 k = cross(a, b);
-  const double c = dot(a, b);
+template <class V>
+inline V rotate_between(const V& v, const V& a, const V& b) {
+  const V k = cross(a, b);
+  const auto c = dot(a, b);
   // Rodrigues with sin/cos eliminated: exact rotation for c > -1 (a contact never flips).
   return c * v + cross(k, v) + (dot(k, v) / (1.0 + c)) * k;
 }
 /// Rotates v (orthogonal to unit n) about n by about angle theta, exactly norm preserving
 /// (Cayley form, angle error theta^3/12), cheaper than sin/cos.
-inline Vec3 twist(const Vec3& v, const Vec3& n, double theta) {
-  const double t = 0.5 * theta;
-  const double inv = 1.0 / (1.0 + t * t);
+template <class V, class T>
+inline V twist(const V& v, const V& n, T theta) {
+  const T t = 0.5 * theta;
+  const T inv = 1.0 / (1.0 + t * t);
   return ((1.0 - t * t) * inv) * v + (2.0 * t * inv) * cross(n, v);
 }
 inline void update_shear(PairState& s, const Vec3& n, const Vec3& v_rel, double kt, double coulomb,
@@ -176,6 +181,15 @@ namespace detail {
   out.arm_reduction = h;
 }
 }  // namespace detail
+
+/// One leapfrog update of a velocity component v (m/s, or rad/s) under the force f (N, or N m)
+/// with Cundall local damping (Yade's NewtonIntegrator form: the force is reduced by
+/// damping * |f| against the sign of the mid-step velocity); inv_m = 1/m (or 1/I), dt in s.
+inline double damped_velocity(double v, double f, double inv_m, double damping, double dt) {
+  const double s = f * (v + 0.5 * dt * f * inv_m);
+  const double sign = static_cast<double>((s > 0.0) - (s < 0.0));  // branch-free
+  return v + dt * inv_m * f * (1.0 - damping * sign);
+}
 
 /// Sphere-sphere contact (i first, j second). Updates the pair state and writes the force on i.
 /// Positions x(t) and half-step velocities; dt in s. Never throws or allocates.

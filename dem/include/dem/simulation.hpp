@@ -17,19 +17,22 @@ struct Numerics {
   double damping = 0.05;            ///< Cundall local damping coefficient, [0, 1)
   double verlet_skin = 0.0;         ///< m, extra search distance; the list is rebuilt when
                                     ///< displacements could have consumed it
-  double interaction_margin = 0.0;  ///< m, gap below which a pair interacts (dry: 0; wet: the
-                                    ///< bridge rupture distance); such pairs never leave the list
+  double interaction_margin = 0.0;  ///< m, gap below which a pair with a bridge interacts (dry:
+                                    ///< 0; wet: the bridge rupture distance); such pairs never
+                                    ///< leave the list
   double servo_gain = 0.25;         ///< fraction of the force error corrected per step, (0, 1]
   int threads = 0;                  ///< OpenMP threads, 0 = OpenMP default
 };
 
-/// Interaction lists. Pairs are sorted by (first, second) with first < second; wall entries by
-/// (particle, wall). States persist across rebuilds for pairs found again.
+/// Interaction lists, made at each rebuild: the sphere pairs that may touch before the next one
+/// (gap < skin), plus those with a capillary bridge up to gap < margin + skin; the sphere-wall
+/// entries with gap < skin. Pairs are sorted by (first, second) with first < second, wall
+/// entries by (particle, wall): the force loop relies on this order. States persist across
+/// rebuilds for pairs found again.
 struct Interactions {
   std::vector<std::uint32_t> first;
   std::vector<std::uint32_t> second;
   std::vector<PairState> state;
-  std::vector<PairForce> out;
   /// Per pair, the cached (r, s) half of its bridge lookup (wet runs only; empty when dry).
   /// Derived data: carried over on rebuilds, not saved, re-prepared when u_c changes.
   std::vector<tables::PairPoint> bridge_point;
@@ -39,17 +42,17 @@ struct Interactions {
   std::vector<PairState> wall_state;
   std::vector<PairForce> wall_out;
 
-  /// Per-particle entries (CSR): code = (index << 2) | role, role 0/1 = first/second of pair
-  /// `index`, 2 = wall entry `index`. Fixed order makes the force sums deterministic.
-  std::vector<std::uint32_t> adjacency_offset;
-  std::vector<std::uint32_t> adjacency;
+  /// Derived (not saved): pairs with first == p are [pair_offset[p], pair_offset[p + 1]), wall
+  /// entries of particle p are [wall_offset[p], wall_offset[p + 1]).
+  std::vector<std::uint32_t> pair_offset;
+  std::vector<std::uint32_t> wall_offset;
 };
 
 /// Accumulated wall-clock seconds per phase.
 struct Timings {
   double neighbour_search = 0.0;
-  double forces = 0.0;
-  double integration = 0.0;
+  double forces = 0.0;       ///< the particle pass: contact forces and the particles' leapfrog
+  double integration = 0.0;  ///< the walls: their forces, servo and motion
   std::int64_t rebuilds = 0;
 };
 
@@ -71,7 +74,10 @@ class Simulation {
 
   const Particles& particles() const { return particles_; }
   /// Mutable access for set-up and tests; call invalidate_neighbours() after moving spheres.
-  Particles& mutable_particles() { return particles_; }
+  Particles& mutable_particles() {
+    particles_changed_ = true;  // masses may change
+    return particles_;
+  }
   const Box& box() const { return box_; }
   Box& mutable_box() { return box_; }
   const ContactLaw& law() const { return law_; }
@@ -121,9 +127,15 @@ class Simulation {
 
  private:
   void rebuild_neighbours_();
-  void compute_forces_();
+  void index_interactions_();
+  void plan_threads_(int threads);
+  void advance_particles_();
+  template <bool kWet>
+  void advance_range_(std::uint32_t p_begin, std::uint32_t p_end, std::size_t n_cross,
+                      std::size_t cross_begin, std::size_t cross_end, double& max_d2,
+                      CapillaryCounters& events);
+  void advance_walls_();
   void servo_walls_();
-  void integrate_();
   void invalidate_bridge_points_();
 
   Particles particles_;
@@ -140,11 +152,26 @@ class Simulation {
   std::vector<Vec3> reference_position_;
   std::array<double, 6> reference_wall_{};
   bool need_rebuild_ = true;
+  bool list_margin_pairs_ = false;  // the next rebuild lists every pair within the margin
+  double max_displacement_ = 0.0;   // m, largest particle displacement since the last rebuild
+  // 1/m and 1/I per particle, remade when the particles may have changed.
+  std::vector<double> inv_mass_, inv_inertia_;
+  bool particles_changed_ = true;
 
   // Rebuild scratch, kept to avoid reallocation.
   Interactions scratch_;
   std::vector<std::uint32_t> cell_start_, cell_particle_, cell_of_;
   std::vector<std::vector<std::uint32_t>> thread_pairs_;
+
+  // Thread plan of the particle pass (advance_particles_), remade after a rebuild or a change of
+  // team size: thread t owns particles [thread_begin_[t], thread_begin_[t + 1]); cross_pair_
+  // lists, in pair order, the pairs whose second particle belongs to a later thread than the
+  // first (their forces are computed before the pass, into cross_out_).
+  int planned_threads_ = 0;
+  std::vector<std::uint32_t> thread_begin_;
+  std::vector<std::uint32_t> cross_pair_;
+  std::vector<std::size_t> thread_cross_begin_;
+  std::vector<PairForce> cross_out_;
 
   Timings timings_;
 };
