@@ -178,12 +178,12 @@ void Simulation::rebuild_neighbours_() {
   const std::size_t np = nw.first.size();
   const std::size_t np_old = inter_.first.size();
   const bool wet = cap_.on();
-  const bool old_points = wet && inter_.bridge_point.size() == np_old;
+  const bool old_points = wet && inter_.bridge_lookup.size() == np_old;
   nw.state.assign(np, PairState{});
   if (wet) {
-    nw.bridge_point.assign(np, tables::PairPoint{});
+    nw.bridge_lookup.assign(np, BridgeLookup{});
   } else {
-    nw.bridge_point.clear();
+    nw.bridge_lookup.clear();
   }
   // A bridge whose pair leaves the list is beyond its rupture gap when the margin covers
   // rupture (it moved out within the last step, before the force loop could delete it): a
@@ -193,7 +193,7 @@ void Simulation::rebuild_neighbours_() {
     if (!inter_.state[k].has_bridge()) return;
     const std::uint32_t i = inter_.first[k], j = inter_.second[k];
     const double r1 = std::min(rad[i], rad[j]);
-    tables::PairPoint point = old_points ? inter_.bridge_point[k] : tables::PairPoint{};
+    tables::PairPoint point = old_points ? inter_.bridge_lookup[k].point : tables::PairPoint{};
     if (point.status != tables::LookupStatus::kOk)
       point = cap_.table->prepare(std::max(rad[i], rad[j]) / r1,
                                   cap_.suction / cap_.surface_tension * r1);
@@ -228,11 +228,11 @@ void Simulation::rebuild_neighbours_() {
     nw.first[kept] = nw.first[a];
     nw.second[kept] = j;
     if (found) {
-      if (old_points) nw.bridge_point[kept] = inter_.bridge_point[old_k];
+      if (old_points) nw.bridge_lookup[kept] = inter_.bridge_lookup[old_k];
       nw.state[kept] = inter_.state[old_k++];
     } else {
       nw.state[kept] = PairState{};
-      if (wet) nw.bridge_point[kept] = tables::PairPoint{};
+      if (wet) nw.bridge_lookup[kept] = BridgeLookup{};
     }
     ++kept;
   }
@@ -241,7 +241,7 @@ void Simulation::rebuild_neighbours_() {
   nw.first.resize(kept);
   nw.second.resize(kept);
   nw.state.resize(kept);
-  if (wet) nw.bridge_point.resize(kept);
+  if (wet) nw.bridge_lookup.resize(kept);
   cap_counters_.lost_on_rebuild += lost;
   cap_counters_.ruptured += ruptured;
 
@@ -383,7 +383,7 @@ void Simulation::advance_particles_() {
   }
   const std::size_t n_cross = cross_pair_.size();
   const bool wet = cap_.on();
-  if (wet && inter_.bridge_point.size() != inter_.first.size()) invalidate_bridge_points_();
+  if (wet && inter_.bridge_lookup.size() != inter_.first.size()) invalidate_bridge_lookups_();
   double max_d2 = 0.0;
   std::int64_t created = 0, ruptured = 0, errors = 0, deep = 0;
 #pragma omp parallel num_threads(nt) reduction(max : max_d2) \
@@ -464,7 +464,7 @@ void Simulation::advance_range_(std::uint32_t p_begin, std::uint32_t p_end, std:
   const double damping = numerics_.damping;
   const Box& box = box_;
   const tables::Interpolator* table = cap_.table.get();
-  tables::PairPoint* points = inter_.bridge_point.data();
+  BridgeLookup* lookups = inter_.bridge_lookup.data();
   const double suction_per_radius = kWet ? cap_.suction / cap_.surface_tension : 0.0;
   const double gamma = cap_.surface_tension;
 
@@ -494,7 +494,7 @@ void Simulation::advance_range_(std::uint32_t p_begin, std::uint32_t p_end, std:
       const std::uint32_t k = cross[c], i = first[k], j = second[k];
       if constexpr (kWet) {
         count(sphere_sphere_wet(x[i], x[j], v[i], v[j], w[i], w[j], rad[i], rad[j], law, dt, *table,
-                                suction_per_radius, gamma, st[k], points[k], cross_out[c]));
+                                suction_per_radius, gamma, st[k], lookups[k], cross_out[c]));
       } else {
         sphere_sphere_contact(x[i], x[j], v[i], v[j], w[i], w[j], rad[i], rad[j], law, dt, st[k],
                               cross_out[c]);
@@ -630,7 +630,7 @@ void Simulation::advance_range_(std::uint32_t p_begin, std::uint32_t p_end, std:
           n = (1.0 / dist) * d;
         }
         count(detail::bridge_update(dist, n, rsum, rad[i], rad[j], *table, suction_per_radius,
-                                    gamma, st[k], points[k], out[slot]));
+                                    gamma, st[k], lookups[k], out[slot]));
       }
     }
     // Sums in list order.
@@ -680,9 +680,9 @@ void Simulation::advance_walls_() {
   if (max_displacement_ + max_wall >= numerics_.verlet_skin) need_rebuild_ = true;
 }
 
-void Simulation::invalidate_bridge_points_() {
+void Simulation::invalidate_bridge_lookups_() {
   // Status kOutOfRange (the value-initialised PairPoint) makes the kernel prepare it again.
-  inter_.bridge_point.assign(inter_.first.size(), tables::PairPoint{});
+  inter_.bridge_lookup.assign(inter_.first.size(), BridgeLookup{});
 }
 
 void Simulation::set_capillarity(std::shared_ptr<const tables::Interpolator> table,
@@ -695,7 +695,7 @@ void Simulation::set_capillarity(std::shared_ptr<const tables::Interpolator> tab
   cap_.table = std::move(table);
   cap_.surface_tension = surface_tension;
   cap_.suction = suction;
-  invalidate_bridge_points_();
+  invalidate_bridge_lookups_();
 }
 
 void Simulation::set_suction(double suction) {
@@ -703,12 +703,12 @@ void Simulation::set_suction(double suction) {
     throw std::invalid_argument("set_suction: suction must be >= 0");
   if (suction == cap_.suction) return;
   cap_.suction = suction;
-  invalidate_bridge_points_();
+  invalidate_bridge_lookups_();
 }
 
 void Simulation::clear_capillarity() {
   cap_ = Capillarity{};
-  inter_.bridge_point.clear();
+  inter_.bridge_lookup.clear();
   for (PairState& s : inter_.state) {
     s.flags &= ~(PairState::kBridge | PairState::kBridgeError);
     s.bridge_force = 0.0;
@@ -727,7 +727,7 @@ std::int64_t Simulation::create_bridges_within_rupture() {
     timings_.neighbour_search += seconds_since(t0);
     ++timings_.rebuilds;
   }
-  if (inter_.bridge_point.size() != inter_.first.size()) invalidate_bridge_points_();
+  if (inter_.bridge_lookup.size() != inter_.first.size()) invalidate_bridge_lookups_();
   const tables::Interpolator& table = *cap_.table;
   const auto& x = particles_.position;
   const auto& rad = particles_.radius;
@@ -737,10 +737,13 @@ std::int64_t Simulation::create_bridges_within_rupture() {
     if (s.has_bridge()) continue;
     const std::uint32_t i = inter_.first[k], j = inter_.second[k];
     const double r1 = std::min(rad[i], rad[j]);
-    tables::PairPoint& point = inter_.bridge_point[k];
-    if (point.status != tables::LookupStatus::kOk)
+    BridgeLookup& lookup = inter_.bridge_lookup[k];
+    tables::PairPoint& point = lookup.point;
+    if (point.status != tables::LookupStatus::kOk) {
       point =
           table.prepare(std::max(rad[i], rad[j]) / r1, cap_.suction / cap_.surface_tension * r1);
+      lookup.cell = tables::GapCell{};
+    }
     if (point.status != tables::LookupStatus::kOk) continue;
     // The persistence test of the force loop, so a bridge formed here survives its first step.
     const double gap = (norm(x[j] - x[i]) - rad[i] - rad[j]) / r1;

@@ -450,6 +450,11 @@ LookupStatus Interpolator::force(const PairPoint& pair, double d, double& force)
   return TABLES_DISPATCH(force_pair, t_, pair, d, force);
 }
 
+LookupStatus Interpolator::force(const PairPoint& pair, GapCell& cell, double d,
+                                 double& force) const noexcept {
+  return TABLES_DISPATCH(force_cell, t_, pair, cell, d, force);
+}
+
 LookupStatus Interpolator::force(double r, double s, double d, double& force) const noexcept {
   return TABLES_DISPATCH(force_rsd, t_, r, s, d, force);
 }

@@ -145,9 +145,10 @@ TABLES_HOT double contract_rs(const double* q, std::size_t m_s, const double* wr
 #endif
 }
 
-/// Force alone: the 4 gap nodes of a stencil row are adjacent, lanes = k.
-TABLES_HOT double contract_single(const double* p, std::size_t stride_r, std::size_t stride_s,
-                                  const double* wr, const double* ws, const double* ww) noexcept {
+/// Force alone, the (r, s) half: h[k] = Σ_i wr_i Σ_j ws_j f_ijk at the 4 gap
+/// nodes k of the stencil (adjacent in a row, lanes = k).
+TABLES_HOT void contract_column(const double* p, std::size_t stride_r, std::size_t stride_s,
+                                const double* wr, const double* ws, double* h) noexcept {
 #if TABLES_KERNELS_AVX2
   const __m256d s0 = _mm256_set1_pd(ws[0]), s1 = _mm256_set1_pd(ws[1]), s2 = _mm256_set1_pd(ws[2]),
                 s3 = _mm256_set1_pd(ws[3]);
@@ -157,9 +158,8 @@ TABLES_HOT double contract_single(const double* p, std::size_t stride_r, std::si
     g[i] = fused_pair_sum(s0, _mm256_loadu_pd(q), s1, _mm256_loadu_pd(q + stride_s), s2,
                           _mm256_loadu_pd(q + 2 * stride_s), s3, _mm256_loadu_pd(q + 3 * stride_s));
   }
-  const __m256d h = fused_pair_sum(_mm256_set1_pd(wr[0]), g[0], _mm256_set1_pd(wr[1]), g[1],
-                                   _mm256_set1_pd(wr[2]), g[2], _mm256_set1_pd(wr[3]), g[3]);
-  return fused_dot4(ww, h);
+  _mm256_storeu_pd(h, fused_pair_sum(_mm256_set1_pd(wr[0]), g[0], _mm256_set1_pd(wr[1]), g[1],
+                                     _mm256_set1_pd(wr[2]), g[2], _mm256_set1_pd(wr[3]), g[3]));
 #elif defined(__SSE2__)
   const __m128d s0 = _mm_set1_pd(ws[0]), s1 = _mm_set1_pd(ws[1]), s2 = _mm_set1_pd(ws[2]),
                 s3 = _mm_set1_pd(ws[3]);
@@ -173,14 +173,9 @@ TABLES_HOT double contract_single(const double* p, std::size_t stride_r, std::si
   }
   const __m128d r0 = _mm_set1_pd(wr[0]), r1 = _mm_set1_pd(wr[1]), r2 = _mm_set1_pd(wr[2]),
                 r3 = _mm_set1_pd(wr[3]);
-  const __m128d h_lo = pair_sum(r0, g_lo[0], r1, g_lo[1], r2, g_lo[2], r3, g_lo[3]);
-  const __m128d h_hi = pair_sum(r0, g_hi[0], r1, g_hi[1], r2, g_hi[2], r3, g_hi[3]);
-  alignas(16) double t[4];
-  _mm_store_pd(t, _mm_mul_pd(_mm_loadu_pd(ww), h_lo));
-  _mm_store_pd(t + 2, _mm_mul_pd(_mm_loadu_pd(ww + 2), h_hi));
-  return (t[0] + t[1]) + (t[2] + t[3]);
+  _mm_storeu_pd(h, pair_sum(r0, g_lo[0], r1, g_lo[1], r2, g_lo[2], r3, g_lo[3]));
+  _mm_storeu_pd(h + 2, pair_sum(r0, g_hi[0], r1, g_hi[1], r2, g_hi[2], r3, g_hi[3]));
 #else
-  double h[4];
   for (std::size_t k = 0; k < 4; ++k) {
     double g[4];
     for (std::size_t i = 0; i < 4; ++i) {
@@ -190,8 +185,29 @@ TABLES_HOT double contract_single(const double* p, std::size_t stride_r, std::si
     }
     h[k] = (wr[0] * g[0] + wr[1] * g[1]) + (wr[2] * g[2] + wr[3] * g[3]);
   }
+#endif
+}
+
+/// Force alone, the gap half: (ww_0 h_0 + ww_1 h_1) + (ww_2 h_2 + ww_3 h_3).
+TABLES_HOT double combine_column(const double* ww, const double* h) noexcept {
+#if TABLES_KERNELS_AVX2
+  return fused_dot4(ww, _mm256_loadu_pd(h));
+#elif defined(__SSE2__)
+  alignas(16) double t[4];
+  _mm_store_pd(t, _mm_mul_pd(_mm_loadu_pd(ww), _mm_loadu_pd(h)));
+  _mm_store_pd(t + 2, _mm_mul_pd(_mm_loadu_pd(ww + 2), _mm_loadu_pd(h + 2)));
+  return (t[0] + t[1]) + (t[2] + t[3]);
+#else
   return (ww[0] * h[0] + ww[1] * h[1]) + (ww[2] * h[2] + ww[3] * h[3]);
 #endif
+}
+
+/// Force alone: both halves.
+TABLES_HOT double contract_single(const double* p, std::size_t stride_r, std::size_t stride_s,
+                                  const double* wr, const double* ws, const double* ww) noexcept {
+  alignas(32) double h[4];
+  contract_column(p, stride_r, stride_s, wr, ws, h);
+  return combine_column(ww, h);
 }
 
 /// `Stride` interleaved fields per node (a multiple of the lane count): lanes = fields.
@@ -404,20 +420,22 @@ struct GapStencil {
   double weight[4];
 };
 
-TABLES_HOT LookupStatus locate_gap(const detail::LookupData& t, const PairPoint& pair, double d,
-                                   GapStencil& g) noexcept {
-  if (d > pair.rupture_gap) return LookupStatus::kNoBridge;
-  const double num = pair.rupture_gap - d;
-  if (!(num <= pair.span)) return LookupStatus::kGapBelowRange;  // NaN too
+/// The w stencil of gap d given the pair's rupture gap, span and gap scale
+/// (PairPoint's, or a GapCell's copies); no failed-node check.
+TABLES_HOT LookupStatus locate_gap(const detail::LookupData& t, double rupture_gap, double span,
+                                   double gap_scale, double d, GapStencil& g) noexcept {
+  if (d > rupture_gap) return LookupStatus::kNoBridge;
+  const double num = rupture_gap - d;
+  if (!(num <= span)) return LookupStatus::kGapBelowRange;  // NaN too
   // The gap is mapped with the interpolated d_rupt: w = 0 exactly at the
   // interpolated rupture surface, and the deepest gap is exactly the last node
   // (u = sqrt(num gap_scale) would be an ulp off there).
   // q = u², in [0, (n_w - 1)²] up to rounding; exactly (n_w - 1)² at the
   // deepest gap, so that it is exactly the last node (a select without a branch).
-  const std::uint64_t deepest = 0 - static_cast<std::uint64_t>(num == pair.span);
-  const double q = std::bit_cast<double>(
-      (std::bit_cast<std::uint64_t>(num * pair.gap_scale) & ~deepest) |
-      (std::bit_cast<std::uint64_t>(t.inv_h_w * t.inv_h_w) & deepest));
+  const std::uint64_t deepest = 0 - static_cast<std::uint64_t>(num == span);
+  const double q =
+      std::bit_cast<double>((std::bit_cast<std::uint64_t>(num * gap_scale) & ~deepest) |
+                            (std::bit_cast<std::uint64_t>(t.inv_h_w * t.inv_h_w) & deepest));
   const double u = std::sqrt(q);
   if (!t.w_base.empty()) {
     // The stencil start from floor(q), while the sqrt runs. It is the one from
@@ -432,12 +450,22 @@ TABLES_HOT LookupStatus locate_gap(const detail::LookupData& t, const PairPoint&
     g.base = c.base;
     lagrange4(c.t, g.weight);
   }
-  if (t.has_failures &&
-      t.bad_rsw[static_cast<std::size_t>(pair.cell) * static_cast<std::size_t>(t.n_w - 3) +
-                static_cast<std::size_t>(g.base)] != 0) {
-    return LookupStatus::kFailedNode;
-  }
   return LookupStatus::kOk;
+}
+
+/// True when the (r, s, w) stencil of `pair` starting at w node `base` touches a failed node.
+TABLES_HOT bool stencil_failed(const detail::LookupData& t, const PairPoint& pair,
+                               int base) noexcept {
+  return t.has_failures &&
+         t.bad_rsw[static_cast<std::size_t>(pair.cell) * static_cast<std::size_t>(t.n_w - 3) +
+                   static_cast<std::size_t>(base)] != 0;
+}
+
+TABLES_HOT LookupStatus locate_gap(const detail::LookupData& t, const PairPoint& pair, double d,
+                                   GapStencil& g) noexcept {
+  const LookupStatus status = locate_gap(t, pair.rupture_gap, pair.span, pair.gap_scale, d, g);
+  if (status != LookupStatus::kOk) return status;
+  return stencil_failed(t, pair, g.base) ? LookupStatus::kFailedNode : LookupStatus::kOk;
 }
 
 /// v = ±exp(x): the sign as a bit flip (exactly the product by ±1).
@@ -458,6 +486,35 @@ TABLES_HOT LookupStatus force_at(const detail::LookupData& t, const PairPoint& p
       t.force.data() + static_cast<std::size_t>(pair.row) * n_w + static_cast<std::size_t>(g.base);
   const double x = contract_single(p, static_cast<std::size_t>(t.m_s) * n_w, n_w, pair.weight_r,
                                    pair.weight_s, g.weight);
+  force = t.force_log != 0 ? signed_exp(x, t.force_sign) : x;
+  return LookupStatus::kOk;
+}
+
+/// force_at() through a GapCell: the (r, s) contraction is redone only when the
+/// gap's w stencil differs from the cell's; the gap half is the same operations.
+TABLES_HOT LookupStatus force_at(const detail::LookupData& t, const PairPoint& pair,
+                                 GapCell& cell, double d, double& force) noexcept {
+  force = 0.0;
+  if (cell.base < 0) {
+    if (t.force_slot < 0) return LookupStatus::kFieldNotStored;
+    if (pair.status != LookupStatus::kOk) return pair.status;
+    cell.rupture_gap = pair.rupture_gap;
+    cell.span = pair.span;
+    cell.gap_scale = pair.gap_scale;
+  }
+  GapStencil g;
+  const LookupStatus status = locate_gap(t, cell.rupture_gap, cell.span, cell.gap_scale, d, g);
+  if (status != LookupStatus::kOk) return status;
+  if (g.base != cell.base) [[unlikely]] {
+    if (stencil_failed(t, pair, g.base)) return LookupStatus::kFailedNode;
+    const auto n_w = static_cast<std::size_t>(t.n_w);
+    contract_column(t.force.data() + static_cast<std::size_t>(pair.row) * n_w +
+                        static_cast<std::size_t>(g.base),
+                    static_cast<std::size_t>(t.m_s) * n_w, n_w, pair.weight_r, pair.weight_s,
+                    cell.column);
+    cell.base = g.base;
+  }
+  const double x = combine_column(g.weight, cell.column);
   force = t.force_log != 0 ? signed_exp(x, t.force_sign) : x;
   return LookupStatus::kOk;
 }
@@ -591,6 +648,11 @@ TABLES_HOT LookupStatus lookup_at(const detail::LookupData& t, FieldMask held,
 [[gnu::noinline]] LookupStatus force_pair(const detail::LookupData& t, const PairPoint& pair,
                                           double d, double& f) noexcept {
   return force_at(t, pair, d, f);
+}
+
+[[gnu::noinline]] LookupStatus force_cell(const detail::LookupData& t, const PairPoint& pair,
+                                          GapCell& cell, double d, double& f) noexcept {
+  return force_at(t, pair, cell, d, f);
 }
 
 [[gnu::noinline]] LookupStatus lookup_rsd(const detail::LookupData& t, FieldMask held, double r,

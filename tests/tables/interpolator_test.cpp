@@ -349,6 +349,60 @@ TEST(Interpolator, FastPathsAgreeBitForBit) {
   }
 }
 
+// A GapCell along a gap trajectory (as a DEM bridge: small steps, approach and
+// separation, crossing w cells in both directions, past rupture and below the
+// deepest gap) gives force(pair, d)'s bits and status at every step.
+TEST(Interpolator, GapCellAgreesBitForBitAlongTrajectories) {
+  const TableGrid grid = test::small_grid();
+  const Interpolator interp(synthetic::make_table(grid));
+  int refills = 0, steps = 0;
+  for (const auto& p : test::random_samples(grid, 200, 0.05)) {
+    const PairPoint pair = interp.prepare(p.r, p.s);
+    ASSERT_EQ(pair.status, LookupStatus::kOk);
+    GapCell cell;
+    const double lo = pair.rupture_gap - 1.05 * pair.span, hi = pair.rupture_gap * 1.02 + 1e-3;
+    // Down to below the deepest gap, then up past rupture: 2·400 steps.
+    for (int k = 0; k <= 800; ++k) {
+      const double d =
+          k <= 400 ? p.d + (lo - p.d) * (k / 400.0) : lo + (hi - lo) * ((k - 400) / 400.0);
+      double f = -1, f_cell = -2;
+      const int before = cell.base;
+      const LookupStatus st = interp.force(pair, d, f);
+      ASSERT_EQ(interp.force(pair, cell, d, f_cell), st) << "d = " << d;
+      ASSERT_EQ(f_cell, f) << "d = " << d;
+      refills += cell.base != before;
+      ++steps;
+    }
+  }
+  // The cache is used (most steps reuse it) and refreshed (cells are crossed).
+  EXPECT_GT(refills, 200 * 4) << steps;
+  EXPECT_LT(refills, steps / 4) << refills;
+}
+
+TEST(Interpolator, GapCellReportsFailedNodesAndEmptyPairs) {
+  const TableGrid grid = test::small_grid(10, 12, 10);
+  BridgeTable table = synthetic::make_table(grid);
+  table.set_node_status(5, 6, 4, NodeStatus::kSolverFailure);
+  table.node_quantities(5, 6, 4).force = kNaN;
+  const Interpolator interp(table);
+  const PairPoint pair = interp.prepare(grid.ratio.value(5), grid.suction.value(6));
+  ASSERT_EQ(pair.status, LookupStatus::kOk);
+  GapCell cell;
+  double f = 0;
+  // From a good stencil into the failed one and back: the failure is reported each time.
+  const double good = table.gap_at(5, 6, 0), bad = table.gap_at(5, 6, 4);
+  EXPECT_EQ(interp.force(pair, cell, good, f), LookupStatus::kOk);
+  EXPECT_TRUE(std::isfinite(f));
+  EXPECT_EQ(interp.force(pair, cell, bad, f), LookupStatus::kFailedNode);
+  EXPECT_EQ(f, 0.0);
+  EXPECT_EQ(interp.force(pair, cell, bad, f), LookupStatus::kFailedNode);
+  EXPECT_EQ(interp.force(pair, cell, good, f), LookupStatus::kOk);
+  // An unusable pair leaves an empty cell empty.
+  GapCell empty;
+  EXPECT_EQ(interp.force(interp.prepare(-1.0, 1.0), empty, good, f), LookupStatus::kOutOfRange);
+  EXPECT_EQ(empty.base, -1);
+}
+
 TEST(Interpolator, SliceAgreesExactlyWithFullTable) {
   const TableGrid grid = test::small_grid(12, 16, 10);
   BridgeTable table = synthetic::make_table(grid);

@@ -54,6 +54,14 @@ inline double deepest_gap(const tables::PairPoint& point) {
   return point.rupture_gap - point.span * (1.0 - 1e-12);
 }
 
+/// A pair's cached bridge lookup: the (r, s) half (PairPoint) and the gap half (GapCell, the
+/// only line the force loop reads while the gap stays in one w cell). Derived data: a
+/// default-built one is prepared at the pair's next bridge evaluation.
+struct BridgeLookup {
+  tables::GapCell cell;
+  tables::PairPoint point;
+};
+
 /// Outcome of one bridge evaluation (bit flags), counted by the force loop.
 namespace bridge_event {
 inline constexpr unsigned kCreated = 1u;      ///< formed at this contact
@@ -71,14 +79,16 @@ namespace detail {
                                                      const tables::Interpolator& table,
                                                      double suction_per_radius,
                                                      double surface_tension, PairState& s,
-                                                     tables::PairPoint& point, PairForce& out) {
+                                                     BridgeLookup& lookup, PairForce& out) {
   unsigned event = 0;
   const double r1 = ri < rj ? ri : rj;
-  if (point.status != tables::LookupStatus::kOk)
-    point = table.prepare(ri < rj ? rj / ri : ri / rj, suction_per_radius * r1);
+  if (lookup.point.status != tables::LookupStatus::kOk) [[unlikely]] {
+    lookup.point = table.prepare(ri < rj ? rj / ri : ri / rj, suction_per_radius * r1);
+    lookup.cell = tables::GapCell{};
+  }
   const double gap = (dist - rsum) / r1;
   double f = 0.0;
-  tables::LookupStatus st = table.force(point, gap, f);
+  tables::LookupStatus st = table.force(lookup.point, lookup.cell, gap, f);
   if (st == tables::LookupStatus::kNoBridge) {
     s.flags &= ~(PairState::kBridge | PairState::kBridgeError);
     s.bridge_force = 0.0;
@@ -87,7 +97,7 @@ namespace detail {
   // Deeper overlap than tabulated (several % of R1: never in a sane packing): hold the force
   // of the deepest tabulated gap rather than drop the bridge.
   if (st == tables::LookupStatus::kGapBelowRange) {
-    st = table.force(point, deepest_gap(point), f);
+    st = table.force(lookup.point, lookup.cell, deepest_gap(lookup.point), f);
     event |= bridge_event::kDeepOverlap;
   }
   if (st != tables::LookupStatus::kOk) {
@@ -106,15 +116,15 @@ namespace detail {
 /// A sphere pair (i first, j second) of a wet run: the contact of sphere_sphere_contact (same
 /// results bit for bit) plus its capillary bridge. A bridge forms when the spheres touch
 /// (D <= 0), is deleted beyond the interpolated rupture gap, and otherwise adds the table force
-/// F (attractive, along the branch) to `out`. `point` caches the (r, s) half of the lookup for
-/// this pair; it is prepared when its status is not kOk (first bridge of the pair, or suction
-/// changed). `suction_per_radius` = u_c/γ (1/m), so that s = suction_per_radius · R1; γ in
+/// F (attractive, along the branch) to `out`. `lookup` caches both halves of the table lookup
+/// for this pair; its (r, s) half is prepared when its status is not kOk (first bridge of the
+/// pair, or suction changed). `suction_per_radius` = u_c/γ (1/m), so that s = suction_per_radius · R1; γ in
 /// N/m. Never throws or allocates. (The engine runs the same two halves, the contact part for
 /// several pairs at once: contact_lanes.hpp.)
 [[gnu::always_inline]] inline unsigned sphere_sphere_wet(
     const Vec3& xi, const Vec3& xj, const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj,
     double ri, double rj, const ContactLaw& law, double dt, const tables::Interpolator& table,
-    double suction_per_radius, double surface_tension, PairState& s, tables::PairPoint& point,
+    double suction_per_radius, double surface_tension, PairState& s, BridgeLookup& lookup,
     PairForce& out) {
   const Vec3 d = xj - xi;
   const double rsum = ri + rj;
@@ -137,7 +147,7 @@ namespace detail {
     detail::separate(s, out);
   }
   return event | detail::bridge_update(dist, n, rsum, ri, rj, table, suction_per_radius,
-                                       surface_tension, s, point, out);
+                                       surface_tension, s, lookup, out);
 }
 
 }  // namespace dem

@@ -33,9 +33,9 @@ struct Interactions {
   std::vector<std::uint32_t> first;
   std::vector<std::uint32_t> second;
   std::vector<PairState> state;
-  /// Per pair, the cached (r, s) half of its bridge lookup (wet runs only; empty when dry).
-  /// Derived data: carried over on rebuilds, not saved, re-prepared when u_c changes.
-  std::vector<tables::PairPoint> bridge_point;
+  /// Per pair, its cached bridge lookup (wet runs only; empty when dry). Derived data: carried
+  /// over on rebuilds, not saved (results do not depend on it), re-prepared when u_c changes.
+  std::vector<BridgeLookup> bridge_lookup;
 
   std::vector<std::uint32_t> wall_particle;
   std::vector<std::uint8_t> wall_index;
@@ -136,7 +136,7 @@ class Simulation {
                       CapillaryCounters& events);
   void advance_walls_();
   void servo_walls_();
-  void invalidate_bridge_points_();
+  void invalidate_bridge_lookups_();
 
   Particles particles_;
   Box box_;

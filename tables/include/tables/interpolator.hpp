@@ -88,6 +88,22 @@ struct PairPoint {
   double weight_s[4];  ///< Lagrange weights of the 4 suction nodes
 };
 
+/// The gap half of the force lookups of one pair at fixed (r, s): its rupture
+/// gap, span and gap scale (copied from the PairPoint), and the force's (r, s)
+/// contraction at the four w nodes of the last stencil. A gap that moves
+/// slowly (a DEM bridge crosses a w cell every 10²-10⁴ steps) reuses it, and
+/// the lookup is then one sqrt, the four w weights, a dot product and an exp,
+/// instead of 64 nodes. One cache line. Default-built empty; valid only with
+/// the Interpolator and the PairPoint it was filled from: reset it (GapCell{})
+/// whenever the PairPoint is prepared again.
+struct alignas(64) GapCell {
+  double rupture_gap;     ///< PairPoint::rupture_gap
+  double span;            ///< PairPoint::span
+  double gap_scale;       ///< PairPoint::gap_scale
+  double column[4];       ///< Σ_rs weights × nodes at w nodes base..base+3 (interpolated: ln|F|)
+  std::int32_t base = -1;  ///< first w node of `column`; -1: empty, filled at the next lookup
+};
+
 namespace detail {
 
 /// Per axis: where the held nodes sit in the full table's mapped coordinate.
@@ -222,6 +238,8 @@ class Interpolator {
   PairPoint prepare(double r, double s) const noexcept;
   /// Same results as the (r, s, d) overloads, bit for bit.
   LookupStatus force(const PairPoint& pair, double d, double& force) const noexcept;
+  /// The same force, bit for bit, reusing and updating `cell` (see GapCell).
+  LookupStatus force(const PairPoint& pair, GapCell& cell, double d, double& force) const noexcept;
   LookupStatus lookup(const PairPoint& pair, double d, FieldMask mask,
                       BridgeQuantities& out) const noexcept;
 
