@@ -475,7 +475,14 @@ void Simulation::advance_range_(std::uint32_t p_begin, std::uint32_t p_end, std:
   std::uint32_t touch_pos[kChunk];      // slot -> position in `touching` (touching pairs)
   double touch_dist[kChunk + kW];
   Vec3 touch_n[kChunk + kW];
-  std::uint32_t bridged[kChunk];  // slots of pairs with a bridge (wet)
+  std::uint32_t bridged[kChunk];  // slots of pairs with a bridge (wet), and per bridge:
+  Vec3 bridge_n[kChunk];          // unit normal i -> j
+  double bridge_d[kChunk];        // gap D/R1
+  double bridge_r1[kChunk];       // R1, m
+  double bridge_f[kChunk];        // table force F/(γ R1)
+  tables::LookupStatus bridge_status[kChunk];
+  const tables::PairPoint* bridge_pair[kChunk];
+  tables::GapCell* bridge_cell[kChunk];
 
   // Bridge events, counted in locals (registers) and added to `events` at the end.
   std::int64_t created = 0, ruptured = 0, errors = 0, deep = 0;
@@ -614,23 +621,34 @@ void Simulation::advance_range_(std::uint32_t p_begin, std::uint32_t p_end, std:
                                     touch_n + t);
       }
     }
-    // Bridges (their lookups back to back: independent, so they overlap in the core).
+    // Bridges: their gaps, then the chunk's lookups in one call (overlapped, exps in SIMD
+    // lanes), then their forces.
     if constexpr (kWet) {
-      for (std::uint32_t b = 0; b < n_bridged; ++b) {
-        const std::uint32_t slot = bridged[b], k = k0 + slot, i = first[k], j = second[k];
-        const double rsum = rad[i] + rad[j];
-        double dist;
-        Vec3 n;
-        if (st[k].in_contact()) {
-          dist = touch_dist[touch_pos[slot]];
-          n = touch_n[touch_pos[slot]];
-        } else {
-          const Vec3 d = x[j] - x[i];
-          dist = std::sqrt(norm2(d));
-          n = (1.0 / dist) * d;
+      if (n_bridged > 0) {
+        for (std::uint32_t b = 0; b < n_bridged; ++b) {
+          const std::uint32_t slot = bridged[b], k = k0 + slot, i = first[k], j = second[k];
+          double dist;
+          if (st[k].in_contact()) {
+            dist = touch_dist[touch_pos[slot]];
+            bridge_n[b] = touch_n[touch_pos[slot]];
+          } else {
+            const Vec3 d = x[j] - x[i];
+            dist = std::sqrt(norm2(d));
+            bridge_n[b] = (1.0 / dist) * d;
+          }
+          BridgeLookup& lk = lookups[k];
+          bridge_d[b] = detail::bridge_gap(dist, rad[i] + rad[j], rad[i], rad[j], *table,
+                                             suction_per_radius, lk, bridge_r1[b]);
+          bridge_pair[b] = &lk.point;
+          bridge_cell[b] = &lk.cell;
         }
-        count(detail::bridge_update(dist, n, rsum, rad[i], rad[j], *table, suction_per_radius,
-                                    gamma, st[k], lookups[k], out[slot]));
+        table->force(static_cast<int>(n_bridged), bridge_pair, bridge_cell, bridge_d,
+                     bridge_f, bridge_status);
+        for (std::uint32_t b = 0; b < n_bridged; ++b) {
+          const std::uint32_t slot = bridged[b], k = k0 + slot;
+          count(detail::bridge_apply(bridge_status[b], bridge_f[b], bridge_n[b], bridge_r1[b],
+                                     *table, gamma, st[k], lookups[k], out[slot]));
+        }
       }
     }
     // Sums in list order.

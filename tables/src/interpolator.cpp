@@ -455,6 +455,11 @@ LookupStatus Interpolator::force(const PairPoint& pair, GapCell& cell, double d,
   return TABLES_DISPATCH(force_cell, t_, pair, cell, d, force);
 }
 
+void Interpolator::force(int n, const PairPoint* const* pairs, GapCell* const* cells,
+                         const double* d, double* force, LookupStatus* status) const noexcept {
+  TABLES_DISPATCH(force_cells, t_, n, pairs, cells, d, force, status);
+}
+
 LookupStatus Interpolator::force(double r, double s, double d, double& force) const noexcept {
   return TABLES_DISPATCH(force_rsd, t_, r, s, d, force);
 }

@@ -519,6 +519,65 @@ TABLES_HOT LookupStatus force_at(const detail::LookupData& t, const PairPoint& p
   return LookupStatus::kOk;
 }
 
+/// force_at(pair, cell) for n pairs: the lanes' gap halves one after the other
+/// (independent: they overlap in the core), then their exps in SIMD lanes
+/// (exp_lanes: the scalar exp's bits). Same results as n single lookups.
+TABLES_HOT void force_batch(const detail::LookupData& t, int n, const PairPoint* const* pairs,
+                            GapCell* const* cells, const double* d, double* force,
+                            LookupStatus* status) noexcept {
+  constexpr int kBlock = 16;
+  alignas(64) double x[kBlock];
+  alignas(64) double e[kBlock];
+  for (int k0 = 0; k0 < n; k0 += kBlock) {
+    const int m = n - k0 < kBlock ? n - k0 : kBlock;
+    for (int l = 0; l < m; ++l) {
+      const PairPoint& pair = *pairs[k0 + l];
+      GapCell& cell = *cells[k0 + l];
+      LookupStatus st = LookupStatus::kOk;
+      x[l] = 0.0;
+      if (cell.base < 0) [[unlikely]] {
+        if (t.force_slot < 0) {
+          st = LookupStatus::kFieldNotStored;
+        } else if (pair.status != LookupStatus::kOk) {
+          st = pair.status;
+        } else {
+          cell.rupture_gap = pair.rupture_gap;
+          cell.span = pair.span;
+          cell.gap_scale = pair.gap_scale;
+        }
+      }
+      GapStencil g;
+      if (st == LookupStatus::kOk)
+        st = locate_gap(t, cell.rupture_gap, cell.span, cell.gap_scale, d[k0 + l], g);
+      if (st == LookupStatus::kOk && g.base != cell.base) [[unlikely]] {
+        if (stencil_failed(t, pair, g.base)) {
+          st = LookupStatus::kFailedNode;
+        } else {
+          const auto n_w = static_cast<std::size_t>(t.n_w);
+          contract_column(t.force.data() + static_cast<std::size_t>(pair.row) * n_w +
+                              static_cast<std::size_t>(g.base),
+                          static_cast<std::size_t>(t.m_s) * n_w, n_w, pair.weight_r,
+                          pair.weight_s, cell.column);
+          cell.base = g.base;
+        }
+      }
+      if (st == LookupStatus::kOk) x[l] = combine_column(g.weight, cell.column);
+      status[k0 + l] = st;
+    }
+    if (t.force_log != 0) {
+      for (int l = m; l < kBlock; ++l) x[l] = 0.0;
+      exp_lanes(x, e, kBlock);
+      for (int l = 0; l < m; ++l)
+        force[k0 + l] = status[k0 + l] == LookupStatus::kOk
+                            ? std::bit_cast<double>(std::bit_cast<std::uint64_t>(e[l]) ^
+                                                    t.force_sign)
+                            : 0.0;
+    } else {
+      for (int l = 0; l < m; ++l) force[k0 + l] = x[l];  // 0 where not kOk
+    }
+  }
+}
+
 /// The packed fields at (pair, d) into values[0, packed_stride), still mapped
 /// (ln|v|, v / v(w = 0)).
 TABLES_HOT LookupStatus evaluate(const detail::LookupData& t, const PairPoint& pair, double d,
@@ -653,6 +712,12 @@ TABLES_HOT LookupStatus lookup_at(const detail::LookupData& t, FieldMask held,
 [[gnu::noinline]] LookupStatus force_cell(const detail::LookupData& t, const PairPoint& pair,
                                           GapCell& cell, double d, double& f) noexcept {
   return force_at(t, pair, cell, d, f);
+}
+
+[[gnu::noinline]] void force_cells(const detail::LookupData& t, int n, const PairPoint* const* pairs,
+                                   GapCell* const* cells, const double* d, double* f,
+                                   LookupStatus* status) noexcept {
+  force_batch(t, n, pairs, cells, d, f, status);
 }
 
 [[gnu::noinline]] LookupStatus lookup_rsd(const detail::LookupData& t, FieldMask held, double r,

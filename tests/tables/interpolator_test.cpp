@@ -379,6 +379,48 @@ TEST(Interpolator, GapCellAgreesBitForBitAlongTrajectories) {
   EXPECT_LT(refills, steps / 4) << refills;
 }
 
+// The batched form on 37 pairs (two blocks and a tail; one pair out of range)
+// whose gaps follow different trajectories: the single lookups' bits and statuses.
+TEST(Interpolator, BatchedForcesAgreeBitForBit) {
+  const TableGrid grid = test::small_grid();
+  const Interpolator interp(synthetic::make_table(grid));
+  const auto samples = test::random_samples(grid, 36, 0.05);
+  std::vector<PairPoint> pairs;
+  for (const auto& p : samples) pairs.push_back(interp.prepare(p.r, p.s));
+  pairs.push_back(interp.prepare(grid.ratio.max() * 2.0, 1.0));  // kOutOfRange
+  const int n = static_cast<int>(pairs.size());
+  std::vector<GapCell> cells(n);
+  std::vector<const PairPoint*> pair_ptr;
+  std::vector<GapCell*> cell_ptr;
+  for (int k = 0; k < n; ++k) {
+    pair_ptr.push_back(&pairs[k]);
+    cell_ptr.push_back(&cells[k]);
+  }
+  std::vector<double> d(n), f(n);
+  std::vector<LookupStatus> st(n);
+  std::array<int, 7> seen{};
+  for (int step = 0; step < 300; ++step) {
+    for (int k = 0; k < n; ++k) {
+      const PairPoint& p = pairs[k];
+      const double mid = k < n - 1 ? p.rupture_gap - 0.5 * p.span : 0.0;
+      const double amp = k < n - 1 ? 0.6 * p.span : 0.1;
+      d[k] = mid + amp * std::sin(0.05 * step * (1.0 + 0.1 * k) + k);
+    }
+    interp.force(n, pair_ptr.data(), cell_ptr.data(), d.data(), f.data(), st.data());
+    for (int k = 0; k < n; ++k) {
+      double f_single = -1;
+      ASSERT_EQ(st[k], interp.force(pairs[k], d[k], f_single)) << "pair " << k << " d " << d[k];
+      ASSERT_EQ(f[k], f_single) << "pair " << k << " d " << d[k];
+      ++seen[static_cast<int>(st[k])];
+    }
+  }
+  // All of ok, beyond rupture, below the deepest gap and out of range occurred.
+  EXPECT_GT(seen[static_cast<int>(LookupStatus::kOk)], 1000);
+  EXPECT_GT(seen[static_cast<int>(LookupStatus::kNoBridge)], 100);
+  EXPECT_GT(seen[static_cast<int>(LookupStatus::kGapBelowRange)], 100);
+  EXPECT_EQ(seen[static_cast<int>(LookupStatus::kOutOfRange)], 300);
+}
+
 TEST(Interpolator, GapCellReportsFailedNodesAndEmptyPairs) {
   const TableGrid grid = test::small_grid(10, 12, 10);
   BridgeTable table = synthetic::make_table(grid);

@@ -71,36 +71,43 @@ inline constexpr unsigned kDeepOverlap = 8u;  ///< overlap deeper than tabulated
 }  // namespace bridge_event
 
 namespace detail {
-/// The bridge half of sphere_sphere_wet(), for a pair that has a bridge (set by the caller):
-/// centre distance `dist` (m), unit normal n (i -> j), radius sum `rsum` = ri + rj; `out` holds
-/// the contact part. Deletes the bridge beyond rupture, otherwise adds its force to `out`.
-[[gnu::always_inline]] inline unsigned bridge_update(double dist, const Vec3& n, double rsum,
-                                                     double ri, double rj,
-                                                     const tables::Interpolator& table,
-                                                     double suction_per_radius,
-                                                     double surface_tension, PairState& s,
-                                                     BridgeLookup& lookup, PairForce& out) {
-  unsigned event = 0;
-  const double r1 = ri < rj ? ri : rj;
+/// The bridge half of sphere_sphere_wet(), for a pair that has a bridge (set by the caller), in
+/// two parts around the table lookup (so that the engine can look up a chunk's bridges at
+/// once). bridge_gap: the smaller radius r1 (m) and the gap d = D/R1 of centre distance `dist`
+/// (m) and radius sum `rsum` = ri + rj; prepares the lookup's (r, s) half when it is not.
+[[gnu::always_inline]] inline double bridge_gap(double dist, double rsum, double ri, double rj,
+                                                const tables::Interpolator& table,
+                                                double suction_per_radius, BridgeLookup& lookup,
+                                                double& r1) {
+  r1 = ri < rj ? ri : rj;
   if (lookup.point.status != tables::LookupStatus::kOk) [[unlikely]] {
     lookup.point = table.prepare(ri < rj ? rj / ri : ri / rj, suction_per_radius * r1);
     lookup.cell = tables::GapCell{};
   }
-  const double gap = (dist - rsum) / r1;
-  double f = 0.0;
-  tables::LookupStatus st = table.force(lookup.point, lookup.cell, gap, f);
+  return (dist - rsum) / r1;
+}
+
+/// bridge_apply: given the lookup's status `st` and dimensionless force `f`, deletes the bridge
+/// beyond rupture, otherwise adds its force along the unit normal n (i -> j) to `out`, which
+/// holds the contact part.
+[[gnu::always_inline]] inline unsigned bridge_apply(tables::LookupStatus st, double f,
+                                                    const Vec3& n, double r1,
+                                                    const tables::Interpolator& table,
+                                                    double surface_tension, PairState& s,
+                                                    BridgeLookup& lookup, PairForce& out) {
+  unsigned event = 0;
   if (st == tables::LookupStatus::kNoBridge) {
     s.flags &= ~(PairState::kBridge | PairState::kBridgeError);
     s.bridge_force = 0.0;
-    return event | bridge_event::kRuptured;
+    return bridge_event::kRuptured;
   }
   // Deeper overlap than tabulated (several % of R1: never in a sane packing): hold the force
   // of the deepest tabulated gap rather than drop the bridge.
-  if (st == tables::LookupStatus::kGapBelowRange) {
+  if (st == tables::LookupStatus::kGapBelowRange) [[unlikely]] {
     st = table.force(lookup.point, lookup.cell, deepest_gap(lookup.point), f);
     event |= bridge_event::kDeepOverlap;
   }
-  if (st != tables::LookupStatus::kOk) {
+  if (st != tables::LookupStatus::kOk) [[unlikely]] {
     s.flags |= PairState::kBridgeError;
     s.bridge_force = 0.0;
     return event | bridge_event::kError;
@@ -110,6 +117,20 @@ namespace detail {
   s.bridge_force = fc;
   out.force += fc * n;  // on i, towards j: attractive
   return event;
+}
+
+/// Both parts with a single lookup.
+[[gnu::always_inline]] inline unsigned bridge_update(double dist, const Vec3& n, double rsum,
+                                                     double ri, double rj,
+                                                     const tables::Interpolator& table,
+                                                     double suction_per_radius,
+                                                     double surface_tension, PairState& s,
+                                                     BridgeLookup& lookup, PairForce& out) {
+  double r1;
+  const double gap = bridge_gap(dist, rsum, ri, rj, table, suction_per_radius, lookup, r1);
+  double f = 0.0;
+  const tables::LookupStatus st = table.force(lookup.point, lookup.cell, gap, f);
+  return bridge_apply(st, f, n, r1, table, surface_tension, s, lookup, out);
 }
 }  // namespace detail
 

@@ -240,6 +240,11 @@ class Interpolator {
   LookupStatus force(const PairPoint& pair, double d, double& force) const noexcept;
   /// The same force, bit for bit, reusing and updating `cell` (see GapCell).
   LookupStatus force(const PairPoint& pair, GapCell& cell, double d, double& force) const noexcept;
+  /// n of those at once (lookup k: *pairs[k], *cells[k], d[k] into force[k], status[k]; the
+  /// cells distinct): the same bits and statuses, with the lookups overlapped and their exps
+  /// in SIMD lanes. For a DEM's bridges, a chunk at a time.
+  void force(int n, const PairPoint* const* pairs, GapCell* const* cells, const double* d,
+             double* force, LookupStatus* status) const noexcept;
   LookupStatus lookup(const PairPoint& pair, double d, FieldMask mask,
                       BridgeQuantities& out) const noexcept;
 
