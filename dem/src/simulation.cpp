@@ -178,12 +178,14 @@ void Simulation::rebuild_neighbours_() {
   const std::size_t np = nw.first.size();
   const std::size_t np_old = inter_.first.size();
   const bool wet = cap_.on();
-  const bool old_points = wet && inter_.bridge_lookup.size() == np_old;
+  const bool old_points = wet && inter_.bridge_point.size() == np_old;
   nw.state.assign(np, PairState{});
   if (wet) {
-    nw.bridge_lookup.assign(np, BridgeLookup{});
+    nw.bridge_point.assign(np, tables::PairPoint{});
+    nw.bridge_cell.assign(np, tables::GapCell{});
   } else {
-    nw.bridge_lookup.clear();
+    nw.bridge_point.clear();
+    nw.bridge_cell.clear();
   }
   // A bridge whose pair leaves the list is beyond its rupture gap when the margin covers
   // rupture (it moved out within the last step, before the force loop could delete it): a
@@ -193,7 +195,7 @@ void Simulation::rebuild_neighbours_() {
     if (!inter_.state[k].has_bridge()) return;
     const std::uint32_t i = inter_.first[k], j = inter_.second[k];
     const double r1 = std::min(rad[i], rad[j]);
-    tables::PairPoint point = old_points ? inter_.bridge_lookup[k].point : tables::PairPoint{};
+    tables::PairPoint point = old_points ? inter_.bridge_point[k] : tables::PairPoint{};
     if (point.status != tables::LookupStatus::kOk)
       point = cap_.table->prepare(std::max(rad[i], rad[j]) / r1,
                                   cap_.suction / cap_.surface_tension * r1);
@@ -228,11 +230,17 @@ void Simulation::rebuild_neighbours_() {
     nw.first[kept] = nw.first[a];
     nw.second[kept] = j;
     if (found) {
-      if (old_points) nw.bridge_lookup[kept] = inter_.bridge_lookup[old_k];
+      if (old_points) {
+        nw.bridge_point[kept] = inter_.bridge_point[old_k];
+        nw.bridge_cell[kept] = inter_.bridge_cell[old_k];
+      }
       nw.state[kept] = inter_.state[old_k++];
     } else {
       nw.state[kept] = PairState{};
-      if (wet) nw.bridge_lookup[kept] = BridgeLookup{};
+      if (wet) {
+        nw.bridge_point[kept] = tables::PairPoint{};
+        nw.bridge_cell[kept] = tables::GapCell{};
+      }
     }
     ++kept;
   }
@@ -241,7 +249,10 @@ void Simulation::rebuild_neighbours_() {
   nw.first.resize(kept);
   nw.second.resize(kept);
   nw.state.resize(kept);
-  if (wet) nw.bridge_lookup.resize(kept);
+  if (wet) {
+    nw.bridge_point.resize(kept);
+    nw.bridge_cell.resize(kept);
+  }
   cap_counters_.lost_on_rebuild += lost;
   cap_counters_.ruptured += ruptured;
 
@@ -383,7 +394,7 @@ void Simulation::advance_particles_() {
   }
   const std::size_t n_cross = cross_pair_.size();
   const bool wet = cap_.on();
-  if (wet && inter_.bridge_lookup.size() != inter_.first.size()) invalidate_bridge_lookups_();
+  if (wet && inter_.bridge_cell.size() != inter_.first.size()) invalidate_bridge_lookups_();
   double max_d2 = 0.0;
   std::int64_t created = 0, ruptured = 0, errors = 0, deep = 0;
 #pragma omp parallel num_threads(nt) reduction(max : max_d2) \
@@ -464,7 +475,8 @@ void Simulation::advance_range_(std::uint32_t p_begin, std::uint32_t p_end, std:
   const double damping = numerics_.damping;
   const Box& box = box_;
   const tables::Interpolator* table = cap_.table.get();
-  BridgeLookup* lookups = inter_.bridge_lookup.data();
+  tables::PairPoint* points = inter_.bridge_point.data();
+  tables::GapCell* cells = inter_.bridge_cell.data();
   const double suction_per_radius = kWet ? cap_.suction / cap_.surface_tension : 0.0;
   const double gamma = cap_.surface_tension;
 
@@ -501,7 +513,8 @@ void Simulation::advance_range_(std::uint32_t p_begin, std::uint32_t p_end, std:
       const std::uint32_t k = cross[c], i = first[k], j = second[k];
       if constexpr (kWet) {
         count(sphere_sphere_wet(x[i], x[j], v[i], v[j], w[i], w[j], rad[i], rad[j], law, dt, *table,
-                                suction_per_radius, gamma, st[k], lookups[k], cross_out[c]));
+                                suction_per_radius, gamma, st[k], points[k], cells[k],
+                                cross_out[c]));
       } else {
         sphere_sphere_contact(x[i], x[j], v[i], v[j], w[i], w[j], rad[i], rad[j], law, dt, st[k],
                               cross_out[c]);
@@ -565,6 +578,9 @@ void Simulation::advance_range_(std::uint32_t p_begin, std::uint32_t p_end, std:
       const char* next = reinterpret_cast<const char*>(st + k1);
       const char* next_end = reinterpret_cast<const char*>(st + std::min(k1 + kChunk, k_end));
       for (; next < next_end; next += 64) __builtin_prefetch(next, 1);
+      if constexpr (kWet)
+        for (std::uint32_t k = k1; k < std::min(k1 + kChunk, k_end); ++k)
+          if (st[k].has_bridge()) __builtin_prefetch(cells + k, 1);
     }
 
     // Classify.
@@ -636,18 +652,17 @@ void Simulation::advance_range_(std::uint32_t p_begin, std::uint32_t p_end, std:
             dist = std::sqrt(norm2(d));
             bridge_n[b] = (1.0 / dist) * d;
           }
-          BridgeLookup& lk = lookups[k];
           bridge_d[b] = detail::bridge_gap(dist, rad[i] + rad[j], rad[i], rad[j], *table,
-                                             suction_per_radius, lk, bridge_r1[b]);
-          bridge_pair[b] = &lk.point;
-          bridge_cell[b] = &lk.cell;
+                                           suction_per_radius, points[k], cells[k], bridge_r1[b]);
+          bridge_pair[b] = points + k;
+          bridge_cell[b] = cells + k;
         }
-        table->force(static_cast<int>(n_bridged), bridge_pair, bridge_cell, bridge_d,
-                     bridge_f, bridge_status);
+        table->force(static_cast<int>(n_bridged), bridge_pair, bridge_cell, bridge_d, bridge_f,
+                     bridge_status);
         for (std::uint32_t b = 0; b < n_bridged; ++b) {
           const std::uint32_t slot = bridged[b], k = k0 + slot;
           count(detail::bridge_apply(bridge_status[b], bridge_f[b], bridge_n[b], bridge_r1[b],
-                                     *table, gamma, st[k], lookups[k], out[slot]));
+                                     *table, gamma, st[k], points[k], cells[k], out[slot]));
         }
       }
     }
@@ -700,7 +715,8 @@ void Simulation::advance_walls_() {
 
 void Simulation::invalidate_bridge_lookups_() {
   // Status kOutOfRange (the value-initialised PairPoint) makes the kernel prepare it again.
-  inter_.bridge_lookup.assign(inter_.first.size(), BridgeLookup{});
+  inter_.bridge_point.assign(inter_.first.size(), tables::PairPoint{});
+  inter_.bridge_cell.assign(inter_.first.size(), tables::GapCell{});
 }
 
 void Simulation::set_capillarity(std::shared_ptr<const tables::Interpolator> table,
@@ -726,7 +742,8 @@ void Simulation::set_suction(double suction) {
 
 void Simulation::clear_capillarity() {
   cap_ = Capillarity{};
-  inter_.bridge_lookup.clear();
+  inter_.bridge_point.clear();
+  inter_.bridge_cell.clear();
   for (PairState& s : inter_.state) {
     s.flags &= ~(PairState::kBridge | PairState::kBridgeError);
     s.bridge_force = 0.0;
@@ -745,7 +762,7 @@ std::int64_t Simulation::create_bridges_within_rupture() {
     timings_.neighbour_search += seconds_since(t0);
     ++timings_.rebuilds;
   }
-  if (inter_.bridge_lookup.size() != inter_.first.size()) invalidate_bridge_lookups_();
+  if (inter_.bridge_cell.size() != inter_.first.size()) invalidate_bridge_lookups_();
   const tables::Interpolator& table = *cap_.table;
   const auto& x = particles_.position;
   const auto& rad = particles_.radius;
@@ -755,12 +772,11 @@ std::int64_t Simulation::create_bridges_within_rupture() {
     if (s.has_bridge()) continue;
     const std::uint32_t i = inter_.first[k], j = inter_.second[k];
     const double r1 = std::min(rad[i], rad[j]);
-    BridgeLookup& lookup = inter_.bridge_lookup[k];
-    tables::PairPoint& point = lookup.point;
+    tables::PairPoint& point = inter_.bridge_point[k];
     if (point.status != tables::LookupStatus::kOk) {
       point =
           table.prepare(std::max(rad[i], rad[j]) / r1, cap_.suction / cap_.surface_tension * r1);
-      lookup.cell = tables::GapCell{};
+      inter_.bridge_cell[k] = tables::GapCell{};
     }
     if (point.status != tables::LookupStatus::kOk) continue;
     // The persistence test of the force loop, so a bridge formed here survives its first step.

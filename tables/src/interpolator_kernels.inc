@@ -492,8 +492,8 @@ TABLES_HOT LookupStatus force_at(const detail::LookupData& t, const PairPoint& p
 
 /// force_at() through a GapCell: the (r, s) contraction is redone only when the
 /// gap's w stencil differs from the cell's; the gap half is the same operations.
-TABLES_HOT LookupStatus force_at(const detail::LookupData& t, const PairPoint& pair,
-                                 GapCell& cell, double d, double& force) noexcept {
+TABLES_HOT LookupStatus force_at(const detail::LookupData& t, const PairPoint& pair, GapCell& cell,
+                                 double d, double& force) noexcept {
   force = 0.0;
   if (cell.base < 0) {
     if (t.force_slot < 0) return LookupStatus::kFieldNotStored;
@@ -556,8 +556,8 @@ TABLES_HOT void force_batch(const detail::LookupData& t, int n, const PairPoint*
           const auto n_w = static_cast<std::size_t>(t.n_w);
           contract_column(t.force.data() + static_cast<std::size_t>(pair.row) * n_w +
                               static_cast<std::size_t>(g.base),
-                          static_cast<std::size_t>(t.m_s) * n_w, n_w, pair.weight_r,
-                          pair.weight_s, cell.column);
+                          static_cast<std::size_t>(t.m_s) * n_w, n_w, pair.weight_r, pair.weight_s,
+                          cell.column);
           cell.base = g.base;
         }
       }
@@ -568,10 +568,10 @@ TABLES_HOT void force_batch(const detail::LookupData& t, int n, const PairPoint*
       for (int l = m; l < kBlock; ++l) x[l] = 0.0;
       exp_lanes(x, e, kBlock);
       for (int l = 0; l < m; ++l)
-        force[k0 + l] = status[k0 + l] == LookupStatus::kOk
-                            ? std::bit_cast<double>(std::bit_cast<std::uint64_t>(e[l]) ^
-                                                    t.force_sign)
-                            : 0.0;
+        force[k0 + l] =
+            status[k0 + l] == LookupStatus::kOk
+                ? std::bit_cast<double>(std::bit_cast<std::uint64_t>(e[l]) ^ t.force_sign)
+                : 0.0;
     } else {
       for (int l = 0; l < m; ++l) force[k0 + l] = x[l];  // 0 where not kOk
     }
@@ -714,9 +714,9 @@ TABLES_HOT LookupStatus lookup_at(const detail::LookupData& t, FieldMask held,
   return force_at(t, pair, cell, d, f);
 }
 
-[[gnu::noinline]] void force_cells(const detail::LookupData& t, int n, const PairPoint* const* pairs,
-                                   GapCell* const* cells, const double* d, double* f,
-                                   LookupStatus* status) noexcept {
+[[gnu::noinline]] void force_cells(const detail::LookupData& t, int n,
+                                   const PairPoint* const* pairs, GapCell* const* cells,
+                                   const double* d, double* f, LookupStatus* status) noexcept {
   force_batch(t, n, pairs, cells, d, f, status);
 }
 

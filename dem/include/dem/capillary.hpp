@@ -54,14 +54,6 @@ inline double deepest_gap(const tables::PairPoint& point) {
   return point.rupture_gap - point.span * (1.0 - 1e-12);
 }
 
-/// A pair's cached bridge lookup: the (r, s) half (PairPoint) and the gap half (GapCell, the
-/// only line the force loop reads while the gap stays in one w cell). Derived data: a
-/// default-built one is prepared at the pair's next bridge evaluation.
-struct BridgeLookup {
-  tables::GapCell cell;
-  tables::PairPoint point;
-};
-
 /// Outcome of one bridge evaluation (bit flags), counted by the force loop.
 namespace bridge_event {
 inline constexpr unsigned kCreated = 1u;      ///< formed at this contact
@@ -77,12 +69,13 @@ namespace detail {
 /// (m) and radius sum `rsum` = ri + rj; prepares the lookup's (r, s) half when it is not.
 [[gnu::always_inline]] inline double bridge_gap(double dist, double rsum, double ri, double rj,
                                                 const tables::Interpolator& table,
-                                                double suction_per_radius, BridgeLookup& lookup,
-                                                double& r1) {
+                                                double suction_per_radius, tables::PairPoint& point,
+                                                tables::GapCell& cell, double& r1) {
   r1 = ri < rj ? ri : rj;
-  if (lookup.point.status != tables::LookupStatus::kOk) [[unlikely]] {
-    lookup.point = table.prepare(ri < rj ? rj / ri : ri / rj, suction_per_radius * r1);
-    lookup.cell = tables::GapCell{};
+  // A filled cell implies a prepared point: the point's line is read only when it is empty.
+  if (cell.base < 0 && point.status != tables::LookupStatus::kOk) [[unlikely]] {
+    point = table.prepare(ri < rj ? rj / ri : ri / rj, suction_per_radius * r1);
+    cell = tables::GapCell{};
   }
   return (dist - rsum) / r1;
 }
@@ -94,7 +87,8 @@ namespace detail {
                                                     const Vec3& n, double r1,
                                                     const tables::Interpolator& table,
                                                     double surface_tension, PairState& s,
-                                                    BridgeLookup& lookup, PairForce& out) {
+                                                    tables::PairPoint& point, tables::GapCell& cell,
+                                                    PairForce& out) {
   unsigned event = 0;
   if (st == tables::LookupStatus::kNoBridge) {
     s.flags &= ~(PairState::kBridge | PairState::kBridgeError);
@@ -104,7 +98,7 @@ namespace detail {
   // Deeper overlap than tabulated (several % of R1: never in a sane packing): hold the force
   // of the deepest tabulated gap rather than drop the bridge.
   if (st == tables::LookupStatus::kGapBelowRange) [[unlikely]] {
-    st = table.force(lookup.point, lookup.cell, deepest_gap(lookup.point), f);
+    st = table.force(point, cell, deepest_gap(point), f);
     event |= bridge_event::kDeepOverlap;
   }
   if (st != tables::LookupStatus::kOk) [[unlikely]] {
@@ -120,33 +114,31 @@ namespace detail {
 }
 
 /// Both parts with a single lookup.
-[[gnu::always_inline]] inline unsigned bridge_update(double dist, const Vec3& n, double rsum,
-                                                     double ri, double rj,
-                                                     const tables::Interpolator& table,
-                                                     double suction_per_radius,
-                                                     double surface_tension, PairState& s,
-                                                     BridgeLookup& lookup, PairForce& out) {
+[[gnu::always_inline]] inline unsigned bridge_update(
+    double dist, const Vec3& n, double rsum, double ri, double rj,
+    const tables::Interpolator& table, double suction_per_radius, double surface_tension,
+    PairState& s, tables::PairPoint& point, tables::GapCell& cell, PairForce& out) {
   double r1;
-  const double gap = bridge_gap(dist, rsum, ri, rj, table, suction_per_radius, lookup, r1);
+  const double gap = bridge_gap(dist, rsum, ri, rj, table, suction_per_radius, point, cell, r1);
   double f = 0.0;
-  const tables::LookupStatus st = table.force(lookup.point, lookup.cell, gap, f);
-  return bridge_apply(st, f, n, r1, table, surface_tension, s, lookup, out);
+  const tables::LookupStatus st = table.force(point, cell, gap, f);
+  return bridge_apply(st, f, n, r1, table, surface_tension, s, point, cell, out);
 }
 }  // namespace detail
 
 /// A sphere pair (i first, j second) of a wet run: the contact of sphere_sphere_contact (same
 /// results bit for bit) plus its capillary bridge. A bridge forms when the spheres touch
 /// (D <= 0), is deleted beyond the interpolated rupture gap, and otherwise adds the table force
-/// F (attractive, along the branch) to `out`. `lookup` caches both halves of the table lookup
-/// for this pair; its (r, s) half is prepared when its status is not kOk (first bridge of the
-/// pair, or suction changed). `suction_per_radius` = u_c/γ (1/m), so that s = suction_per_radius · R1; γ in
-/// N/m. Never throws or allocates. (The engine runs the same two halves, the contact part for
-/// several pairs at once: contact_lanes.hpp.)
+/// F (attractive, along the branch) to `out`. `point` and `cell` cache the two halves of the table
+/// lookup for this pair (tables::GapCell); the point is prepared when its status is not kOk (first
+/// bridge of the pair, or suction changed). `suction_per_radius` = u_c/γ (1/m), so that s =
+/// suction_per_radius · R1; γ in N/m. Never throws or allocates. (The engine runs the same two
+/// halves, the contact part for several pairs at once: contact_lanes.hpp.)
 [[gnu::always_inline]] inline unsigned sphere_sphere_wet(
     const Vec3& xi, const Vec3& xj, const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj,
     double ri, double rj, const ContactLaw& law, double dt, const tables::Interpolator& table,
-    double suction_per_radius, double surface_tension, PairState& s, BridgeLookup& lookup,
-    PairForce& out) {
+    double suction_per_radius, double surface_tension, PairState& s, tables::PairPoint& point,
+    tables::GapCell& cell, PairForce& out) {
   const Vec3 d = xj - xi;
   const double rsum = ri + rj;
   const double dist2 = norm2(d);
@@ -168,7 +160,7 @@ namespace detail {
     detail::separate(s, out);
   }
   return event | detail::bridge_update(dist, n, rsum, ri, rj, table, suction_per_radius,
-                                       surface_tension, s, lookup, out);
+                                       surface_tension, s, point, cell, out);
 }
 
 }  // namespace dem

@@ -33,9 +33,12 @@ struct Interactions {
   std::vector<std::uint32_t> first;
   std::vector<std::uint32_t> second;
   std::vector<PairState> state;
-  /// Per pair, its cached bridge lookup (wet runs only; empty when dry). Derived data: carried
-  /// over on rebuilds, not saved (results do not depend on it), re-prepared when u_c changes.
-  std::vector<BridgeLookup> bridge_lookup;
+  /// Per pair, its cached bridge lookup (wet runs only; empty when dry): the (r, s) half, and
+  /// the gap half (the one line per bridge that the force loop reads, in pair order). Derived
+  /// data: carried over on rebuilds, not saved (results do not depend on them), re-prepared
+  /// when u_c changes.
+  std::vector<tables::PairPoint> bridge_point;
+  std::vector<tables::GapCell> bridge_cell;
 
   std::vector<std::uint32_t> wall_particle;
   std::vector<std::uint8_t> wall_index;

@@ -97,10 +97,10 @@ struct PairPoint {
 /// the Interpolator and the PairPoint it was filled from: reset it (GapCell{})
 /// whenever the PairPoint is prepared again.
 struct alignas(64) GapCell {
-  double rupture_gap;     ///< PairPoint::rupture_gap
-  double span;            ///< PairPoint::span
-  double gap_scale;       ///< PairPoint::gap_scale
-  double column[4];       ///< Σ_rs weights × nodes at w nodes base..base+3 (interpolated: ln|F|)
+  double rupture_gap;      ///< PairPoint::rupture_gap
+  double span;             ///< PairPoint::span
+  double gap_scale;        ///< PairPoint::gap_scale
+  double column[4];        ///< Σ_rs weights × nodes at w nodes base..base+3 (interpolated: ln|F|)
   std::int32_t base = -1;  ///< first w node of `column`; -1: empty, filled at the next lookup
 };
 
