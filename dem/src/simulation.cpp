@@ -536,7 +536,7 @@ void Simulation::advance_range_(std::uint32_t p_begin, std::uint32_t p_end, std:
   }
 
   // Walls, then the leapfrog with Cundall damping, of a particle whose pair sums are complete.
-  auto finish = [&](std::uint32_t p) [[gnu::always_inline]] {
+  auto finish = [&](std::uint32_t p) __attribute__((always_inline)) {
     Vec3 fp = f[p], tp = tq[p];
     const double r = rad[p];
     for (std::uint32_t e = wall_offset[p]; e < wall_offset[p + 1]; ++e) {
