@@ -282,6 +282,7 @@ void Runner::update_contact_targets_(const StageSpec& s) {
 
 void Runner::begin_stage_(const StageSpec& s) {
   if (s.friction >= 0.0) sim_.set_friction(s.friction);
+  if (s.damping >= 0.0) sim_.set_damping(s.damping);
   if (scene_.capillary.enabled) {
     switch_capillarity_(scene_.capillary_on_at(proto_.stage));
     if (s.bridges == BridgeCreation::kWithinRupture) {

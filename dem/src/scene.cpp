@@ -149,6 +149,7 @@ StageSpec parse_stage(const toml::table& t, std::size_t index) {
   }
   s.name = r.string("name", type);
   s.friction = r.number("friction", -1.0, {0.0, kInf});
+  s.damping = r.number("damping", -1.0, {0.0, 1.0, false, true});
   for (const char* k : {"capillary", "bridges"}) r.mark(k);  // optional; listed in messages
   if (r.has("capillary"))
     s.capillary = r.boolean("capillary", false) ? CapillarySwitch::kOn : CapillarySwitch::kOff;

@@ -713,6 +713,12 @@ void Simulation::advance_walls_() {
   if (max_displacement_ + max_wall >= numerics_.verlet_skin) need_rebuild_ = true;
 }
 
+void Simulation::set_damping(double damping) {
+  if (!(damping >= 0.0 && damping < 1.0))
+    throw std::invalid_argument("damping must be in [0, 1)");
+  numerics_.damping = damping;
+}
+
 void Simulation::invalidate_bridge_lookups_() {
   // Status kOutOfRange (the value-initialised PairPoint) makes the kernel prepare it again.
   inter_.bridge_point.assign(inter_.first.size(), tables::PairPoint{});

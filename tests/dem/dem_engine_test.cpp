@@ -74,6 +74,34 @@ TEST(Engine, HeadOnElasticCollisionConservesEnergy) {
   for (const auto& st : sim.interactions().state) EXPECT_FALSE(st.in_contact());
 }
 
+// Eq. 12 both ways on a chain wall-A-B-C-wall plus a free sphere D: sphere contacts only,
+// A and C have one contact (rattlers of N_1) and D none (N_0): z = (2·2 - 2) / 1 = 2. Counting
+// the wall contacts (Yade), A, B and C have two each: z = 2·(2 + 2) / 3.
+TEST(Engine, CoordinationWithAndWithoutWallContacts) {
+  Particles pa;
+  const double r = 10e-6, dip = 0.01 * r;
+  const double y = 50e-6;
+  pa.add({r - dip, y, y}, r, 20000.0);
+  pa.add({3 * r - 3 * dip, y, y}, r, 20000.0);
+  pa.add({5 * r - 5 * dip, y, y}, r, 20000.0);
+  pa.add({3 * r, 3 * y / 2, y}, r, 20000.0);
+  Box box;
+  for (int w = 0; w < 6; ++w) box.walls[w].position = (w % 2) ? 2 * y : 0.0;
+  box.walls[1].position = 6 * r - 6 * dip;
+  ContactLaw law;
+  Numerics nu;
+  nu.time_step = 0.05 * critical_time_step(pa, law);
+  nu.verlet_skin = 1e-6;
+  Simulation sim(std::move(pa), box, law, nu);
+  sim.step();
+  const Measurement m = measure(sim);
+  ASSERT_EQ(m.contacts, 2);
+  ASSERT_EQ(m.wall_contacts, 2);
+  EXPECT_EQ(m.rattlers, 3);
+  EXPECT_DOUBLE_EQ(m.coordination, 2.0);
+  EXPECT_DOUBLE_EQ(m.coordination_walls, 8.0 / 3.0);
+}
+
 TEST(Engine, EnergyIsConservedWithoutDampingAndFriction) {
   Simulation sim = test::random_gas(300, 0.2, 0.0, 0.0, 0.05, 0.1);
   Particles before = sim.particles();

@@ -57,6 +57,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"[sample]\ncount = 0", "sample.count = 0 is out of range; allowed [1, "},
         BadScene{"[sample]\ndiameter_min = 2e-5\ndiameter_max = 1e-5", "sample.diameter_max"},
         BadScene{"[sample]\nstate = \"a.state\"\ncount = 10", "sample.count cannot be combined"},
+        BadScene{"[[stage]]\ntype = \"compress\"\npressure = 1e4\ndamping = 1.0",
+                 "stage[0].damping = 1 is out of range; allowed [0, 1)"},
         BadScene{"[numerics]\ndamping = 1.0",
                  "numerics.damping = 1 is out of range; allowed [0, 1)"},
         BadScene{"[numerics]\ntime_step_factor = 0", "numerics.time_step_factor"},
@@ -179,6 +181,7 @@ TEST_F(PreparedPacking, CheckpointRestartReproducesTheUninterruptedRun) {
                            "\"\n[output]\nseries_every = 100\nprogress_seconds = 0\n"
                            "[[stage]]\ntype = \"compress\"\nfriction = 0.5\npressure = 10e3\n"
                            "unbalanced_force = 0.02\nstress_tolerance = 0.02\ncheck_every = 500\n"
+                           "damping = 0.2\n"
                            "[[stage]]\ntype = \"load\"\nR = 0.2\nstrain_rate = 5.0\n"
                            "target_strain = 2e-3\n";
   const fs::path whole = temp_dir("whole"), split = temp_dir("split");
@@ -191,6 +194,7 @@ TEST_F(PreparedPacking, CheckpointRestartReproducesTheUninterruptedRun) {
     start = r.simulation().step_count();
     ASSERT_TRUE(r.run());
     ASSERT_GT(r.simulation().step_count() - start, 1500);
+    EXPECT_EQ(r.simulation().numerics().damping, 0.2);  // the stage's, kept by the next one
   }
   opt.output_dir = split;
   opt.stop_after_steps = 1234;  // mid-stage, between series rows

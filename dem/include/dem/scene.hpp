@@ -32,6 +32,7 @@ struct StageSpec {
   StageType type = StageType::kCompress;
   std::string name;        ///< label in logs and the series file
   double friction = -1.0;  ///< μ set at stage start; < 0 keeps the current one
+  double damping = -1.0;   ///< Cundall damping set at stage start, [0, 1); < 0 keeps it
   CapillarySwitch capillary = CapillarySwitch::kKeep;  ///< switch the capillary model
   BridgeCreation bridges = BridgeCreation::kContact;   ///< bridges formed at the stage start
   // compress: isotropic stress servo on all six walls, until equilibrium at `pressure`

@@ -85,6 +85,8 @@ class Simulation {
   Box& mutable_box() { return box_; }
   const ContactLaw& law() const { return law_; }
   void set_friction(double friction) { law_.friction = friction; }
+  /// Cundall local damping, [0, 1) (throws std::invalid_argument otherwise).
+  void set_damping(double damping);
   /// Replaces the contact law and numerics (e.g. a scene applied to a saved packing).
   void configure(const ContactLaw& law, const Numerics& numerics) {
     law_ = law;
