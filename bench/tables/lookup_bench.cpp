@@ -1,11 +1,10 @@
 // ns per lookup of tables::Interpolator: force only and all fields, random and
-// coherent access, for four resolutions of a synthetic table (r log-mapped,
-// s log(s + s0), w uniform): 0-2 on r in [1, 3], s in [0, 1000], s0 = 0.5;
-// 3 = the shape of `bridgegen table`'s default preset (16 × 96 × 48 on
-// r in [1, 10], s in [0, 1e4], s0 = 0.01, overlap_factor 4). With
-// PENDULAR_BENCH_TABLE=file.h5 the BM_File* benchmarks time the first table of
-// that file (e.g. one kept by `bridgegen table-bench --keep DIR`). Counters:
-// MB = heap bytes of the interpolator, file_MB = data bytes of the table (≈ HDF5 file).
+// coherent access, and along drifting gaps with GapCells (BM_ForceTracked), for four resolutions of
+// a synthetic table (r log-mapped, s log(s + s0), w uniform): 0-2 on r in [1, 3], s in [0, 1000],
+// s0 = 0.5; 3 = the shape of `bridgegen table`'s default preset (16 × 96 × 48 on r in [1, 10], s in
+// [0, 1e4], s0 = 0.01, overlap_factor 4). With PENDULAR_BENCH_TABLE=file.h5 the BM_File* benchmarks
+// time the first table of that file (e.g. one kept by `bridgegen table-bench --keep DIR`).
+// Counters: MB = heap bytes of the interpolator, file_MB = data bytes of the table (≈ HDF5 file).
 //
 // This machine is shared: run with --benchmark_repetitions=5 and compare
 // medians of runs made in the same session.
@@ -210,6 +209,59 @@ void BM_FileForcePrepared(benchmark::State& state) {
   prepared_loop(state, *f, state.range(0) != 0);
 }
 
+// A DEM's bridges: 16,384 pairs at fixed (r, s), each with its PairPoint and
+// GapCell, whose gaps drift (quasi-static motion: 1e-4 of the gap span per step
+// at most, reflected inside the tabulated range), looked up a chunk of 32 at a
+// time as the engine does (batched = 1) or one call per bridge (batched = 0).
+// The counter s/lookup is the time per bridge lookup, drift included.
+void BM_ForceTracked(benchmark::State& state) {
+  const Fixture& f = fixture(static_cast<int>(state.range(0)));
+  const bool batched = state.range(1) != 0;
+  const std::vector<Point> pts = points(*f.interp, f.grid, false);
+  const std::size_t n = pts.size();
+  std::vector<tables::PairPoint> pairs(n);
+  std::vector<tables::GapCell> cells(n);
+  std::vector<double> d(n), v(n), lo(n), hi(n), force(n);
+  std::vector<LookupStatus> status(n);
+  std::vector<const tables::PairPoint*> pair_ptr(n);
+  std::vector<tables::GapCell*> cell_ptr(n);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    pairs[k] = f.interp->prepare(pts[k].r, pts[k].s);
+    lo[k] = pairs[k].rupture_gap - 0.95 * pairs[k].span;
+    hi[k] = pairs[k].rupture_gap - 0.05 * pairs[k].span;
+    d[k] = std::clamp(pts[k].d, lo[k], hi[k]);
+    v[k] = 1e-4 * pairs[k].span * unit(rng);
+    pair_ptr[k] = &pairs[k];
+    cell_ptr[k] = &cells[k];
+  }
+  constexpr std::size_t kChunk = 32;
+  std::size_t k0 = 0;
+  int failures = 0;
+  for (auto _ : state) {
+    for (std::size_t k = k0; k < k0 + kChunk; ++k) {
+      d[k] += v[k];
+      if (d[k] < lo[k] || d[k] > hi[k]) v[k] = -v[k];
+    }
+    if (batched) {
+      f.interp->force(static_cast<int>(kChunk), pair_ptr.data() + k0, cell_ptr.data() + k0,
+                      d.data() + k0, force.data() + k0, status.data() + k0);
+      for (std::size_t k = k0; k < k0 + kChunk; ++k) failures += status[k] != LookupStatus::kOk;
+    } else {
+      for (std::size_t k = k0; k < k0 + kChunk; ++k)
+        failures += f.interp->force(pairs[k], cells[k], d[k], force[k]) != LookupStatus::kOk;
+    }
+    benchmark::DoNotOptimize(force.data() + k0);
+    k0 = (k0 + kChunk) & (n - 1);
+  }
+  if (failures > 0) state.SkipWithError("lookups failed");
+  set_counters(state, f);
+  state.counters["s/lookup"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * kChunk,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 // A paper-like scene: diameters 21-25 μm (r in [1, 25/21]), one suction, a
 // slice holding force, volume and the μ tensors; bridges visited at random.
 void BM_SceneSlice(benchmark::State& state) {
@@ -261,6 +313,10 @@ void resolutions_and_access(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_Force)->Apply(resolutions_and_access);
 BENCHMARK(BM_AllFields)->Apply(resolutions_and_access);
 BENCHMARK(BM_ForcePrepared)->Apply(resolutions_and_access);
+BENCHMARK(BM_ForceTracked)
+    ->ArgNames({"res", "batched"})
+    ->ArgsProduct({{1, 3}, {0, 1}})
+    ->ComputeStatistics("min", minimum);
 BENCHMARK(BM_SceneSlice)->ArgName("all_fields")->Arg(0)->Arg(1)->ComputeStatistics("min", minimum);
 BENCHMARK(BM_FileForce)->ArgName("coherent")->Arg(0)->Arg(1)->ComputeStatistics("min", minimum);
 BENCHMARK(BM_FileAllFields)->ArgName("coherent")->Arg(0)->Arg(1)->ComputeStatistics("min", minimum);
