@@ -519,6 +519,63 @@ TABLES_HOT LookupStatus force_at(const detail::LookupData& t, const PairPoint& p
   return LookupStatus::kOk;
 }
 
+#if TABLES_KERNELS_AVX2
+/// The gap half of force_batch for 4 lanes at once (lane = pair) when all four are the
+/// common case (a filled cell, a gap inside the table and in the cell's w stencil): per lane
+/// exactly the operations of locate_gap, lagrange4 and combine_column (AVX2 forms), so the
+/// same bits. Writes x[0..3] and returns true, or writes nothing and returns false.
+TABLES_HOT bool gap_half4(const detail::LookupData& t, GapCell* const* cells, const double* d,
+                          double* x) noexcept {
+  const GapCell &c0 = *cells[0], &c1 = *cells[1], &c2 = *cells[2], &c3 = *cells[3];
+  if ((c0.base | c1.base | c2.base | c3.base) < 0) return false;
+  const __m256d rg = _mm256_setr_pd(c0.rupture_gap, c1.rupture_gap, c2.rupture_gap, c3.rupture_gap);
+  const __m256d span = _mm256_setr_pd(c0.span, c1.span, c2.span, c3.span);
+  const __m256d gs = _mm256_setr_pd(c0.gap_scale, c1.gap_scale, c2.gap_scale, c3.gap_scale);
+  const __m256d dv = _mm256_loadu_pd(d);
+  const __m256d num = _mm256_sub_pd(rg, dv);
+  // Not beyond rupture, not below the deepest gap, not NaN.
+  const __m256d inside =
+      _mm256_and_pd(_mm256_cmp_pd(dv, rg, _CMP_LE_OQ), _mm256_cmp_pd(num, span, _CMP_LE_OQ));
+  if (_mm256_movemask_pd(inside) != 0xF) return false;
+  const __m256d q = _mm256_blendv_pd(_mm256_mul_pd(num, gs), _mm256_set1_pd(t.inv_h_w * t.inv_h_w),
+                                     _mm256_cmp_pd(num, span, _CMP_EQ_OQ));
+  alignas(32) double qa[4];
+  _mm256_store_pd(qa, q);
+  const auto last = static_cast<std::int64_t>(t.w_base.size()) - 1;
+  auto base_of = [&](int l) {
+    const auto qi = static_cast<std::int64_t>(qa[l]);
+    return static_cast<int>(t.w_base[static_cast<std::size_t>(qi < last ? qi : last)]);
+  };
+  const int b0 = base_of(0), b1 = base_of(1), b2 = base_of(2), b3 = base_of(3);
+  if (b0 != c0.base || b1 != c1.base || b2 != c2.base || b3 != c3.base) return false;
+  const __m256d tv = _mm256_sub_pd(_mm256_sqrt_pd(q), _mm256_setr_pd(b0, b1, b2, b3));
+  // lagrange4's AVX2 form, weight j of every lane: (t - a_j)(t - b_j) (t c_j + e_j).
+  constexpr double kSixth = 1.0 / 6.0;
+  auto weight = [&](double a, double b, double c, double e) {
+    return _mm256_mul_pd(
+        _mm256_mul_pd(_mm256_sub_pd(tv, _mm256_set1_pd(a)), _mm256_sub_pd(tv, _mm256_set1_pd(b))),
+        _mm256_fmadd_pd(tv, _mm256_set1_pd(c), _mm256_set1_pd(e)));
+  };
+  const __m256d w0 = weight(1.0, 3.0, -kSixth, 2.0 * kSixth);
+  const __m256d w1 = weight(0.0, 2.0, 0.5, -1.5);
+  const __m256d w2 = weight(0.0, 1.0, -0.5, 1.5);
+  const __m256d w3 = weight(0.0, 1.0, kSixth, -2.0 * kSixth);
+  // The cells' columns, transposed: h_j = column[j] of every lane.
+  const __m256d r0 = _mm256_loadu_pd(c0.column), r1 = _mm256_loadu_pd(c1.column),
+                r2 = _mm256_loadu_pd(c2.column), r3 = _mm256_loadu_pd(c3.column);
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+  const __m256d h0 = _mm256_permute2f128_pd(t0, t2, 0x20);
+  const __m256d h1 = _mm256_permute2f128_pd(t1, t3, 0x20);
+  const __m256d h2 = _mm256_permute2f128_pd(t0, t2, 0x31);
+  const __m256d h3 = _mm256_permute2f128_pd(t1, t3, 0x31);
+  // combine_column (fused_dot4): fma(w1, h1, w0 h0) + fma(w3, h3, w2 h2).
+  _mm256_storeu_pd(x, _mm256_add_pd(_mm256_fmadd_pd(w1, h1, _mm256_mul_pd(w0, h0)),
+                                    _mm256_fmadd_pd(w3, h3, _mm256_mul_pd(w2, h2))));
+  return true;
+}
+#endif
+
 /// force_at(pair, cell) for n pairs: the lanes' gap halves one after the other
 /// (independent: they overlap in the core), then their exps in SIMD lanes
 /// (exp_lanes: the scalar exp's bits). Same results as n single lookups.
@@ -531,6 +588,13 @@ TABLES_HOT void force_batch(const detail::LookupData& t, int n, const PairPoint*
   for (int k0 = 0; k0 < n; k0 += kBlock) {
     const int m = n - k0 < kBlock ? n - k0 : kBlock;
     for (int l = 0; l < m; ++l) {
+#if TABLES_KERNELS_AVX2
+      if (l + 4 <= m && !t.w_base.empty() && gap_half4(t, cells + k0 + l, d + k0 + l, x + l)) {
+        for (int j = 0; j < 4; ++j) status[k0 + l + j] = LookupStatus::kOk;
+        l += 3;
+        continue;
+      }
+#endif
       const PairPoint& pair = *pairs[k0 + l];
       GapCell& cell = *cells[k0 + l];
       LookupStatus st = LookupStatus::kOk;
