@@ -95,8 +95,9 @@ Measurement measure(const Simulation& sim) {
   m.rattlers = n0 + n1;
   const long long active = static_cast<long long>(n) - n0 - n1;
   m.coordination = active > 0 ? static_cast<double>(2 * m.contacts - n1) / active : 0.0;
-  // Eq. 12 counting sphere-wall contacts as Yade does (its walls are bodies whose contacts
-  // enter N_c twice, but that are not among the N_p spheres).
+  // Eq. 12 as Yade's avgNumInteractions(skipFree=True) evaluates it: 2 N_c is the sum of the
+  // spheres' contact counts, which include their wall contacts (the walls themselves, outside
+  // the spheres' bounding box, are not counted).
   {
     std::vector<int> with_walls = count;
     for (std::size_t e = 0; e < in.wall_particle.size(); ++e)
@@ -108,8 +109,7 @@ Measurement measure(const Simulation& sim) {
     }
     const long long w_active = static_cast<long long>(n) - w0 - w1;
     m.coordination_walls =
-        w_active > 0 ? static_cast<double>(2 * (m.contacts + m.wall_contacts) - w1) / w_active
-                     : 0.0;
+        w_active > 0 ? static_cast<double>(2 * m.contacts + m.wall_contacts - w1) / w_active : 0.0;
   }
 
   double solid = 0.0, kinetic = 0.0, diameter = 0.0, mass = 0.0, solid_mass_volume = 0.0;

@@ -45,7 +45,7 @@ std::vector<SeriesColumn> default_series_columns() {
   add("q_cont", "Pa", "scont11 - (scont22 + scont33)/2 (Eq. 18)", [](C x) { return x.m.q_cont; });
   add("porosity", "-", "n = 1 - V_s/V (Eq. 11)", [](C x) { return x.m.porosity; });
   add("coordination", "-", "z_c without rattlers (Eq. 12)", [](C x) { return x.m.coordination; });
-  add("coordination_walls", "-", "z_c with sphere-wall contacts counted in N_c (Yade's Eq. 12)",
+  add("coordination_walls", "-", "z_c with the spheres' wall contacts counted (Yade)",
       [](C x) { return x.m.coordination_walls; });
   add("porosity_inner", "-", "porosity of the box one D_max inside the walls (by centres)",
       [](C x) { return x.m.porosity_inner; });

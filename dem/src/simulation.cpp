@@ -178,7 +178,8 @@ void Simulation::rebuild_neighbours_() {
   const std::size_t np = nw.first.size();
   const std::size_t np_old = inter_.first.size();
   const bool wet = cap_.on();
-  const bool old_points = wet && inter_.bridge_point.size() == np_old;
+  const bool old_points =
+      wet && inter_.bridge_point.size() == np_old && inter_.bridge_cell.size() == np_old;
   nw.state.assign(np, PairState{});
   if (wet) {
     nw.bridge_point.assign(np, tables::PairPoint{});
@@ -714,8 +715,7 @@ void Simulation::advance_walls_() {
 }
 
 void Simulation::set_damping(double damping) {
-  if (!(damping >= 0.0 && damping < 1.0))
-    throw std::invalid_argument("damping must be in [0, 1)");
+  if (!(damping >= 0.0 && damping < 1.0)) throw std::invalid_argument("damping must be in [0, 1)");
   numerics_.damping = damping;
 }
 

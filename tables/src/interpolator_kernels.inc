@@ -587,12 +587,18 @@ TABLES_HOT void force_batch(const detail::LookupData& t, int n, const PairPoint*
   alignas(64) double e[kBlock];
   for (int k0 = 0; k0 < n; k0 += kBlock) {
     const int m = n - k0 < kBlock ? n - k0 : kBlock;
+#if TABLES_KERNELS_AVX2
+    int scalar_end = 0;  // lanes below it go one by one (their group of 4 was not common)
+#endif
     for (int l = 0; l < m; ++l) {
 #if TABLES_KERNELS_AVX2
-      if (l + 4 <= m && !t.w_base.empty() && gap_half4(t, cells + k0 + l, d + k0 + l, x + l)) {
-        for (int j = 0; j < 4; ++j) status[k0 + l + j] = LookupStatus::kOk;
-        l += 3;
-        continue;
+      if (l >= scalar_end && l + 4 <= m && !t.w_base.empty()) {
+        if (gap_half4(t, cells + k0 + l, d + k0 + l, x + l)) {
+          for (int j = 0; j < 4; ++j) status[k0 + l + j] = LookupStatus::kOk;
+          l += 3;
+          continue;
+        }
+        scalar_end = l + 4;
       }
 #endif
       const PairPoint& pair = *pairs[k0 + l];

@@ -76,7 +76,8 @@ TEST(Engine, HeadOnElasticCollisionConservesEnergy) {
 
 // Eq. 12 both ways on a chain wall-A-B-C-wall plus a free sphere D: sphere contacts only,
 // A and C have one contact (rattlers of N_1) and D none (N_0): z = (2·2 - 2) / 1 = 2. Counting
-// the wall contacts (Yade), A, B and C have two each: z = 2·(2 + 2) / 3.
+// each sphere's wall contacts (Yade), A, B and C have two each: z = (2·2 + 2) / 3, and with
+// A's wall contact lost z = (2·2 + 1 - 1) / 2.
 TEST(Engine, CoordinationWithAndWithoutWallContacts) {
   Particles pa;
   const double r = 10e-6, dip = 0.01 * r;
@@ -99,7 +100,14 @@ TEST(Engine, CoordinationWithAndWithoutWallContacts) {
   ASSERT_EQ(m.wall_contacts, 2);
   EXPECT_EQ(m.rattlers, 3);
   EXPECT_DOUBLE_EQ(m.coordination, 2.0);
-  EXPECT_DOUBLE_EQ(m.coordination_walls, 8.0 / 3.0);
+  EXPECT_DOUBLE_EQ(m.coordination_walls, 2.0);
+  sim.mutable_box().walls[0].position = -0.1 * r;  // A leaves wall 0
+  sim.step();
+  const Measurement m2 = measure(sim);
+  ASSERT_EQ(m2.wall_contacts, 1);
+  ASSERT_EQ(m2.contacts, 2);
+  EXPECT_DOUBLE_EQ(m2.coordination_walls, 2.0);
+  EXPECT_EQ(m2.coordination, 2.0);
 }
 
 TEST(Engine, EnergyIsConservedWithoutDampingAndFriction) {

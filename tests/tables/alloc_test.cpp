@@ -54,6 +54,16 @@ TEST(Interpolator, LookupsNeverAllocate) {
     statuses += static_cast<int>(slice.force(p.r, p.s, p.d, f));
     const PairPoint pair = interp.prepare(p.r, p.s);
     statuses += static_cast<int>(interp.force(pair, p.d, f));
+    GapCell cell;
+    statuses += static_cast<int>(interp.force(pair, cell, p.d, f));
+    const PairPoint* pairs[5] = {&pair, &pair, &pair, &pair, &pair};
+    GapCell cells[5];
+    GapCell* cell_ptr[5] = {cells, cells + 1, cells + 2, cells + 3, cells + 4};
+    const double gaps[5] = {p.d, p.d, p.d, p.d, p.d};
+    double forces[5];
+    LookupStatus batch[5];
+    interp.force(5, pairs, cell_ptr, gaps, forces, batch);
+    statuses += static_cast<int>(batch[4]);
     sum += f + q.volume;
   }
   counting = false;

@@ -432,9 +432,12 @@ TEST(Interpolator, GapCellReportsFailedNodesAndEmptyPairs) {
   GapCell cell;
   double f = 0;
   // From a good stencil into the failed one and back: the failure is reported each time.
-  const double good = table.gap_at(5, 6, 0), bad = table.gap_at(5, 6, 4);
+  // (Node 1, not the rupture node 0: the interpolated d_rupt may be an ulp below node 0's.)
+  const double good = table.gap_at(5, 6, 1), bad = table.gap_at(5, 6, 4);
+  double f_pair = 0;
+  ASSERT_EQ(interp.force(pair, good, f_pair), LookupStatus::kOk);
   EXPECT_EQ(interp.force(pair, cell, good, f), LookupStatus::kOk);
-  EXPECT_TRUE(std::isfinite(f));
+  EXPECT_EQ(f, f_pair);
   EXPECT_EQ(interp.force(pair, cell, bad, f), LookupStatus::kFailedNode);
   EXPECT_EQ(f, 0.0);
   EXPECT_EQ(interp.force(pair, cell, bad, f), LookupStatus::kFailedNode);

@@ -18,8 +18,8 @@ struct Measurement {
   double p_cont = 0.0, q_cont = 0.0;    ///< Pa, same for σ^cont
   double porosity = 0.0;                ///< n = 1 - V_s / V (-), Eq. 11
   double coordination = 0.0;            ///< z_c (-), Eq. 12, sphere-sphere contacts only
-  double coordination_walls = 0.0;      ///< z_c (-), Eq. 12 with sphere-wall contacts in N_c
-                                        ///< (2 ends each) and in the rattler test (Yade's count)
+  double coordination_walls = 0.0;      ///< z_c (-), Eq. 12 with each sphere's wall contacts
+                                        ///< in its count (Yade's avgNumInteractions)
   double porosity_inner = 0.0;          ///< n of the inner box one D_max from the walls, spheres
                                         ///< counted by centre (estimate free of wall layers)
   double coordination_inner = 0.0;      ///< z_c of the spheres whose centre is in that inner box

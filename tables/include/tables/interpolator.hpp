@@ -100,9 +100,11 @@ struct alignas(64) GapCell {
   double rupture_gap;      ///< PairPoint::rupture_gap
   double span;             ///< PairPoint::span
   double gap_scale;        ///< PairPoint::gap_scale
-  double column[4];        ///< Σ_rs weights × nodes at w nodes base..base+3 (interpolated: ln|F|)
+  double column[4];        ///< Σ_rs weights × nodes at w nodes base..base+3, as interpolated
+                           ///< (ln|F| for ln-mapped forces, F with ValueMapping::kLinear)
   std::int32_t base = -1;  ///< first w node of `column`; -1: empty, filled at the next lookup
 };
+static_assert(sizeof(GapCell) == 64, "GapCell is one cache line");
 
 namespace detail {
 
@@ -238,11 +240,13 @@ class Interpolator {
   PairPoint prepare(double r, double s) const noexcept;
   /// Same results as the (r, s, d) overloads, bit for bit.
   LookupStatus force(const PairPoint& pair, double d, double& force) const noexcept;
-  /// The same force, bit for bit, reusing and updating `cell` (see GapCell).
+  /// The same force and status, bit for bit, reusing and updating `cell` (see GapCell; a
+  /// filled cell does not consult pair.status, so it must come from this `pair`).
   LookupStatus force(const PairPoint& pair, GapCell& cell, double d, double& force) const noexcept;
-  /// n of those at once (lookup k: *pairs[k], *cells[k], d[k] into force[k], status[k]; the
-  /// cells distinct): the same bits and statuses, with the lookups overlapped and their exps
-  /// in SIMD lanes. For a DEM's bridges, a chunk at a time.
+  /// n >= 0 of those at once (lookup k: *pairs[k] with the cell *cells[k] filled from it, d[k],
+  /// into force[k] and status[k]; force 0 where the status is not kOk; distinct cells): the
+  /// same bits and statuses, with the lookups overlapped and their exps in SIMD lanes. For a
+  /// DEM's bridges, a chunk at a time.
   void force(int n, const PairPoint* const* pairs, GapCell* const* cells, const double* d,
              double* force, LookupStatus* status) const noexcept;
   LookupStatus lookup(const PairPoint& pair, double d, FieldMask mask,
