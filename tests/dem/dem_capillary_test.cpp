@@ -27,6 +27,7 @@
 #include "dem/protocol.hpp"
 #include "dem/scene.hpp"
 #include "dem/wet.hpp"
+#include "tables/table_file.hpp"
 #include "test_util.hpp"
 
 namespace dem {
@@ -573,6 +574,41 @@ TEST_F(Wet, RunsAreBitIdenticalAcrossThreadCountsAndSaveRestore) {
   EXPECT_TRUE(test::same_motion(one, restored));
   EXPECT_EQ(test::state_bytes(one), test::state_bytes(restored));
   EXPECT_GT(one.capillary_counters().ruptured, 0);
+}
+
+// A change of suction replaces every bridge's cached lookup (its (r, s) half and its gap
+// cell): the run continues as one restored from the state at the new suction, whose lookups all
+// start afresh, and differs from the run at the old suction.
+TEST_F(Wet, ASuctionChangeReplacesEveryCachedLookup) {
+  // A slice of the fixture's table file (generated with a 5 % margin) covering both suctions.
+  const double u1 = spec_.suction_at(0.0), u2 = 1.03 * u1;
+  const tables::TableSet set = tables::read_table_file(setup_.table_path);
+  const tables::BridgeTable* full = set.find(setup_.theta, 1e-9);
+  ASSERT_NE(full, nullptr);
+  const double gamma = spec_.surface_tension;
+  const auto table = std::make_shared<const tables::Interpolator>(
+      *full, tables::SceneRange{1.0, r_max_ / r_min_, u1 * r_min_ / gamma, u2 * r_max_ / gamma},
+      tables::FieldMask::all());
+  Simulation a = load_state(wet_state_);
+  a.set_threads(1);
+  a.set_capillarity(table, gamma, u1);
+  a.run(100);
+  const std::string saved = test::state_bytes(a);
+  a.set_suction(u2);
+  a.run(100);
+  auto restored = [&](double suction) {
+    std::istringstream in(saved);
+    Simulation sim = Simulation::load(in);
+    sim.set_threads(1);
+    sim.set_capillarity(table, gamma, suction);
+    sim.run(100);
+    return sim;
+  };
+  const Simulation b = restored(u2);
+  EXPECT_TRUE(test::same_motion(a, b));
+  EXPECT_EQ(test::state_bytes(a), test::state_bytes(b));
+  EXPECT_EQ(a.capillary_counters().lookup_errors, 0);
+  EXPECT_NE(test::state_bytes(a), test::state_bytes(restored(u1)));
 }
 
 TEST_F(Wet, CheckpointRestartOfAWetSceneWithASuctionScheduleIsBitIdentical) {
