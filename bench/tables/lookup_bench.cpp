@@ -209,6 +209,36 @@ void BM_FileForcePrepared(benchmark::State& state) {
   prepared_loop(state, *f, state.range(0) != 0);
 }
 
+// force(r, s, d) for 64 points per call (the batched overload), random or
+// coherent points as BM_Force; s/lookup is the time per point.
+void BM_ForceBatched(benchmark::State& state) {
+  const Fixture& f = fixture(static_cast<int>(state.range(0)));
+  const std::vector<Point> pts = points(*f.interp, f.grid, state.range(1) != 0);
+  const std::size_t n = pts.size();
+  std::vector<double> r(n), s(n), d(n), force(n);
+  std::vector<LookupStatus> status(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    r[k] = pts[k].r;
+    s[k] = pts[k].s;
+    d[k] = pts[k].d;
+  }
+  constexpr std::size_t kBatch = 64;
+  std::size_t k0 = 0;
+  int failures = 0;
+  for (auto _ : state) {
+    f.interp->force(static_cast<int>(kBatch), r.data() + k0, s.data() + k0, d.data() + k0,
+                    force.data() + k0, status.data() + k0);
+    failures += status[k0] != LookupStatus::kOk;
+    benchmark::DoNotOptimize(force.data() + k0);
+    k0 = (k0 + kBatch) & (n - 1);
+  }
+  if (failures > 0) state.SkipWithError("lookups failed");
+  set_counters(state, f);
+  state.counters["s/lookup"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * kBatch,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 // A DEM's bridges: 16,384 pairs at fixed (r, s), each with its PairPoint and
 // GapCell, whose gaps drift (quasi-static motion: 1e-4 of the gap span per step
 // at most, reflected inside the tabulated range), looked up a chunk of 32 at a
@@ -313,6 +343,7 @@ void resolutions_and_access(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_Force)->Apply(resolutions_and_access);
 BENCHMARK(BM_AllFields)->Apply(resolutions_and_access);
 BENCHMARK(BM_ForcePrepared)->Apply(resolutions_and_access);
+BENCHMARK(BM_ForceBatched)->Apply(resolutions_and_access);
 BENCHMARK(BM_ForceTracked)
     ->ArgNames({"res", "batched"})
     ->ArgsProduct({{1, 3}, {0, 1}})

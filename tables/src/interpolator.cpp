@@ -460,6 +460,11 @@ void Interpolator::force(int n, const PairPoint* const* pairs, GapCell* const* c
   TABLES_DISPATCH(force_cells, t_, n, pairs, cells, d, force, status);
 }
 
+void Interpolator::force(int n, const double* r, const double* s, const double* d, double* force,
+                         LookupStatus* status) const noexcept {
+  TABLES_DISPATCH(force_points, t_, n, r, s, d, force, status);
+}
+
 LookupStatus Interpolator::force(double r, double s, double d, double& force) const noexcept {
   return TABLES_DISPATCH(force_rsd, t_, r, s, d, force);
 }

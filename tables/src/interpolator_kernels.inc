@@ -376,12 +376,14 @@ TABLES_HOT void merge_lanes(const double* values, const double* exps, const std:
 #endif
 }
 
-/// The (r, s) half of a lookup.
-TABLES_HOT void prepare(const detail::LookupData& t, double r, double s, PairPoint& p) noexcept {
+/// The (r, s) half of a lookup up to the interpolated (mapped) d_rupt `x`:
+/// false, with p failed, when (r, s) is unusable.
+TABLES_HOT bool prepare_rs(const detail::LookupData& t, double r, double s, PairPoint& p,
+                           double& x) noexcept {
   // Written so that NaN fails the test.
   if (!(r >= t.map_r.lo && r <= t.map_r.hi && s >= t.map_s.lo && s <= t.map_s.hi)) {
     fail_pair(p, LookupStatus::kOutOfRange);
-    return;
+    return false;
   }
   const AxisCoordinate cr = axis_coordinate(t.map_r, r);
   const AxisCoordinate cs = axis_coordinate(t.map_s, s);
@@ -394,11 +396,16 @@ TABLES_HOT void prepare(const detail::LookupData& t, double r, double s, PairPoi
   p.cell = static_cast<std::uint32_t>(br * (t.m_s - 3) + bs);
   if (t.has_failures && t.bad_rs[p.cell] != 0) {
     fail_pair(p, LookupStatus::kFailedNode);
-    return;
+    return false;
   }
-  const double x = contract_rs(t.rupture.data() + p.row, static_cast<std::size_t>(t.m_s),
-                               p.weight_r, p.weight_s);
-  const double d_rupt = t.rupture_log ? fast_math::exp<kFma>(x) : x;
+  x = contract_rs(t.rupture.data() + p.row, static_cast<std::size_t>(t.m_s), p.weight_r,
+                  p.weight_s);
+  return true;
+}
+
+/// The rest of the (r, s) half, from the interpolated d_rupt.
+TABLES_HOT void prepare_finish(const detail::LookupData& t, double r, double d_rupt,
+                               PairPoint& p) noexcept {
   p.rupture_gap = d_rupt;
   p.span = gap_span(d_rupt, t.gap_min, t.overlap_factor);
   // (n_w - 1)² / span with span = b / a (gap_span: a = g + k d_rupt,
@@ -412,6 +419,13 @@ TABLES_HOT void prepare(const detail::LookupData& t, double r, double s, PairPoi
   p.gap_scale = (t.inv_h_w * t.inv_h_w * a) / b;
   p.ratio = r;
   p.status = LookupStatus::kOk;
+}
+
+/// The (r, s) half of a lookup.
+TABLES_HOT void prepare(const detail::LookupData& t, double r, double s, PairPoint& p) noexcept {
+  double x;
+  if (!prepare_rs(t, r, s, p, x)) return;
+  prepare_finish(t, r, t.rupture_log ? fast_math::exp<kFma>(x) : x, p);
 }
 
 // The w half of a stencil.
@@ -473,9 +487,10 @@ TABLES_HOT double signed_exp(double x, std::uint64_t sign) noexcept {
   return std::bit_cast<double>(std::bit_cast<std::uint64_t>(fast_math::exp<kFma>(x)) ^ sign);
 }
 
-TABLES_HOT LookupStatus force_at(const detail::LookupData& t, const PairPoint& pair, double d,
-                                 double& force) noexcept {
-  force = 0.0;
+/// force_at() up to the interpolated (mapped) force `x` (0 unless kOk).
+TABLES_HOT LookupStatus force_argument(const detail::LookupData& t, const PairPoint& pair, double d,
+                                       double& x) noexcept {
+  x = 0.0;
   if (t.force_slot < 0) return LookupStatus::kFieldNotStored;
   if (pair.status != LookupStatus::kOk) return pair.status;
   GapStencil g;
@@ -484,10 +499,58 @@ TABLES_HOT LookupStatus force_at(const detail::LookupData& t, const PairPoint& p
   const auto n_w = static_cast<std::size_t>(t.n_w);
   const double* p =
       t.force.data() + static_cast<std::size_t>(pair.row) * n_w + static_cast<std::size_t>(g.base);
-  const double x = contract_single(p, static_cast<std::size_t>(t.m_s) * n_w, n_w, pair.weight_r,
-                                   pair.weight_s, g.weight);
-  force = t.force_log != 0 ? signed_exp(x, t.force_sign) : x;
+  x = contract_single(p, static_cast<std::size_t>(t.m_s) * n_w, n_w, pair.weight_r, pair.weight_s,
+                      g.weight);
   return LookupStatus::kOk;
+}
+
+TABLES_HOT LookupStatus force_at(const detail::LookupData& t, const PairPoint& pair, double d,
+                                 double& force) noexcept {
+  double x;
+  const LookupStatus status = force_argument(t, pair, d, x);
+  force = status != LookupStatus::kOk ? 0.0 : t.force_log != 0 ? signed_exp(x, t.force_sign) : x;
+  return status;
+}
+
+/// force(r, s, d) for n points, stage by stage over blocks of 8 (the (r, s)
+/// halves, their d_rupt exps in SIMD lanes, the gap halves, the force exps in
+/// lanes): the stages of independent lookups overlap in the core where one
+/// lookup is a chain of dependent steps. Same bits as n single lookups.
+TABLES_HOT void force_rsd_batch(const detail::LookupData& t, int n, const double* r,
+                                const double* s, const double* d, double* force,
+                                LookupStatus* status) noexcept {
+  constexpr int kBlock = 8;
+  PairPoint pair[kBlock];
+  bool usable[kBlock];
+  alignas(64) double x[kBlock];
+  alignas(64) double e[kBlock];
+  for (int k0 = 0; k0 < n; k0 += kBlock) {
+    const int m = n - k0 < kBlock ? n - k0 : kBlock;
+    for (int l = 0; l < kBlock; ++l) {
+      x[l] = 0.0;
+      usable[l] = l < m && prepare_rs(t, r[k0 + l], s[k0 + l], pair[l], x[l]);
+    }
+    if (t.rupture_log) {
+      exp_lanes(x, e, kBlock);
+    } else {
+      for (int l = 0; l < kBlock; ++l) e[l] = x[l];
+    }
+    for (int l = 0; l < m; ++l) {
+      if (usable[l]) prepare_finish(t, r[k0 + l], e[l], pair[l]);
+      status[k0 + l] = force_argument(t, pair[l], d[k0 + l], x[l]);
+    }
+    for (int l = m; l < kBlock; ++l) x[l] = 0.0;
+    if (t.force_log != 0) {
+      exp_lanes(x, e, kBlock);
+      for (int l = 0; l < m; ++l)
+        force[k0 + l] =
+            status[k0 + l] == LookupStatus::kOk
+                ? std::bit_cast<double>(std::bit_cast<std::uint64_t>(e[l]) ^ t.force_sign)
+                : 0.0;
+    } else {
+      for (int l = 0; l < m; ++l) force[k0 + l] = x[l];
+    }
+  }
 }
 
 /// force_at() through a GapCell: the (r, s) contraction is redone only when the
@@ -788,6 +851,12 @@ TABLES_HOT LookupStatus lookup_at(const detail::LookupData& t, FieldMask held,
                                    const PairPoint* const* pairs, GapCell* const* cells,
                                    const double* d, double* f, LookupStatus* status) noexcept {
   force_batch(t, n, pairs, cells, d, f, status);
+}
+
+[[gnu::noinline]] void force_points(const detail::LookupData& t, int n, const double* r,
+                                    const double* s, const double* d, double* f,
+                                    LookupStatus* status) noexcept {
+  force_rsd_batch(t, n, r, s, d, f, status);
 }
 
 [[gnu::noinline]] LookupStatus lookup_rsd(const detail::LookupData& t, FieldMask held, double r,

@@ -64,6 +64,9 @@ TEST(Interpolator, LookupsNeverAllocate) {
     LookupStatus batch[5];
     interp.force(5, pairs, cell_ptr, gaps, forces, batch);
     statuses += static_cast<int>(batch[4]);
+    const double rs[1] = {p.r}, ss[1] = {p.s}, ds[1] = {p.d};
+    interp.force(1, rs, ss, ds, forces, batch);
+    statuses += static_cast<int>(batch[0]);
     sum += f + q.volume;
   }
   counting = false;

@@ -421,6 +421,45 @@ TEST(Interpolator, BatchedForcesAgreeBitForBit) {
   EXPECT_EQ(seen[static_cast<int>(LookupStatus::kOutOfRange)], 300);
 }
 
+// Batched (r, s, d) lookups, on a table with a failed node, over random points
+// plus out-of-range, NaN, beyond-rupture and too-deep ones (43: blocks and a
+// tail): the single lookups' bits and statuses.
+TEST(Interpolator, BatchedPointLookupsAgreeBitForBit) {
+  const TableGrid grid = test::small_grid(10, 12, 10);
+  BridgeTable table = synthetic::make_table(grid);
+  table.set_node_status(5, 6, 4, NodeStatus::kSolverFailure);
+  table.node_quantities(5, 6, 4).force = kNaN;
+  const Interpolator interp(table);
+  auto samples = test::random_samples(grid, 4000, 0.05);
+  samples.push_back({grid.ratio.max() * 2.0, 1.0, 0.0});
+  samples.push_back({2.0, kNaN, 0.0});
+  samples.push_back({2.0, 1.0, kNaN});
+  samples.push_back({2.0, 1.0, 5.0});
+  samples.push_back({2.0, 1.0, -1.0});
+  samples.push_back({grid.ratio.value(5), grid.suction.value(6), table.gap_at(5, 6, 4)});
+  std::array<int, 7> seen{};
+  for (std::size_t k0 = 0; k0 < samples.size(); k0 += 43) {
+    const int n = static_cast<int>(std::min<std::size_t>(43, samples.size() - k0));
+    std::vector<double> r(n), s(n), d(n), f(n, -1.0);
+    std::vector<LookupStatus> st(n);
+    for (int k = 0; k < n; ++k) {
+      r[k] = samples[k0 + k].r;
+      s[k] = samples[k0 + k].s;
+      d[k] = samples[k0 + k].d;
+    }
+    interp.force(n, r.data(), s.data(), d.data(), f.data(), st.data());
+    for (int k = 0; k < n; ++k) {
+      double f_single = -2.0;
+      ASSERT_EQ(st[k], interp.force(r[k], s[k], d[k], f_single)) << k0 + k;
+      ASSERT_EQ(f[k], f_single) << k0 + k;
+      ++seen[static_cast<int>(st[k])];
+    }
+  }
+  for (LookupStatus st : {LookupStatus::kOk, LookupStatus::kNoBridge, LookupStatus::kOutOfRange,
+                          LookupStatus::kGapBelowRange, LookupStatus::kFailedNode})
+    EXPECT_GT(seen[static_cast<int>(st)], 0) << to_string(st);
+}
+
 TEST(Interpolator, GapCellReportsFailedNodesAndEmptyPairs) {
   const TableGrid grid = test::small_grid(10, 12, 10);
   BridgeTable table = synthetic::make_table(grid);
