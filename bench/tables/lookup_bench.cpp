@@ -209,6 +209,13 @@ void BM_FileForcePrepared(benchmark::State& state) {
   prepared_loop(state, *f, state.range(0) != 0);
 }
 
+// Counter s/lookup: seconds per lookup, for `per_iteration` lookups an iteration.
+void set_time_per_lookup(benchmark::State& state, std::size_t per_iteration) {
+  state.counters["s/lookup"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * per_iteration),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 // force(r, s, d) for 64 points per call (the batched overload), random or
 // coherent points as BM_Force; s/lookup is the time per point.
 void BM_ForceBatched(benchmark::State& state) {
@@ -234,9 +241,7 @@ void BM_ForceBatched(benchmark::State& state) {
   }
   if (failures > 0) state.SkipWithError("lookups failed");
   set_counters(state, f);
-  state.counters["s/lookup"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * kBatch,
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  set_time_per_lookup(state, kBatch);
 }
 
 // A DEM's bridges: 16,384 pairs at fixed (r, s), each with its PairPoint and
@@ -287,9 +292,7 @@ void BM_ForceTracked(benchmark::State& state) {
   }
   if (failures > 0) state.SkipWithError("lookups failed");
   set_counters(state, f);
-  state.counters["s/lookup"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * kChunk,
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  set_time_per_lookup(state, kChunk);
 }
 
 // A paper-like scene: diameters 21-25 μm (r in [1, 25/21]), one suction, a
