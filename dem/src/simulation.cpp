@@ -500,6 +500,7 @@ void Simulation::advance_range_(std::uint32_t p_begin, std::uint32_t p_end, std:
   // Bridge events, counted in locals (registers) and added to `events` at the end.
   std::int64_t created = 0, ruptured = 0, errors = 0, deep = 0;
   auto count = [&](unsigned e) {
+    if (e == 0) return;  // the common case: nothing happened
     created += (e & bridge_event::kCreated) != 0;
     ruptured += (e & bridge_event::kRuptured) != 0;
     errors += (e & bridge_event::kError) != 0;
