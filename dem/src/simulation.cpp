@@ -391,6 +391,8 @@ void Simulation::advance_particles_() {
       inv_mass_[p] = 1.0 / particles_.mass[p];
       inv_inertia_[p] = 1.0 / particles_.inertia[p];
     }
+    // Radii may have changed too: the bridges' cached lookups (r, s) are prepared again.
+    if (cap_.on()) invalidate_bridge_lookups_();
     particles_changed_ = false;
   }
   const std::size_t n_cross = cross_pair_.size();

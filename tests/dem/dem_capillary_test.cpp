@@ -351,6 +351,30 @@ TEST_F(Wet, BridgeFormsAtContactPersistsAfterSeparationBreaksAtRuptureAndReforms
   EXPECT_EQ(sim.capillary_counters().lost_on_rebuild, 0);
 }
 
+// A radius changed through mutable_particles() changes r = R2/R1 of the pair: the bridge's
+// cached lookup is prepared again, so its force is the table's at the new radii.
+TEST_F(Wet, ARadiusChangeReplacesTheCachedLookup) {
+  const double ra = 11.0e-6, rb = 12.0e-6;
+  const double suction_per_radius = spec_.suction_at(0.0) / spec_.surface_tension;
+  Simulation sim = two_spheres(ra, rb, 0.0);
+  place(sim, -1e-3 * ra);
+  sim.step();  // the bridge forms, its lookup is cached
+  ASSERT_TRUE(pair(sim)->has_bridge());
+  place(sim, 0.02 * ra);
+  sim.step();
+  const double rb2 = 12.3e-6;  // inside the fixture's radius range
+  sim.mutable_particles().radius[1] = rb2;
+  place(sim, 0.02 * ra);
+  sim.step();
+  ASSERT_TRUE(pair(sim)->has_bridge());
+  double f = 0.0;
+  ASSERT_EQ(setup_.table->force(rb2 / ra, suction_per_radius * ra, 0.02, f),
+            tables::LookupStatus::kOk);
+  // (1e-12: the engine forms the gap from positions, to a few ulps of 0.02.)
+  EXPECT_NEAR(pair(sim)->bridge_force, f * spec_.surface_tension * ra,
+              1e-12 * f * spec_.surface_tension * ra);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Neighbour lists.
 

@@ -78,7 +78,7 @@ class Simulation {
   const Particles& particles() const { return particles_; }
   /// Mutable access for set-up and tests; call invalidate_neighbours() after moving spheres.
   Particles& mutable_particles() {
-    particles_changed_ = true;  // masses may change
+    particles_changed_ = true;  // masses or radii may change (the bridge lookups are redone)
     return particles_;
   }
   const Box& box() const { return box_; }
