@@ -61,8 +61,7 @@ Simulation::Simulation(Particles particles, Box box, ContactLaw law, Numerics nu
   if (n == 0) throw std::invalid_argument("simulation needs at least one particle");
   if (n >= (1u << 29)) throw std::invalid_argument("too many particles (limit 2^29)");
   if (!(numerics_.time_step > 0.0)) throw std::invalid_argument("time_step must be > 0");
-  if (!(numerics_.damping >= 0.0 && numerics_.damping < 1.0))
-    throw std::invalid_argument("damping must be in [0, 1)");
+  set_damping(numerics_.damping);  // validates it
   if (!(numerics_.verlet_skin >= 0.0) || !(numerics_.interaction_margin >= 0.0))
     throw std::invalid_argument("verlet_skin and interaction_margin must be >= 0");
   auto sized = [n](const auto& v) { return v.size() == n; };

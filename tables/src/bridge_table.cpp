@@ -40,7 +40,8 @@ void TableGrid::validate() const {
   }
   if (!std::isfinite(gap_min)) throw std::invalid_argument("gap_min must be finite");
   if (!(overlap_factor >= 0.0 && std::isfinite(overlap_factor))) {
-    throw std::invalid_argument(concat("overlap_factor must be finite and >= 0, got ", overlap_factor));
+    throw std::invalid_argument(
+        concat("overlap_factor must be finite and >= 0, got ", overlap_factor));
   }
 }
 

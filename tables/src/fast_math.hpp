@@ -251,4 +251,23 @@ template <bool kFma>
 }
 #endif
 
+/// What this CPU runs (no environment overrides): the AVX2+FMA kernels and exps,
+/// and AVX-512F on top of them.
+inline bool cpu_has_avx2_fma() noexcept {
+#if defined(__x86_64__)
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#else
+  return false;
+#endif
+}
+inline bool cpu_has_avx512f() noexcept {
+#if defined(__x86_64__)
+  __builtin_cpu_init();
+  return cpu_has_avx2_fma() && __builtin_cpu_supports("avx512f");
+#else
+  return false;
+#endif
+}
+
 }  // namespace tables::fast_math

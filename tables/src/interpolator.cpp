@@ -48,23 +48,11 @@ bool env_set(const char* name) {
 }
 
 bool cpu_has_avx2_fma() {
-#if defined(__x86_64__)
-  if (env_set("PENDULAR_TABLES_NO_AVX2")) return false;
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-#else
-  return false;
-#endif
+  return !env_set("PENDULAR_TABLES_NO_AVX2") && fast_math::cpu_has_avx2_fma();
 }
 
 bool cpu_has_avx512f() {
-#if defined(__x86_64__)
-  if (env_set("PENDULAR_TABLES_NO_AVX512")) return false;
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx512f");
-#else
-  return false;
-#endif
+  return !env_set("PENDULAR_TABLES_NO_AVX512") && fast_math::cpu_has_avx512f();
 }
 
 void zero(FieldMask mask, BridgeQuantities& out) noexcept {

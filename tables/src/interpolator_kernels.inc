@@ -512,6 +512,24 @@ TABLES_HOT LookupStatus force_at(const detail::LookupData& t, const PairPoint& p
   return status;
 }
 
+/// force[l] = ±exp(x[l]) (or x[l] for linear forces) where status[l] is kOk,
+/// else 0, for l < m <= kBlock; the exps in SIMD lanes (x padded with 0).
+template <int kBlock>
+TABLES_HOT void forces_from_arguments(const detail::LookupData& t, int m, double* x,
+                                      const LookupStatus* status, double* force) noexcept {
+  if (t.force_log == 0) {
+    for (int l = 0; l < m; ++l) force[l] = status[l] == LookupStatus::kOk ? x[l] : 0.0;
+    return;
+  }
+  alignas(64) double e[kBlock];
+  for (int l = m; l < kBlock; ++l) x[l] = 0.0;
+  exp_lanes(x, e, kBlock);
+  for (int l = 0; l < m; ++l)
+    force[l] = status[l] == LookupStatus::kOk
+                   ? std::bit_cast<double>(std::bit_cast<std::uint64_t>(e[l]) ^ t.force_sign)
+                   : 0.0;
+}
+
 /// force(r, s, d) for n points, stage by stage over blocks of 8 (the (r, s)
 /// halves, their d_rupt exps in SIMD lanes, the gap halves, the force exps in
 /// lanes): the stages of independent lookups overlap in the core where one
@@ -539,26 +557,17 @@ TABLES_HOT void force_rsd_batch(const detail::LookupData& t, int n, const double
       if (usable[l]) prepare_finish(t, r[k0 + l], e[l], pair[l]);
       status[k0 + l] = force_argument(t, pair[l], d[k0 + l], x[l]);
     }
-    for (int l = m; l < kBlock; ++l) x[l] = 0.0;
-    if (t.force_log != 0) {
-      exp_lanes(x, e, kBlock);
-      for (int l = 0; l < m; ++l)
-        force[k0 + l] =
-            status[k0 + l] == LookupStatus::kOk
-                ? std::bit_cast<double>(std::bit_cast<std::uint64_t>(e[l]) ^ t.force_sign)
-                : 0.0;
-    } else {
-      for (int l = 0; l < m; ++l) force[k0 + l] = x[l];
-    }
+    forces_from_arguments<kBlock>(t, m, x, status + k0, force + k0);
   }
 }
 
-/// force_at() through a GapCell: the (r, s) contraction is redone only when the
-/// gap's w stencil differs from the cell's; the gap half is the same operations.
-TABLES_HOT LookupStatus force_at(const detail::LookupData& t, const PairPoint& pair, GapCell& cell,
-                                 double d, double& force) noexcept {
-  force = 0.0;
-  if (cell.base < 0) {
+/// force_argument() through a GapCell: the (r, s) contraction is redone only
+/// when the gap's w stencil differs from the cell's; the gap half is the same
+/// operations. x = the interpolated (mapped) force, 0 unless kOk.
+TABLES_HOT LookupStatus cell_argument(const detail::LookupData& t, const PairPoint& pair,
+                                      GapCell& cell, double d, double& x) noexcept {
+  x = 0.0;
+  if (cell.base < 0) [[unlikely]] {
     if (t.force_slot < 0) return LookupStatus::kFieldNotStored;
     if (pair.status != LookupStatus::kOk) return pair.status;
     cell.rupture_gap = pair.rupture_gap;
@@ -577,9 +586,16 @@ TABLES_HOT LookupStatus force_at(const detail::LookupData& t, const PairPoint& p
                     cell.column);
     cell.base = g.base;
   }
-  const double x = combine_column(g.weight, cell.column);
-  force = t.force_log != 0 ? signed_exp(x, t.force_sign) : x;
+  x = combine_column(g.weight, cell.column);
   return LookupStatus::kOk;
+}
+
+TABLES_HOT LookupStatus force_at(const detail::LookupData& t, const PairPoint& pair, GapCell& cell,
+                                 double d, double& force) noexcept {
+  double x;
+  const LookupStatus status = cell_argument(t, pair, cell, d, x);
+  force = status != LookupStatus::kOk ? 0.0 : t.force_log != 0 ? signed_exp(x, t.force_sign) : x;
+  return status;
 }
 
 #if TABLES_KERNELS_AVX2
@@ -647,7 +663,6 @@ TABLES_HOT void force_batch(const detail::LookupData& t, int n, const PairPoint*
                             LookupStatus* status) noexcept {
   constexpr int kBlock = 16;
   alignas(64) double x[kBlock];
-  alignas(64) double e[kBlock];
   for (int k0 = 0; k0 < n; k0 += kBlock) {
     const int m = n - k0 < kBlock ? n - k0 : kBlock;
 #if TABLES_KERNELS_AVX2
@@ -664,50 +679,9 @@ TABLES_HOT void force_batch(const detail::LookupData& t, int n, const PairPoint*
         scalar_end = l + 4;
       }
 #endif
-      const PairPoint& pair = *pairs[k0 + l];
-      GapCell& cell = *cells[k0 + l];
-      LookupStatus st = LookupStatus::kOk;
-      x[l] = 0.0;
-      if (cell.base < 0) [[unlikely]] {
-        if (t.force_slot < 0) {
-          st = LookupStatus::kFieldNotStored;
-        } else if (pair.status != LookupStatus::kOk) {
-          st = pair.status;
-        } else {
-          cell.rupture_gap = pair.rupture_gap;
-          cell.span = pair.span;
-          cell.gap_scale = pair.gap_scale;
-        }
-      }
-      GapStencil g;
-      if (st == LookupStatus::kOk)
-        st = locate_gap(t, cell.rupture_gap, cell.span, cell.gap_scale, d[k0 + l], g);
-      if (st == LookupStatus::kOk && g.base != cell.base) [[unlikely]] {
-        if (stencil_failed(t, pair, g.base)) {
-          st = LookupStatus::kFailedNode;
-        } else {
-          const auto n_w = static_cast<std::size_t>(t.n_w);
-          contract_column(t.force.data() + static_cast<std::size_t>(pair.row) * n_w +
-                              static_cast<std::size_t>(g.base),
-                          static_cast<std::size_t>(t.m_s) * n_w, n_w, pair.weight_r, pair.weight_s,
-                          cell.column);
-          cell.base = g.base;
-        }
-      }
-      if (st == LookupStatus::kOk) x[l] = combine_column(g.weight, cell.column);
-      status[k0 + l] = st;
+      status[k0 + l] = cell_argument(t, *pairs[k0 + l], *cells[k0 + l], d[k0 + l], x[l]);
     }
-    if (t.force_log != 0) {
-      for (int l = m; l < kBlock; ++l) x[l] = 0.0;
-      exp_lanes(x, e, kBlock);
-      for (int l = 0; l < m; ++l)
-        force[k0 + l] =
-            status[k0 + l] == LookupStatus::kOk
-                ? std::bit_cast<double>(std::bit_cast<std::uint64_t>(e[l]) ^ t.force_sign)
-                : 0.0;
-    } else {
-      for (int l = 0; l < m; ++l) force[k0 + l] = x[l];  // 0 where not kOk
-    }
+    forces_from_arguments<kBlock>(t, m, x, status + k0, force + k0);
   }
 }
 

@@ -33,24 +33,6 @@ bool same_bits(double a, double b) {
   return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
 }
 
-bool cpu_has_avx2_fma() {
-#if defined(__x86_64__)
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-#else
-  return false;
-#endif
-}
-
-bool cpu_has_avx512f() {
-#if defined(__x86_64__)
-  __builtin_cpu_init();
-  return cpu_has_avx2_fma() && __builtin_cpu_supports("avx512f");
-#else
-  return false;
-#endif
-}
-
 // The FMA flavours are only ever compiled inside FMA functions (as in the kernels).
 #if defined(__x86_64__)
 [[gnu::target("avx2,fma")]] double exp_fma(double x) {
