@@ -178,6 +178,46 @@ template <bool kFma>
 #endif
 
 #if defined(__x86_64__)
+/// log_core<true> of 4 lanes (positive normal finite x; the caller checks), lane for lane the
+/// same operations, so the same bits (AVX2 + FMA; callers compiled for them).
+[[gnu::target("avx2,fma"), gnu::always_inline]] inline __m256d log4_core_avx2(__m256d x) noexcept {
+  using namespace constants;
+  const __m256i ix = _mm256_castpd_si256(x);
+  const __m256i tmp = _mm256_sub_epi64(ix, _mm256_set1_epi64x(static_cast<long long>(kLogOff)));
+  // Entry i = (tmp >> 45) % 128, 4 doubles each.
+  const __m256i i4 =
+      _mm256_slli_epi64(_mm256_and_si256(_mm256_srli_epi64(tmp, 45), _mm256_set1_epi64x(127)), 2);
+  // k = tmp >> 52, arithmetic: each lane's high dword shifted by 20, the four packed low.
+  const __m256i k32 = _mm256_permutevar8x32_epi32(_mm256_srai_epi32(tmp, 20),
+                                                  _mm256_setr_epi32(1, 3, 5, 7, 1, 3, 5, 7));
+  const __m256d kd = _mm256_cvtepi32_pd(_mm256_castsi256_si128(k32));
+  const __m256d z = _mm256_castsi256_pd(_mm256_sub_epi64(
+      ix, _mm256_and_si256(tmp, _mm256_set1_epi64x(static_cast<long long>(0xfffULL << 52)))));
+  const __m256d invc = _mm256_i64gather_pd(&data::kLog[0].invc, i4, 8);
+  const __m256d logc = _mm256_i64gather_pd(&data::kLog[0].logc, i4, 8);
+  const __m256d r = _mm256_fmadd_pd(z, invc, _mm256_set1_pd(-1.0));
+  const __m256d w = _mm256_fmadd_pd(kd, _mm256_set1_pd(kLn2Hi), logc);
+  const __m256d hi = _mm256_add_pd(w, r);
+  const __m256d lo =
+      _mm256_fmadd_pd(kd, _mm256_set1_pd(kLn2Lo), _mm256_add_pd(_mm256_sub_pd(w, hi), r));
+  const __m256d r2 = _mm256_mul_pd(r, r);
+  const __m256d a45 = _mm256_fmadd_pd(r, _mm256_set1_pd(kLogA5), _mm256_set1_pd(kLogA4));
+  const __m256d a23 = _mm256_fmadd_pd(r, _mm256_set1_pd(kLogA3), _mm256_set1_pd(kLogA2));
+  const __m256d a01 = _mm256_fmadd_pd(r, _mm256_set1_pd(kLogA1), _mm256_set1_pd(kLogA0));
+  const __m256d p = _mm256_mul_pd(
+      r2, _mm256_fmadd_pd(_mm256_mul_pd(r2, r2), _mm256_fmadd_pd(r2, _mm256_set1_pd(kLogA6), a45),
+                          _mm256_fmadd_pd(r2, a23, a01)));
+  return _mm256_add_pd(_mm256_add_pd(lo, p), hi);
+}
+
+/// All-ones lanes where x is in log_core's domain (positive normal finite; NaN is not).
+[[gnu::target("avx2,fma"), gnu::always_inline]] inline __m256d log_domain_avx2(__m256d x) noexcept {
+  return _mm256_and_pd(_mm256_cmp_pd(x, _mm256_set1_pd(constants::kMinNormal), _CMP_GE_OQ),
+                       _mm256_cmp_pd(x, _mm256_set1_pd(constants::kMaxFinite), _CMP_LE_OQ));
+}
+#endif
+
+#if defined(__x86_64__)
 /// exp of x[0..8) into out[0..8), AVX-512F: the AVX2 operations on 8 lanes.
 [[gnu::target("avx2,fma,avx512f"), gnu::always_inline]] inline void exp8_avx512(
     const double* x, double* out) noexcept {

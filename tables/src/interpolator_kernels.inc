@@ -94,6 +94,33 @@ TABLES_HOT void lagrange4(double t, double* w) noexcept {
 }
 
 #if TABLES_KERNELS_AVX2
+/// lagrange4's AVX2 form for 4 lanes (lane = point): w[j] = weight j of every
+/// lane, (t - a_j)(t - b_j) (t c_j + e_j), the same operations per lane.
+TABLES_HOT void lagrange4_lanes(__m256d tv, __m256d* w) noexcept {
+  constexpr double kSixth = 1.0 / 6.0;
+  auto weight = [&](double a, double b, double c, double e) {
+    return _mm256_mul_pd(
+        _mm256_mul_pd(_mm256_sub_pd(tv, _mm256_set1_pd(a)), _mm256_sub_pd(tv, _mm256_set1_pd(b))),
+        _mm256_fmadd_pd(tv, _mm256_set1_pd(c), _mm256_set1_pd(e)));
+  };
+  w[0] = weight(1.0, 3.0, -kSixth, 2.0 * kSixth);
+  w[1] = weight(0.0, 2.0, 0.5, -1.5);
+  w[2] = weight(0.0, 1.0, -0.5, 1.5);
+  w[3] = weight(0.0, 1.0, kSixth, -2.0 * kSixth);
+}
+
+/// The 4×4 transpose: out[l] lane j = in[j] lane l.
+TABLES_HOT void transpose4(const __m256d* in, __m256d* out) noexcept {
+  const __m256d t0 = _mm256_unpacklo_pd(in[0], in[1]), t1 = _mm256_unpackhi_pd(in[0], in[1]);
+  const __m256d t2 = _mm256_unpacklo_pd(in[2], in[3]), t3 = _mm256_unpackhi_pd(in[2], in[3]);
+  out[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+  out[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+  out[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+  out[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+#endif
+
+#if TABLES_KERNELS_AVX2
 TABLES_HOT __m256d fused_pair_sum(__m256d w0, __m256d x0, __m256d w1, __m256d x1, __m256d w2,
                                   __m256d x2, __m256d w3, __m256d x3) noexcept {
   return _mm256_add_pd(_mm256_fmadd_pd(w1, x1, _mm256_mul_pd(w0, x0)),
@@ -403,6 +430,83 @@ TABLES_HOT bool prepare_rs(const detail::LookupData& t, double r, double s, Pair
   return true;
 }
 
+#if TABLES_KERNELS_AVX2
+/// axis_coordinate() of 4 values in lanes: the stencil starts (full-table
+/// indices, int32 lanes) and the Lagrange coordinates; false when a log-mapped
+/// value is outside the fast log's domain (then the scalar path decides).
+TABLES_HOT bool axis_coordinate4(const detail::AxisMap& m, __m256d v, __m128i& base,
+                                 __m256d& t) noexcept {
+  __m256d mv = v;
+  if (m.log) {
+    const __m256d arg = _mm256_add_pd(v, _mm256_set1_pd(m.offset));
+    if (_mm256_movemask_pd(fast_math::log_domain_avx2(arg)) != 0xF) return false;
+    mv = fast_math::log4_core_avx2(arg);
+  }
+  const __m256d u = _mm256_mul_pd(_mm256_sub_pd(mv, _mm256_set1_pd(m.x0)), _mm256_set1_pd(m.inv_h));
+  // stencil_at's AVX2 form per lane: base from the truncation, t from floor(u) - 1 clamped.
+  const __m128i last = _mm_set1_epi32(m.last_base);
+  base = _mm_min_epi32(
+      _mm_max_epi32(_mm_sub_epi32(_mm256_cvttpd_epi32(u), _mm_set1_epi32(1)), _mm_setzero_si128()),
+      last);
+  const __m256d zero = _mm256_setzero_pd(), lastd = _mm256_set1_pd(m.last_base);
+  __m256d fb = _mm256_sub_pd(_mm256_floor_pd(u), _mm256_set1_pd(1.0));
+  fb = _mm256_blendv_pd(fb, zero, _mm256_cmp_pd(fb, zero, _CMP_LT_OQ));
+  fb = _mm256_blendv_pd(fb, lastd, _mm256_cmp_pd(fb, lastd, _CMP_GT_OQ));
+  t = _mm256_sub_pd(u, fb);
+  return true;
+}
+
+/// prepare_rs() of 4 points at once when all four are the common case (in
+/// range, in the fast log's domain, no failed (r, s) stencil): the logs,
+/// stencils and weights in lanes, the same operations per lane, so the same
+/// bits. Fills p[0..3] (but their rupture members) and x[0..3] and returns
+/// true, or returns false having decided nothing.
+TABLES_HOT bool prepare_rs4(const detail::LookupData& t, const double* r, const double* s,
+                            PairPoint* p, double* x) noexcept {
+  const __m256d rv = _mm256_loadu_pd(r), sv = _mm256_loadu_pd(s);
+  const __m256d in_range =
+      _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(rv, _mm256_set1_pd(t.map_r.lo), _CMP_GE_OQ),
+                                  _mm256_cmp_pd(rv, _mm256_set1_pd(t.map_r.hi), _CMP_LE_OQ)),
+                    _mm256_and_pd(_mm256_cmp_pd(sv, _mm256_set1_pd(t.map_s.lo), _CMP_GE_OQ),
+                                  _mm256_cmp_pd(sv, _mm256_set1_pd(t.map_s.hi), _CMP_LE_OQ)));
+  if (_mm256_movemask_pd(in_range) != 0xF) return false;
+  __m128i base_r, base_s;
+  __m256d tr, ts;
+  if (!axis_coordinate4(t.map_r, rv, base_r, tr) || !axis_coordinate4(t.map_s, sv, base_s, ts))
+    return false;
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i br =
+      _mm_min_epi32(_mm_max_epi32(_mm_sub_epi32(base_r, _mm_set1_epi32(t.map_r.first)), zero),
+                    _mm_set1_epi32(t.map_r.local_last));
+  const __m128i bs =
+      _mm_min_epi32(_mm_max_epi32(_mm_sub_epi32(base_s, _mm_set1_epi32(t.map_s.first)), zero),
+                    _mm_set1_epi32(t.map_s.local_last));
+  alignas(16) std::uint32_t row[4], cell[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(row),
+                  _mm_add_epi32(_mm_mullo_epi32(br, _mm_set1_epi32(t.m_s)), bs));
+  _mm_store_si128(reinterpret_cast<__m128i*>(cell),
+                  _mm_add_epi32(_mm_mullo_epi32(br, _mm_set1_epi32(t.m_s - 3)), bs));
+  if (t.has_failures) {
+    for (int l = 0; l < 4; ++l)
+      if (t.bad_rs[cell[l]] != 0) return false;
+  }
+  __m256d w[4], wr[4], ws[4];
+  lagrange4_lanes(tr, w);
+  transpose4(w, wr);
+  lagrange4_lanes(ts, w);
+  transpose4(w, ws);
+  for (int l = 0; l < 4; ++l) {
+    p[l].row = row[l];
+    p[l].cell = cell[l];
+    _mm256_storeu_pd(p[l].weight_r, wr[l]);
+    _mm256_storeu_pd(p[l].weight_s, ws[l]);
+    x[l] = contract_rs(t.rupture.data() + row[l], static_cast<std::size_t>(t.m_s), p[l].weight_r,
+                       p[l].weight_s);
+  }
+  return true;
+}
+#endif
+
 /// The rest of the (r, s) half, from the interpolated d_rupt.
 TABLES_HOT void prepare_finish(const detail::LookupData& t, double r, double d_rupt,
                                PairPoint& p) noexcept {
@@ -544,9 +648,23 @@ TABLES_HOT void force_rsd_batch(const detail::LookupData& t, int n, const double
   alignas(64) double e[kBlock];
   for (int k0 = 0; k0 < n; k0 += kBlock) {
     const int m = n - k0 < kBlock ? n - k0 : kBlock;
-    for (int l = 0; l < kBlock; ++l) {
-      x[l] = 0.0;
-      usable[l] = l < m && prepare_rs(t, r[k0 + l], s[k0 + l], pair[l], x[l]);
+    int lane = 0;
+#if TABLES_KERNELS_AVX2
+    // Groups of 4 in lanes; a group with an uncommon point goes one by one.
+    for (; lane + 4 <= m; lane += 4) {
+      if (prepare_rs4(t, r + k0 + lane, s + k0 + lane, pair + lane, x + lane)) {
+        for (int j = lane; j < lane + 4; ++j) usable[j] = true;
+        continue;
+      }
+      for (int j = lane; j < lane + 4; ++j) {
+        x[j] = 0.0;
+        usable[j] = prepare_rs(t, r[k0 + j], s[k0 + j], pair[j], x[j]);
+      }
+    }
+#endif
+    for (; lane < kBlock; ++lane) {
+      x[lane] = 0.0;
+      usable[lane] = lane < m && prepare_rs(t, r[k0 + lane], s[k0 + lane], pair[lane], x[lane]);
     }
     if (t.rupture_log) {
       exp_lanes(x, e, kBlock);
@@ -628,29 +746,16 @@ TABLES_HOT bool gap_half4(const detail::LookupData& t, GapCell* const* cells, co
   const int b0 = base_of(0), b1 = base_of(1), b2 = base_of(2), b3 = base_of(3);
   if (b0 != c0.base || b1 != c1.base || b2 != c2.base || b3 != c3.base) return false;
   const __m256d tv = _mm256_sub_pd(_mm256_sqrt_pd(q), _mm256_setr_pd(b0, b1, b2, b3));
-  // lagrange4's AVX2 form, weight j of every lane: (t - a_j)(t - b_j) (t c_j + e_j).
-  constexpr double kSixth = 1.0 / 6.0;
-  auto weight = [&](double a, double b, double c, double e) {
-    return _mm256_mul_pd(
-        _mm256_mul_pd(_mm256_sub_pd(tv, _mm256_set1_pd(a)), _mm256_sub_pd(tv, _mm256_set1_pd(b))),
-        _mm256_fmadd_pd(tv, _mm256_set1_pd(c), _mm256_set1_pd(e)));
-  };
-  const __m256d w0 = weight(1.0, 3.0, -kSixth, 2.0 * kSixth);
-  const __m256d w1 = weight(0.0, 2.0, 0.5, -1.5);
-  const __m256d w2 = weight(0.0, 1.0, -0.5, 1.5);
-  const __m256d w3 = weight(0.0, 1.0, kSixth, -2.0 * kSixth);
-  // The cells' columns, transposed: h_j = column[j] of every lane.
-  const __m256d r0 = _mm256_loadu_pd(c0.column), r1 = _mm256_loadu_pd(c1.column),
-                r2 = _mm256_loadu_pd(c2.column), r3 = _mm256_loadu_pd(c3.column);
-  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
-  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-  const __m256d h0 = _mm256_permute2f128_pd(t0, t2, 0x20);
-  const __m256d h1 = _mm256_permute2f128_pd(t1, t3, 0x20);
-  const __m256d h2 = _mm256_permute2f128_pd(t0, t2, 0x31);
-  const __m256d h3 = _mm256_permute2f128_pd(t1, t3, 0x31);
+  __m256d w[4];
+  lagrange4_lanes(tv, w);
+  // The cells' columns, transposed: h[j] = column[j] of every lane.
+  const __m256d columns[4] = {_mm256_loadu_pd(c0.column), _mm256_loadu_pd(c1.column),
+                              _mm256_loadu_pd(c2.column), _mm256_loadu_pd(c3.column)};
+  __m256d h[4];
+  transpose4(columns, h);
   // combine_column (fused_dot4): fma(w1, h1, w0 h0) + fma(w3, h3, w2 h2).
-  _mm256_storeu_pd(x, _mm256_add_pd(_mm256_fmadd_pd(w1, h1, _mm256_mul_pd(w0, h0)),
-                                    _mm256_fmadd_pd(w3, h3, _mm256_mul_pd(w2, h2))));
+  _mm256_storeu_pd(x, _mm256_add_pd(_mm256_fmadd_pd(w[1], h[1], _mm256_mul_pd(w[0], h[0])),
+                                    _mm256_fmadd_pd(w[3], h[3], _mm256_mul_pd(w[2], h[2]))));
   return true;
 }
 #endif

@@ -44,6 +44,16 @@ bool same_bits(double a, double b) {
 [[gnu::target("avx2,fma")]] void lanes_avx2(const double* x, double* out, int n) {
   exp_lanes_avx2(x, out, n);
 }
+/// log4_core_avx2 of x[0..n) (n a multiple of 4) and its domain mask (1 = in the domain).
+[[gnu::target("avx2,fma")]] void log_lanes_avx2(const double* x, double* out, int* in_domain,
+                                                int n) {
+  for (int i = 0; i < n; i += 4) {
+    const __m256d v = _mm256_loadu_pd(x + i);
+    _mm256_storeu_pd(out + i, log4_core_avx2(v));
+    const int mask = _mm256_movemask_pd(log_domain_avx2(v));
+    for (int k = 0; k < 4; ++k) in_domain[i + k] = (mask >> k) & 1;
+  }
+}
 // GCC 12's AVX-512 intrinsics warn on their own _mm512_undefined_*() (GCC bug 105593).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -172,6 +182,33 @@ TEST(FastMath, LanesGiveTheScalarBits) {
   } else {
     GTEST_LOG_(INFO) << "no AVX-512F: its lanes are not checked on this CPU";
   }
+#endif
+}
+
+// The lane log of the batched lookups' axes: log<true>'s bits in every lane, over every binade
+// and around 1, and its domain mask exactly log's fast-path test (0, subnormals, inf, NaN and
+// negatives out).
+TEST(FastMath, LogLanesGiveTheScalarBits) {
+#if defined(__x86_64__)
+  if (!cpu_has_avx2_fma()) GTEST_SKIP() << "no AVX2+FMA on this CPU";
+  std::vector<double> x = log_arguments(40000);
+  x.resize(x.size() / 4 * 4);
+  std::vector<double> out(x.size());
+  std::vector<int> in_domain(x.size());
+  log_lanes_avx2(x.data(), out.data(), in_domain.data(), static_cast<int>(x.size()));
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    ASSERT_EQ(in_domain[i], 1) << x[i];
+    ASSERT_TRUE(same_bits(out[i], log_fma(x[i]))) << "lane " << i << ": " << x[i];
+  }
+  const std::vector<double> outside = {
+      0.0,  -0.0, 0x1p-1074, 0x0.fffffffffffffp-1022, -1.0, std::numeric_limits<double>::infinity(),
+      kNaN, -kNaN};
+  std::vector<double> v(outside.size()), o(outside.size());
+  std::vector<int> m(outside.size());
+  log_lanes_avx2(outside.data(), o.data(), m.data(), static_cast<int>(outside.size()));
+  for (std::size_t i = 0; i < outside.size(); ++i) EXPECT_EQ(m[i], 0) << outside[i];
+#else
+  GTEST_SKIP() << "x86-64 only";
 #endif
 }
 
