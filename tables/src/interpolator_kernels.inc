@@ -634,6 +634,84 @@ TABLES_HOT void forces_from_arguments(const detail::LookupData& t, int m, double
                    : 0.0;
 }
 
+#if TABLES_KERNELS_AVX2
+/// prepare_finish() of 4 points in lanes (the same operations per lane, the
+/// divisions of both branches, then the lane's branch).
+TABLES_HOT void prepare_finish4(const detail::LookupData& t, const double* r, const double* d_rupt,
+                                PairPoint* p) noexcept {
+  const __m256d dr = _mm256_loadu_pd(d_rupt);
+  const __m256d g = _mm256_set1_pd(-t.gap_min);
+  const __m256d kd = _mm256_mul_pd(_mm256_set1_pd(t.overlap_factor), dr);
+  // gap_span and the smooth branch: overlap_factor > 0 and kd > 0 (NaN: not smooth).
+  const __m256d smooth = t.overlap_factor > 0.0 ? _mm256_cmp_pd(kd, _mm256_setzero_pd(), _CMP_GT_OQ)
+                                                : _mm256_setzero_pd();
+  const __m256d g_kd = _mm256_add_pd(g, kd);
+  const __m256d plain = _mm256_add_pd(dr, g);
+  const __m256d span =
+      _mm256_blendv_pd(plain, _mm256_add_pd(dr, _mm256_div_pd(_mm256_mul_pd(g, kd), g_kd)), smooth);
+  const __m256d a = _mm256_blendv_pd(_mm256_set1_pd(1.0), g_kd, smooth);
+  const __m256d b =
+      _mm256_blendv_pd(plain, _mm256_add_pd(_mm256_mul_pd(dr, a), _mm256_mul_pd(g, kd)), smooth);
+  const __m256d scale = _mm256_div_pd(_mm256_mul_pd(_mm256_set1_pd(t.inv_h_w * t.inv_h_w), a), b);
+  alignas(32) double span_l[4], scale_l[4];
+  _mm256_store_pd(span_l, span);
+  _mm256_store_pd(scale_l, scale);
+  for (int l = 0; l < 4; ++l) {
+    p[l].rupture_gap = d_rupt[l];
+    p[l].span = span_l[l];
+    p[l].gap_scale = scale_l[l];
+    p[l].ratio = r[l];
+    p[l].status = LookupStatus::kOk;
+  }
+}
+
+/// force_argument() of 4 prepared points when all four are the common case (a
+/// gap inside the table, no failed node in the stencil, a w_base table): the
+/// gap halves in lanes, the same operations per lane, then each lane's
+/// contraction. Writes x[0..3] and returns true, or returns false having
+/// written nothing.
+TABLES_HOT bool force_argument4(const detail::LookupData& t, const PairPoint* p, const double* d,
+                                double* x) noexcept {
+  if (t.force_slot < 0 || t.w_base.empty()) return false;
+  const __m256d rg =
+      _mm256_setr_pd(p[0].rupture_gap, p[1].rupture_gap, p[2].rupture_gap, p[3].rupture_gap);
+  const __m256d span = _mm256_setr_pd(p[0].span, p[1].span, p[2].span, p[3].span);
+  const __m256d gs = _mm256_setr_pd(p[0].gap_scale, p[1].gap_scale, p[2].gap_scale, p[3].gap_scale);
+  const __m256d dv = _mm256_loadu_pd(d);
+  const __m256d num = _mm256_sub_pd(rg, dv);
+  // locate_gap: not beyond rupture, not below the deepest gap, not NaN.
+  const __m256d inside =
+      _mm256_and_pd(_mm256_cmp_pd(dv, rg, _CMP_LE_OQ), _mm256_cmp_pd(num, span, _CMP_LE_OQ));
+  if (_mm256_movemask_pd(inside) != 0xF) return false;
+  const __m256d q = _mm256_blendv_pd(_mm256_mul_pd(num, gs), _mm256_set1_pd(t.inv_h_w * t.inv_h_w),
+                                     _mm256_cmp_pd(num, span, _CMP_EQ_OQ));
+  alignas(32) double qa[4];
+  _mm256_store_pd(qa, q);
+  const auto last = static_cast<std::int64_t>(t.w_base.size()) - 1;
+  int base[4];
+  for (int l = 0; l < 4; ++l) {
+    const auto qi = static_cast<std::int64_t>(qa[l]);
+    base[l] = t.w_base[static_cast<std::size_t>(qi < last ? qi : last)];
+    if (stencil_failed(t, p[l], base[l])) return false;
+  }
+  const __m256d tv =
+      _mm256_sub_pd(_mm256_sqrt_pd(q), _mm256_setr_pd(base[0], base[1], base[2], base[3]));
+  __m256d w[4], ww[4];
+  lagrange4_lanes(tv, w);
+  transpose4(w, ww);
+  const auto n_w = static_cast<std::size_t>(t.n_w);
+  for (int l = 0; l < 4; ++l) {
+    alignas(32) double gw[4];
+    _mm256_store_pd(gw, ww[l]);
+    const double* node = t.force.data() + static_cast<std::size_t>(p[l].row) * n_w +
+                         static_cast<std::size_t>(base[l]);
+    x[l] = contract_single(node, static_cast<std::size_t>(t.m_s) * n_w, n_w, p[l].weight_r,
+                           p[l].weight_s, gw);
+  }
+  return true;
+}
+#endif
+
 /// force(r, s, d) for n points, stage by stage over blocks of 8 (the (r, s)
 /// halves, their d_rupt exps in SIMD lanes, the gap halves, the force exps in
 /// lanes): the stages of independent lookups overlap in the core where one
@@ -671,7 +749,23 @@ TABLES_HOT void force_rsd_batch(const detail::LookupData& t, int n, const double
     } else {
       for (int l = 0; l < kBlock; ++l) e[l] = x[l];
     }
-    for (int l = 0; l < m; ++l) {
+    int l = 0;
+#if TABLES_KERNELS_AVX2
+    for (; l + 4 <= m; l += 4) {
+      if (usable[l] && usable[l + 1] && usable[l + 2] && usable[l + 3]) {
+        prepare_finish4(t, r + k0 + l, e + l, pair + l);
+        if (force_argument4(t, pair + l, d + k0 + l, x + l)) {
+          for (int j = l; j < l + 4; ++j) status[k0 + j] = LookupStatus::kOk;
+          continue;
+        }
+      } else {
+        for (int j = l; j < l + 4; ++j)
+          if (usable[j]) prepare_finish(t, r[k0 + j], e[j], pair[j]);
+      }
+      for (int j = l; j < l + 4; ++j) status[k0 + j] = force_argument(t, pair[j], d[k0 + j], x[j]);
+    }
+#endif
+    for (; l < m; ++l) {
       if (usable[l]) prepare_finish(t, r[k0 + l], e[l], pair[l]);
       status[k0 + l] = force_argument(t, pair[l], d[k0 + l], x[l]);
     }

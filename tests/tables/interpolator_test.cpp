@@ -423,9 +423,14 @@ TEST(Interpolator, BatchedForcesAgreeBitForBit) {
 
 // Batched (r, s, d) lookups, on a table with a failed node, over random points
 // plus out-of-range, NaN, beyond-rupture and too-deep ones (43: blocks and a
-// tail): the single lookups' bits and statuses.
-TEST(Interpolator, BatchedPointLookupsAgreeBitForBit) {
-  const TableGrid grid = test::small_grid(10, 12, 10);
+// tail): the single lookups' bits and statuses; with both gap spans (the
+// plain d_rupt - gap_min, and the smooth one of overlap_factor > 0, as in
+// bridgegen's default tables).
+class BatchedPointLookups : public ::testing::TestWithParam<double> {};
+
+TEST_P(BatchedPointLookups, AgreeBitForBit) {
+  TableGrid grid = test::small_grid(10, 12, 10);
+  grid.overlap_factor = GetParam();
   BridgeTable table = synthetic::make_table(grid);
   table.set_node_status(5, 6, 4, NodeStatus::kSolverFailure);
   table.node_quantities(5, 6, 4).force = kNaN;
@@ -459,6 +464,12 @@ TEST(Interpolator, BatchedPointLookupsAgreeBitForBit) {
                           LookupStatus::kGapBelowRange, LookupStatus::kFailedNode})
     EXPECT_GT(seen[static_cast<int>(st)], 0) << to_string(st);
 }
+
+INSTANTIATE_TEST_SUITE_P(Interpolator, BatchedPointLookups, ::testing::Values(0.0, 4.0),
+                         [](const ::testing::TestParamInfo<double>& span) {
+                           return span.param > 0.0 ? std::string("SmoothSpan")
+                                                   : std::string("PlainSpan");
+                         });
 
 TEST(Interpolator, GapCellReportsFailedNodesAndEmptyPairs) {
   const TableGrid grid = test::small_grid(10, 12, 10);
