@@ -1,0 +1,80 @@
+#!/usr/bin/python3
+"""Dry against wet contact stress along the paper's loading paths (its Figs. 3-6).
+
+    scripts/plot_paper_tests.py OUT.png LABEL=DRY_DIR:WET_DIR [LABEL=DRY_DIR:WET_DIR ...]
+    e.g. scripts/plot_paper_tests.py dense_A.png \\
+           R0=runs/paper/dense_A_R0:runs/paper/dense_A_wet_R0 \\
+           R1=runs/paper/dense_A_R1:runs/paper/dense_A_wet_R1
+
+Each DIR holds a `dem run` output (series.csv). One column of panels per test pair:
+p_cont and q_cont (Eq. 3) against ||eps||, dry solid, wet dashed. It also prints, per pair,
+p_cont and q_cont at a few strains and the wet/dry ratio, as a Markdown table.
+"""
+import csv
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+STRAINS = (0.005, 0.01, 0.02, 0.03)  # ||eps|| of the printed table
+
+
+def read_series(directory):
+    with open(f"{directory}/series.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    if not rows:
+        sys.exit(f"{directory}/series.csv has no rows")
+    columns = ("eps_norm", "p_cont", "q_cont")
+    return {c: [float(r[c]) for r in rows] for c in columns}
+
+
+def at_strain(series, strain):
+    """Linear interpolation of (p_cont, q_cont) at ||eps|| = strain; None beyond the run."""
+    eps = series["eps_norm"]
+    for k in range(1, len(eps)):
+        if eps[k - 1] <= strain <= eps[k] and eps[k] > eps[k - 1]:
+            t = (strain - eps[k - 1]) / (eps[k] - eps[k - 1])
+            return tuple(series[c][k - 1] + t * (series[c][k] - series[c][k - 1])
+                         for c in ("p_cont", "q_cont"))
+    return None
+
+
+def main():
+    if len(sys.argv) < 3:
+        sys.exit(__doc__)
+    pairs = []
+    for argument in sys.argv[2:]:
+        label, _, dirs = argument.partition("=")
+        dry, _, wet = dirs.partition(":")
+        if not (label and dry and wet):
+            sys.exit(f"expected LABEL=DRY_DIR:WET_DIR, got {argument!r}")
+        pairs.append((label, read_series(dry), read_series(wet)))
+    fig, axes = plt.subplots(2, len(pairs), figsize=(3.6 * len(pairs), 6.4), squeeze=False)
+    print("| test | ‖ε‖ | p_cont dry / wet (kPa) | q_cont dry / wet (kPa) | wet/dry p, q |")
+    print("| --- | --- | --- | --- | --- |")
+    for col, (label, dry, wet) in enumerate(pairs):
+        for row, key in enumerate(("p_cont", "q_cont")):
+            axis = axes[row][col]
+            for series, style, name in ((dry, "-", "dry"), (wet, "--", "wet")):
+                axis.plot([100 * e for e in series["eps_norm"]],
+                          [1e-3 * v for v in series[key]], style, label=name)
+            axis.set_xlabel("||eps|| (%)")
+            axis.set_ylabel(f"{key} (kPa)")
+            axis.grid(alpha=0.3)
+            if row == 0:
+                axis.set_title(label)
+                axis.legend()
+        for strain in STRAINS:
+            d, w = at_strain(dry, strain), at_strain(wet, strain)
+            if d is None or w is None:
+                continue
+            print(f"| {label} | {100 * strain:g} % | {d[0] / 1e3:.1f} / {w[0] / 1e3:.1f} "
+                  f"| {d[1] / 1e3:.1f} / {w[1] / 1e3:.1f} | {w[0] / d[0]:.2f}, {w[1] / d[1]:.2f} |")
+    fig.tight_layout()
+    fig.savefig(sys.argv[1], dpi=120)
+
+
+if __name__ == "__main__":
+    main()
