@@ -600,6 +600,23 @@ TEST_F(Wet, RunsAreBitIdenticalAcrossThreadCountsAndSaveRestore) {
   EXPECT_GT(one.capillary_counters().ruptured, 0);
 }
 
+// The AVX2 particle pass (4 contacts per instruction, chosen at run time) and the baseline one
+// (2, SSE2) give the same bits on a wet run where bridges stretch, break and form.
+TEST_F(Wet, WideAndBaselineLanesGiveIdenticalRuns) {
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2: only the baseline pass runs";
+  Simulation wide = wet_packing(), baseline = wet_packing();
+  Numerics nu = baseline.numerics();
+  nu.wide_lanes = false;
+  baseline.configure(baseline.law(), nu);
+  for (Simulation* sim : {&wide, &baseline}) {
+    sim->set_threads(2);
+    blow_apart(*sim);
+    sim->run(200);
+  }
+  EXPECT_EQ(test::state_bytes(wide), test::state_bytes(baseline));
+  EXPECT_GT(wide.capillary_counters().ruptured, 0);
+}
+
 // A change of suction replaces every bridge's cached lookup (its (r, s) half and its gap
 // cell): the run continues as one restored from the state at the new suction, whose lookups all
 // start afresh, and differs from the run at the old suction.

@@ -12,6 +12,10 @@
 #include "dem/contact_lanes.hpp"
 #include "dem/model.hpp"
 
+// 4-lane kernels run only inlined into AVX2-target functions here; GCC still notes the AVX
+// calling convention of their (never called) out-of-line forms at the end of the file.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace dem {
 namespace {
 
@@ -172,6 +176,34 @@ TEST(ShearSpring, TwistsWithTheMeanSpinAboutTheNormal) {
 // The engine computes touching pairs with the lane kernels (contact_lanes.hpp); they must give
 // the scalar kernel's results bit for bit, in every branch: new and continuing contacts,
 // sticking and sliding springs, μ = 0, 0.5 and ∞.
+/// The lane kernel on arrays, L-wide: baseline code for Lane2 (and for Lane4 in an AVX build),
+/// an AVX2-target function for Lane4 in a baseline build, as the engine's AVX2 pass runs it.
+template <class L>
+void lane_contacts(const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
+                   const std::uint32_t* i, const std::uint32_t* j, PairState* const* s,
+                   PairForce* const* o, const ContactLaw& law, double dt, double* dist, Vec3* n) {
+  lanes::touching_contacts<L>(x, v, w, rad, i, j, s, o, law, dt, dist, n);
+}
+#if defined(__x86_64__) && !defined(__AVX__)
+#pragma GCC push_options
+#pragma GCC target("avx2")
+[[gnu::flatten]] void lane4_contacts_avx2(const Vec3* x, const Vec3* v, const Vec3* w,
+                                          const double* rad, const std::uint32_t* i,
+                                          const std::uint32_t* j, PairState* const* s,
+                                          PairForce* const* o, const ContactLaw& law, double dt,
+                                          double* dist, Vec3* n) {
+  lanes::touching_contacts<lanes::Lane4>(x, v, w, rad, i, j, s, o, law, dt, dist, n);
+}
+#pragma GCC pop_options
+template <>
+void lane_contacts<lanes::Lane4>(const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
+                                 const std::uint32_t* i, const std::uint32_t* j,
+                                 PairState* const* s, PairForce* const* o, const ContactLaw& law,
+                                 double dt, double* dist, Vec3* n) {
+  lane4_contacts_avx2(x, v, w, rad, i, j, s, o, law, dt, dist, n);
+}
+#endif
+
 template <class L>
 void expect_lanes_match_scalar_kernel() {
   constexpr int kW = lanes::kWidth<L>;
@@ -218,8 +250,8 @@ void expect_lanes_match_scalar_kernel() {
       }
       double dist[kW];
       Vec3 n_out[kW];
-      lanes::touching_contacts<L>(x.data(), v.data(), w.data(), rad.data(), li, lj, ps, po, law, dt,
-                                  dist, n_out);
+      lane_contacts<L>(x.data(), v.data(), w.data(), rad.data(), li, lj, ps, po, law, dt, dist,
+                       n_out);
       for (int l = 0; l < kW; ++l) {
         const int i = li[l], j = lj[l];
         (s_ref[l].in_contact() ? kept : fresh) += 1;
@@ -246,11 +278,14 @@ void expect_lanes_match_scalar_kernel() {
 TEST(Lanes, TwoLaneContactKernelMatchesTheScalarKernelBitForBit) {
   expect_lanes_match_scalar_kernel<lanes::Lane2>();
 }
-#if defined(__AVX__)
 TEST(Lanes, FourLaneContactKernelMatchesTheScalarKernelBitForBit) {
+#if defined(__x86_64__)
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2 on this CPU";
   expect_lanes_match_scalar_kernel<lanes::Lane4>();
-}
+#else
+  GTEST_SKIP() << "x86-64 only";
 #endif
+}
 
 TEST(Lanes, DampedVelocityMatchesTheScalarFormBitForBit) {
   std::mt19937_64 rng(5);

@@ -214,6 +214,36 @@ TEST(Engine, OneAndTwoThreadsGiveIdenticalResults) {
   EXPECT_TRUE(test::same_motion(a, b));
 }
 
+// The AVX2 particle pass (4 contacts per instruction, chosen at run time) and the baseline one
+// (2, SSE2) give the same bits: states, histories and walls, on 1 and 2 threads.
+TEST(Engine, WideAndBaselineLanesGiveIdenticalResults) {
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2: only the baseline pass runs";
+  for (int threads : {1, 2}) {
+    // A gas compressed by servo walls: contacts form, slide and open throughout.
+    Simulation wide = test::random_gas(500, 0.3, 0.5, 0.05, 0.3, 0.1, 5);
+    Simulation baseline = test::random_gas(500, 0.3, 0.5, 0.05, 0.3, 0.1, 5);
+    Numerics nu = baseline.numerics();
+    nu.wide_lanes = false;
+    baseline.configure(baseline.law(), nu);
+    for (Simulation* sim : {&wide, &baseline}) {
+      sim->set_threads(threads);
+      for (Wall& wl : sim->mutable_box().walls) {
+        wl.mode = WallMode::kStress;
+        wl.target_stress = 50e3;
+        wl.max_speed = 0.5;
+      }
+    }
+    std::size_t contact_samples = 0;
+    for (int k = 0; k < 10; ++k) {
+      wide.run(100);
+      baseline.run(100);
+      for (const PairState& st : wide.interactions().state) contact_samples += st.in_contact();
+    }
+    EXPECT_EQ(test::state_bytes(wide), test::state_bytes(baseline)) << threads << " threads";
+    EXPECT_GT(contact_samples, 1000u) << contact_samples;
+  }
+}
+
 TEST(Engine, RestoredStateContinuesBitIdentically) {
   Simulation whole = test::random_gas(400, 0.2, 0.5, 0.05, 0.3, 0.1, 9);
   Simulation first = test::random_gas(400, 0.2, 0.5, 0.05, 0.3, 0.1, 9);

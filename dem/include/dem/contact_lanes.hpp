@@ -1,10 +1,11 @@
 #pragma once
 // The sphere-sphere contact kernel, and the leapfrog update, for several pairs (components) at
-// once, one per SIMD lane: 2 lanes with SSE2, the x86-64 baseline, 4 with AVX when the engine is
-// built for a CPU that has it (PENDULAR_DEM_NATIVE). A contact is a long chain of dependent
-// operations (a sqrt, three divisions) with little else to overlap it; lanes run two or four
-// chains in the instructions of one. Measured on the bench packing: 29 ns per contact scalar,
-// 20 ns with 2 lanes, 14 ns with 4.
+// once, one per SIMD lane: 2 lanes with SSE2, the x86-64 baseline, 4 with AVX: in functions
+// compiled for AVX2 (the engine's particle pass has such a version, chosen at run time; see
+// kHasLane4Target) or in a build for a CPU that has it (PENDULAR_DEM_NATIVE). A contact is a long
+// chain of dependent operations (a sqrt, three divisions) with little else to overlap it; lanes run
+// two or four chains in the instructions of one. Measured on the bench packing: 29 ns per contact
+// scalar, 20 ns with 2 lanes, 14 ns with 4.
 //
 // Each lane performs exactly the IEEE operations of the scalar kernels (model.hpp) in the same
 // order, and SIMD sqrt and division are correctly rounded like the scalar ones, so the results
@@ -24,14 +25,27 @@
 #include "dem/model.hpp"
 #include "dem/vec3.hpp"
 
+// Lane4 values in baseline code warn of the AVX calling convention; they are only used inlined
+// into AVX2-target functions (kHasLane4Target), where no call passes them.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace dem::lanes {
 
 using Lane2 = double __attribute__((vector_size(16)));
+using Lane4 = double __attribute__((vector_size(32)));  ///< only in AVX code (see below)
 #if defined(__AVX__)
-using Lane4 = double __attribute__((vector_size(32)));
-using Wide = Lane4;  ///< the widest lane type of this build
+using Wide = Lane4;  ///< the widest lane type of the whole build
 #else
 using Wide = Lane2;
+#endif
+/// Lane4 kernels can be compiled into functions marked [[gnu::target("avx2")]] (and run when
+/// the CPU has AVX2) although the build's baseline has no AVX. Such a function must inline every
+/// Lane4 operation ([[gnu::flatten]]): an out-of-line one would be baseline code.
+#if defined(__x86_64__) && !defined(__AVX__)
+inline constexpr bool kHasLane4Target = true;
+#else
+inline constexpr bool kHasLane4Target = false;
 #endif
 
 template <class L>
@@ -47,6 +61,12 @@ inline Lane2 sqrt(Lane2 a) {
 #if defined(__AVX__)
 inline Lane4 sqrt(Lane4 a) {
   return _mm256_sqrt_pd(a);
+}
+#else
+// For AVX2-target functions of a baseline build: plain code (an intrinsic here would be
+// baseline code); the compiler makes it one vsqrtpd there. Correctly rounded either way.
+[[gnu::always_inline]] inline Lane4 sqrt(Lane4 a) {
+  return Lane4{std::sqrt(a[0]), std::sqrt(a[1]), std::sqrt(a[2]), std::sqrt(a[3])};
 }
 #endif
 
@@ -88,7 +108,7 @@ inline Vec3L<L> select(M m, const Vec3L<L>& a, const Vec3L<L>& b) {
 
 /// True if any lane of a comparison result is set.
 template <class M>
-inline bool any(M m) {
+[[gnu::always_inline]] inline bool any(M m) {
 #if defined(__AVX__)
   if constexpr (sizeof(M) == 32) return _mm256_movemask_pd(reinterpret_cast<__m256d>(m)) != 0;
 #endif
@@ -199,3 +219,5 @@ inline L damped_velocity(L v, L f, L inv_m, double damping, double dt) {
 }
 
 }  // namespace dem::lanes
+
+#pragma GCC diagnostic pop

@@ -114,6 +114,9 @@ struct PairForce {
 namespace detail {
 // rotate_between and twist are templates over the vector type so that the lane kernels
 // (contact_lanes.hpp, V = several contacts per instruction) share their exact expressions.
+// (Their 4-lane forms are only used inlined into AVX2 code: no call passes an AVX vector.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 /// Rotates v (assumed orthogonal to a) by the minimal rotation taking unit a onto unit b.
 template <class V>
@@ -131,6 +134,7 @@ inline V twist(const V& v, const V& n, T theta) {
   const T inv = 1.0 / (1.0 + t * t);
   return ((1.0 - t * t) * inv) * v + (2.0 * t * inv) * cross(n, v);
 }
+#pragma GCC diagnostic pop
 inline void update_shear(PairState& s, const Vec3& n, const Vec3& v_rel, double kt, double coulomb,
                          double spin_n, double dt) {
   Vec3 fs = s.shear_force;

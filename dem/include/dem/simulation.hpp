@@ -22,6 +22,9 @@ struct Numerics {
                                     ///< leave the list
   double servo_gain = 0.25;         ///< fraction of the force error corrected per step, (0, 1]
   int threads = 0;                  ///< OpenMP threads, 0 = OpenMP default
+  /// Contact kernels 4 pairs per instruction where the CPU has AVX2 (else 2, SSE2): the same
+  /// bits either way (not saved; false only to compare the two).
+  bool wide_lanes = true;
 };
 
 /// Interaction lists, made at each rebuild: the sphere pairs that may touch before the next one
@@ -135,10 +138,18 @@ class Simulation {
   void index_interactions_();
   void plan_threads_(int threads);
   void advance_particles_();
-  template <bool kWet>
+  // One thread's part of the particle pass, with L-wide contact kernels; entered through
+  // advance_range_baseline_ or advance_range_avx2_ (the same code compiled for AVX2).
+  template <bool kWet, class L>
   void advance_range_(std::uint32_t p_begin, std::uint32_t p_end, std::size_t n_cross,
                       std::size_t cross_begin, std::size_t cross_end, double& max_d2,
                       CapillaryCounters& events);
+  void advance_range_baseline_(bool wet, std::uint32_t p_begin, std::uint32_t p_end,
+                               std::size_t n_cross, std::size_t cross_begin, std::size_t cross_end,
+                               double& max_d2, CapillaryCounters& events);
+  void advance_range_avx2_(bool wet, std::uint32_t p_begin, std::uint32_t p_end,
+                           std::size_t n_cross, std::size_t cross_begin, std::size_t cross_end,
+                           double& max_d2, CapillaryCounters& events);
   void advance_walls_();
   void servo_walls_();
   void invalidate_bridge_lookups_();
