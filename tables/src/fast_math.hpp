@@ -9,11 +9,13 @@
 //
 // Accuracy (tests/tables/fast_math_test.cpp): exp within 1 ulp of std::exp on
 // [-708, 708] (outside, std::exp is called); log within 1 ulp of std::log for
-// every positive normal double, log(1) = 0 exactly. Neither uses FMA, and the
-// SIMD versions do exactly the scalar operations per lane, so every path and
-// every instruction set gives the same bits for the same argument.
+// every positive normal double, log(1) = 0 exactly. Each comes in two flavours,
+// with FMA (the AVX2 kernels) and without (SSE2), and the SIMD versions
+// (exp_lanes_*, log4_core_avx2) do exactly their flavour's scalar operations
+// per lane, so every path of a kernel set gives the same bits for the same
+// argument.
 //
-// Algorithms (the table-driven ones of glibc ≥ 2.28, without FMA):
+// Algorithms (the table-driven ones of glibc ≥ 2.28; FMA only where it keeps one rounding):
 //  exp: x = (k + j/128) ln 2 + r, |r| <= ln2/256; exp(x) = 2^k 2^(j/128) (1 + p(r)),
 //       p the degree-5 Taylor polynomial (truncation 5e-19 relative).
 //  log: x = 2^k z, z in [0x1.6p-1, 0x1.6p0), c the centre of z's cell among 128;
@@ -137,8 +139,9 @@ template <bool kFma>
   return log_core<kFma>(x);
 }
 
-// --- Several exps at once: lane for lane the operations of exp<kFma>, so the
-// same bits. `n` is a multiple of the lane count (4 AVX2, 2 SSE2). ---
+// --- Several exps (and logs) at once: lane for lane the operations of
+// exp<kFma> (log_core<true>), so the same bits. `n` is a multiple of the lane
+// count (4 AVX2, 2 SSE2). ---
 
 #if defined(__x86_64__)
 /// exp of x[0..n) into out[0..n), AVX2 + FMA (callers compiled for them).

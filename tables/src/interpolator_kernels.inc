@@ -459,8 +459,8 @@ TABLES_HOT bool axis_coordinate4(const detail::AxisMap& m, __m256d v, __m128i& b
 /// prepare_rs() of 4 points at once when all four are the common case (in
 /// range, in the fast log's domain, no failed (r, s) stencil): the logs,
 /// stencils and weights in lanes, the same operations per lane, so the same
-/// bits. Fills p[0..3] (but their rupture members) and x[0..3] and returns
-/// true, or returns false having decided nothing.
+/// bits. Fills p[0..3]'s stencils and weights (the rest is prepare_finish's)
+/// and x[0..3], and returns true, or returns false having decided nothing.
 TABLES_HOT bool prepare_rs4(const detail::LookupData& t, const double* r, const double* s,
                             PairPoint* p, double* x) noexcept {
   const __m256d rv = _mm256_loadu_pd(r), sv = _mm256_loadu_pd(s);
@@ -538,6 +538,36 @@ struct GapStencil {
   double weight[4];
 };
 
+/// The w stencil start of q = u² (u the w-node coordinate) from the w_base table (not empty).
+TABLES_HOT int w_stencil_base(const detail::LookupData& t, double q) noexcept {
+  const auto qi = static_cast<std::int64_t>(q);
+  const auto last = static_cast<std::int64_t>(t.w_base.size()) - 1;
+  return t.w_base[static_cast<std::size_t>(qi < last ? qi : last)];
+}
+
+#if TABLES_KERNELS_AVX2
+/// locate_gap() of 4 lanes (lane = pair) when all four gaps are inside their columns (not
+/// beyond rupture, not below the deepest gap, not NaN) and w_base exists: the same operations
+/// per lane. Gives the stencil starts and the Lagrange coordinates u - base, or returns false
+/// having decided nothing.
+TABLES_HOT bool locate_gap4(const detail::LookupData& t, __m256d rupture_gap, __m256d span,
+                            __m256d gap_scale, const double* d, int* base, __m256d& tv) noexcept {
+  const __m256d dv = _mm256_loadu_pd(d);
+  const __m256d num = _mm256_sub_pd(rupture_gap, dv);
+  const __m256d inside = _mm256_and_pd(_mm256_cmp_pd(dv, rupture_gap, _CMP_LE_OQ),
+                                       _mm256_cmp_pd(num, span, _CMP_LE_OQ));
+  if (_mm256_movemask_pd(inside) != 0xF) return false;
+  const __m256d q =
+      _mm256_blendv_pd(_mm256_mul_pd(num, gap_scale), _mm256_set1_pd(t.inv_h_w * t.inv_h_w),
+                       _mm256_cmp_pd(num, span, _CMP_EQ_OQ));
+  alignas(32) double qa[4];
+  _mm256_store_pd(qa, q);
+  for (int l = 0; l < 4; ++l) base[l] = w_stencil_base(t, qa[l]);
+  tv = _mm256_sub_pd(_mm256_sqrt_pd(q), _mm256_setr_pd(base[0], base[1], base[2], base[3]));
+  return true;
+}
+#endif
+
 /// The w stencil of gap d given the pair's rupture gap, span and gap scale
 /// (PairPoint's, or a GapCell's copies); no failed-node check.
 TABLES_HOT LookupStatus locate_gap(const detail::LookupData& t, double rupture_gap, double span,
@@ -559,9 +589,7 @@ TABLES_HOT LookupStatus locate_gap(const detail::LookupData& t, double rupture_g
     // The stencil start from floor(q), while the sqrt runs. It is the one from
     // u except when u rounds up to an integer k with q < k²: then the two
     // stencils meet at node k and both give its value exactly (t = 2 or 1).
-    const auto qi = static_cast<std::int64_t>(q);
-    const auto last = static_cast<std::int64_t>(t.w_base.size()) - 1;
-    g.base = t.w_base[static_cast<std::size_t>(qi < last ? qi : last)];
+    g.base = w_stencil_base(t, q);
     lagrange4(u - g.base, g.weight);
   } else {
     const AxisCoordinate c = stencil_at(u, t.n_w - 4);
@@ -677,25 +705,11 @@ TABLES_HOT bool force_argument4(const detail::LookupData& t, const PairPoint* p,
       _mm256_setr_pd(p[0].rupture_gap, p[1].rupture_gap, p[2].rupture_gap, p[3].rupture_gap);
   const __m256d span = _mm256_setr_pd(p[0].span, p[1].span, p[2].span, p[3].span);
   const __m256d gs = _mm256_setr_pd(p[0].gap_scale, p[1].gap_scale, p[2].gap_scale, p[3].gap_scale);
-  const __m256d dv = _mm256_loadu_pd(d);
-  const __m256d num = _mm256_sub_pd(rg, dv);
-  // locate_gap: not beyond rupture, not below the deepest gap, not NaN.
-  const __m256d inside =
-      _mm256_and_pd(_mm256_cmp_pd(dv, rg, _CMP_LE_OQ), _mm256_cmp_pd(num, span, _CMP_LE_OQ));
-  if (_mm256_movemask_pd(inside) != 0xF) return false;
-  const __m256d q = _mm256_blendv_pd(_mm256_mul_pd(num, gs), _mm256_set1_pd(t.inv_h_w * t.inv_h_w),
-                                     _mm256_cmp_pd(num, span, _CMP_EQ_OQ));
-  alignas(32) double qa[4];
-  _mm256_store_pd(qa, q);
-  const auto last = static_cast<std::int64_t>(t.w_base.size()) - 1;
   int base[4];
-  for (int l = 0; l < 4; ++l) {
-    const auto qi = static_cast<std::int64_t>(qa[l]);
-    base[l] = t.w_base[static_cast<std::size_t>(qi < last ? qi : last)];
+  __m256d tv;
+  if (!locate_gap4(t, rg, span, gs, d, base, tv)) return false;
+  for (int l = 0; l < 4; ++l)
     if (stencil_failed(t, p[l], base[l])) return false;
-  }
-  const __m256d tv =
-      _mm256_sub_pd(_mm256_sqrt_pd(q), _mm256_setr_pd(base[0], base[1], base[2], base[3]));
   __m256d w[4], ww[4];
   lagrange4_lanes(tv, w);
   transpose4(w, ww);
@@ -822,24 +836,11 @@ TABLES_HOT bool gap_half4(const detail::LookupData& t, GapCell* const* cells, co
   const __m256d rg = _mm256_setr_pd(c0.rupture_gap, c1.rupture_gap, c2.rupture_gap, c3.rupture_gap);
   const __m256d span = _mm256_setr_pd(c0.span, c1.span, c2.span, c3.span);
   const __m256d gs = _mm256_setr_pd(c0.gap_scale, c1.gap_scale, c2.gap_scale, c3.gap_scale);
-  const __m256d dv = _mm256_loadu_pd(d);
-  const __m256d num = _mm256_sub_pd(rg, dv);
-  // Not beyond rupture, not below the deepest gap, not NaN.
-  const __m256d inside =
-      _mm256_and_pd(_mm256_cmp_pd(dv, rg, _CMP_LE_OQ), _mm256_cmp_pd(num, span, _CMP_LE_OQ));
-  if (_mm256_movemask_pd(inside) != 0xF) return false;
-  const __m256d q = _mm256_blendv_pd(_mm256_mul_pd(num, gs), _mm256_set1_pd(t.inv_h_w * t.inv_h_w),
-                                     _mm256_cmp_pd(num, span, _CMP_EQ_OQ));
-  alignas(32) double qa[4];
-  _mm256_store_pd(qa, q);
-  const auto last = static_cast<std::int64_t>(t.w_base.size()) - 1;
-  auto base_of = [&](int l) {
-    const auto qi = static_cast<std::int64_t>(qa[l]);
-    return static_cast<int>(t.w_base[static_cast<std::size_t>(qi < last ? qi : last)]);
-  };
-  const int b0 = base_of(0), b1 = base_of(1), b2 = base_of(2), b3 = base_of(3);
-  if (b0 != c0.base || b1 != c1.base || b2 != c2.base || b3 != c3.base) return false;
-  const __m256d tv = _mm256_sub_pd(_mm256_sqrt_pd(q), _mm256_setr_pd(b0, b1, b2, b3));
+  int base[4];
+  __m256d tv;
+  if (!locate_gap4(t, rg, span, gs, d, base, tv)) return false;
+  if (base[0] != c0.base || base[1] != c1.base || base[2] != c2.base || base[3] != c3.base)
+    return false;
   __m256d w[4];
   lagrange4_lanes(tv, w);
   // The cells' columns, transposed: h[j] = column[j] of every lane.

@@ -192,7 +192,7 @@ TEST(FastMath, LogLanesGiveTheScalarBits) {
 #if defined(__x86_64__)
   if (!cpu_has_avx2_fma()) GTEST_SKIP() << "no AVX2+FMA on this CPU";
   std::vector<double> x = log_arguments(40000);
-  x.resize(x.size() / 4 * 4);
+  while (x.size() % 4 != 0) x.push_back(1.0);  // whole groups, the edge values kept
   std::vector<double> out(x.size());
   std::vector<int> in_domain(x.size());
   log_lanes_avx2(x.data(), out.data(), in_domain.data(), static_cast<int>(x.size()));
@@ -203,7 +203,7 @@ TEST(FastMath, LogLanesGiveTheScalarBits) {
   const std::vector<double> outside = {
       0.0,  -0.0, 0x1p-1074, 0x0.fffffffffffffp-1022, -1.0, std::numeric_limits<double>::infinity(),
       kNaN, -kNaN};
-  std::vector<double> v(outside.size()), o(outside.size());
+  std::vector<double> o(outside.size());
   std::vector<int> m(outside.size());
   log_lanes_avx2(outside.data(), o.data(), m.data(), static_cast<int>(outside.size()));
   for (std::size_t i = 0; i < outside.size(); ++i) EXPECT_EQ(m[i], 0) << outside[i];
