@@ -8,15 +8,16 @@ add_library(dem_engine STATIC src/simulation.cpp src/measure.cpp src/capillary_m
 target_include_directories(dem_engine PUBLIC include)
 target_link_libraries(dem_engine PUBLIC tables OpenMP::OpenMP_CXX PRIVATE pendular_options)
 # sqrt as one instruction (no errno branch); results are unchanged (IEEE sqrt is exact-rounded).
-target_compile_options(dem_engine PRIVATE -fno-math-errno)
+# No implicit a*b + c fusion, whatever the target (the particle pass also has an AVX2 version):
+# the lane kernels must do the scalar kernels' roundings. Public, so that the tests and the
+# benchmark, which inline the kernels, are built the same way.
+target_compile_options(dem_engine PUBLIC -fno-math-errno -ffp-contract=off)
 # Opt-in: code for the build machine's CPU (the contact kernel then runs 4 pairs per instruction
 # with AVX instead of 2 with SSE2; contact_lanes.hpp). Off by default: the binaries must run on
-# other machines (CI). -ffp-contract=off keeps a*b + c two rounded operations instead of one
-# fused multiply-add, so results stay bit-identical to the default build. Public, so that the
-# tests and the benchmark, which inline the kernels, are built the same way.
+# other machines (CI); the default build picks its AVX2 pass at run time anyway (as fast, measured).
 option(PENDULAR_DEM_NATIVE "Build the DEM engine (and its users) with -march=native" OFF)
 if(PENDULAR_DEM_NATIVE)
-  target_compile_options(dem_engine PUBLIC -march=native -ffp-contract=off)
+  target_compile_options(dem_engine PUBLIC -march=native)
 endif()
 
 # Scenes, protocols and outputs on top of the engine. Table generation and exact bridge solves

@@ -14,8 +14,8 @@
 
 #include "dem/contact_lanes.hpp"
 
-// 4-lane kernels run only inlined into AVX2-target functions here; GCC still notes the AVX
-// calling convention of their (never called) out-of-line forms at the end of the file.
+// GCC notes the AVX calling convention of the Lane4 helpers at the end of the file; they are
+// always_inline (contact_lanes.hpp), so no call ever passes an AVX vector.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace dem {
@@ -25,19 +25,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-/// This CPU runs the AVX2 particle pass.
-bool cpu_has_avx2() {
-#if defined(__x86_64__)
-  static const bool has = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") != 0;
-  }();
-  return has;
-#else
-  return false;
-#endif
 }
 
 // Bytes of pair states above which the particle pass prefetches them (about an L2 cache).
@@ -414,26 +401,22 @@ void Simulation::advance_particles_() {
   const std::size_t n_cross = cross_pair_.size();
   const bool wet = cap_.on();
   if (wet && inter_.bridge_cell.size() != inter_.first.size()) invalidate_bridge_lookups_();
-  const bool wide = numerics_.wide_lanes && cpu_has_avx2();
+  const auto pass =
+      uses_wide_lanes() ? &Simulation::advance_range_avx2_ : &Simulation::advance_range_baseline_;
   double max_d2 = 0.0;
   std::int64_t created = 0, ruptured = 0, errors = 0, deep = 0;
 #pragma omp parallel num_threads(nt) reduction(max : max_d2) \
     reduction(+ : created, ruptured, errors, deep)
   {
     CapillaryCounters events;
-    // Fewer threads than planned (an OpenMP limit): one thread does it all, same results.
-    const bool whole = omp_get_num_threads() != nt;
-    const int t = whole ? 0 : omp_get_thread_num();
-    if (!whole || t == 0) {
-      const std::uint32_t p0 = whole ? 0 : thread_begin_[t], p1 = whole ? n : thread_begin_[t + 1];
-      const std::size_t c0 = whole ? 0 : thread_cross_begin_[t];
-      const std::size_t c1 = whole ? 0 : thread_cross_begin_[t + 1];
-      const std::size_t nc = whole ? 0 : n_cross;
-      if (wide) {
-        advance_range_avx2_(wet, p0, p1, nc, c0, c1, max_d2, events);
-      } else {
-        advance_range_baseline_(wet, p0, p1, nc, c0, c1, max_d2, events);
-      }
+    if (omp_get_num_threads() != nt) {
+      // Fewer threads than planned (an OpenMP limit): one thread does it all, same results.
+      if (omp_get_thread_num() == 0) (this->*pass)(wet, PassRange{0, n, 0, 0, 0}, max_d2, events);
+    } else {
+      const int t = omp_get_thread_num();
+      const PassRange range{thread_begin_[t], thread_begin_[t + 1], n_cross, thread_cross_begin_[t],
+                            thread_cross_begin_[t + 1]};
+      (this->*pass)(wet, range, max_d2, events);
     }
     // Integer event counts: the reduction is exact, so the run stays deterministic.
     created += events.created;
@@ -459,9 +442,10 @@ void Simulation::advance_particles_() {
 // then add every chunk's forces to its particles in list order and integrate the particles
 // whose pairs are all done.
 template <bool kWet, class L>
-[[gnu::always_inline]] inline void Simulation::advance_range_(
-    std::uint32_t p_begin, std::uint32_t p_end, std::size_t n_cross, std::size_t cross_begin,
-    std::size_t cross_end, double& max_d2, CapillaryCounters& events) {
+[[gnu::always_inline]] inline void Simulation::advance_range_(const PassRange& range,
+                                                              double& max_d2,
+                                                              CapillaryCounters& events) {
+  const auto [p_begin, p_end, n_cross, cross_begin, cross_end] = range;
   constexpr int kW = lanes::kWidth<L>;
   constexpr std::uint32_t kChunk = 32;  // pairs; the chunk's buffers stay in L1
 
@@ -703,47 +687,48 @@ template <bool kWet, class L>
   events.deep_overlaps += deep;
 }
 
-void Simulation::advance_range_baseline_(bool wet, std::uint32_t p_begin, std::uint32_t p_end,
-                                         std::size_t n_cross, std::size_t cross_begin,
-                                         std::size_t cross_end, double& max_d2,
+void Simulation::advance_range_baseline_(bool wet, const PassRange& range, double& max_d2,
                                          CapillaryCounters& events) {
   if (wet) {
-    advance_range_<true, lanes::Wide>(p_begin, p_end, n_cross, cross_begin, cross_end, max_d2,
-                                      events);
+    advance_range_<true, lanes::Wide>(range, max_d2, events);
   } else {
-    advance_range_<false, lanes::Wide>(p_begin, p_end, n_cross, cross_begin, cross_end, max_d2,
-                                       events);
+    advance_range_<false, lanes::Wide>(range, max_d2, events);
   }
 }
 
-// The same pass compiled for AVX2 (4 contacts per instruction), everything inlined so that no
-// Lane4 operation is left to baseline code. No FMA: a*b + c stays two roundings, so the bits
-// are those of the baseline pass (tested). (A pragma on a plain function: GCC 12 does not
-// carry target attributes to template instantiations reliably.)
+// The same pass compiled for AVX2: 4 contacts per instruction, every Lane4 operation inlined
+// (always_inline, contact_lanes.hpp). A plain function, not a template, because the Lane2 and
+// Lane4 instantiations of the pass need different targets. No FMA (not in the target, and the
+// engine is built with -ffp-contract=off): the bits of the baseline pass (tested).
 #if defined(__x86_64__) && !defined(__AVX__)
 #pragma GCC push_options
 #pragma GCC target("avx2")
-[[gnu::flatten]] void Simulation::advance_range_avx2_(bool wet, std::uint32_t p_begin,
-                                                      std::uint32_t p_end, std::size_t n_cross,
-                                                      std::size_t cross_begin,
-                                                      std::size_t cross_end, double& max_d2,
-                                                      CapillaryCounters& events) {
+void Simulation::advance_range_avx2_(bool wet, const PassRange& range, double& max_d2,
+                                     CapillaryCounters& events) {
   if (wet) {
-    advance_range_<true, lanes::Lane4>(p_begin, p_end, n_cross, cross_begin, cross_end, max_d2,
-                                       events);
+    advance_range_<true, lanes::Lane4>(range, max_d2, events);
   } else {
-    advance_range_<false, lanes::Lane4>(p_begin, p_end, n_cross, cross_begin, cross_end, max_d2,
-                                        events);
+    advance_range_<false, lanes::Lane4>(range, max_d2, events);
   }
 }
 #pragma GCC pop_options
+
+bool Simulation::uses_wide_lanes() const {
+  static const bool avx2 = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return wide_lanes_ && avx2;
+}
 #else
-// Built for AVX already (or not x86-64): the baseline pass is the wide one.
-void Simulation::advance_range_avx2_(bool wet, std::uint32_t p_begin, std::uint32_t p_end,
-                                     std::size_t n_cross, std::size_t cross_begin,
-                                     std::size_t cross_end, double& max_d2,
+// Built for AVX already (or not x86-64): the baseline pass is the widest.
+void Simulation::advance_range_avx2_(bool wet, const PassRange& range, double& max_d2,
                                      CapillaryCounters& events) {
-  advance_range_baseline_(wet, p_begin, p_end, n_cross, cross_begin, cross_end, max_d2, events);
+  advance_range_baseline_(wet, range, max_d2, events);
+}
+
+bool Simulation::uses_wide_lanes() const {
+  return false;
 }
 #endif
 

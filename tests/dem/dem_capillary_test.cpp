@@ -604,17 +604,19 @@ TEST_F(Wet, RunsAreBitIdenticalAcrossThreadCountsAndSaveRestore) {
 // (2, SSE2) give the same bits on a wet run where bridges stretch, break and form.
 TEST_F(Wet, WideAndBaselineLanesGiveIdenticalRuns) {
   if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2: only the baseline pass runs";
-  Simulation wide = wet_packing(), baseline = wet_packing();
-  Numerics nu = baseline.numerics();
-  nu.wide_lanes = false;
-  baseline.configure(baseline.law(), nu);
-  for (Simulation* sim : {&wide, &baseline}) {
-    sim->set_threads(2);
-    blow_apart(*sim);
-    sim->run(200);
+  for (int threads : {1, 2}) {
+    Simulation wide = wet_packing(), baseline = wet_packing();
+    baseline.set_wide_lanes(false);
+    ASSERT_TRUE(wide.uses_wide_lanes());
+    ASSERT_FALSE(baseline.uses_wide_lanes());
+    for (Simulation* sim : {&wide, &baseline}) {
+      sim->set_threads(threads);
+      blow_apart(*sim);
+      sim->run(200);
+    }
+    EXPECT_EQ(test::state_bytes(wide), test::state_bytes(baseline)) << threads << " threads";
+    EXPECT_GT(wide.capillary_counters().ruptured, 0);
   }
-  EXPECT_EQ(test::state_bytes(wide), test::state_bytes(baseline));
-  EXPECT_GT(wide.capillary_counters().ruptured, 0);
 }
 
 // A change of suction replaces every bridge's cached lookup (its (r, s) half and its gap

@@ -12,8 +12,8 @@
 #include "dem/contact_lanes.hpp"
 #include "dem/model.hpp"
 
-// 4-lane kernels run only inlined into AVX2-target functions here; GCC still notes the AVX
-// calling convention of their (never called) out-of-line forms at the end of the file.
+// GCC notes the AVX calling convention of the Lane4 helpers at the end of the file; they are
+// always_inline (contact_lanes.hpp), so no call ever passes an AVX vector.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace dem {

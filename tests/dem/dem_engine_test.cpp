@@ -215,16 +215,14 @@ TEST(Engine, OneAndTwoThreadsGiveIdenticalResults) {
 }
 
 // The AVX2 particle pass (4 contacts per instruction, chosen at run time) and the baseline one
-// (2, SSE2) give the same bits: states, histories and walls, on 1 and 2 threads.
+// (2, SSE2) give the same bits: states, histories and walls, on 1 and 2 threads, with contacts
+// forming, sliding and opening under servo walls.
 TEST(Engine, WideAndBaselineLanesGiveIdenticalResults) {
   if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2: only the baseline pass runs";
   for (int threads : {1, 2}) {
-    // A gas compressed by servo walls: contacts form, slide and open throughout.
     Simulation wide = test::random_gas(500, 0.3, 0.5, 0.05, 0.3, 0.1, 5);
     Simulation baseline = test::random_gas(500, 0.3, 0.5, 0.05, 0.3, 0.1, 5);
-    Numerics nu = baseline.numerics();
-    nu.wide_lanes = false;
-    baseline.configure(baseline.law(), nu);
+    baseline.set_wide_lanes(false);
     for (Simulation* sim : {&wide, &baseline}) {
       sim->set_threads(threads);
       for (Wall& wl : sim->mutable_box().walls) {
@@ -233,14 +231,21 @@ TEST(Engine, WideAndBaselineLanesGiveIdenticalResults) {
         wl.max_speed = 0.5;
       }
     }
-    std::size_t contact_samples = 0;
+    ASSERT_TRUE(wide.uses_wide_lanes());
+    ASSERT_FALSE(baseline.uses_wide_lanes());
+    std::size_t contacts = 0, sliding = 0;
     for (int k = 0; k < 10; ++k) {
       wide.run(100);
       baseline.run(100);
-      for (const PairState& st : wide.interactions().state) contact_samples += st.in_contact();
+      for (const PairState& st : wide.interactions().state) {
+        contacts += st.in_contact();
+        sliding += st.in_contact() &&
+                   norm(st.shear_force) >= (1.0 - 1e-9) * wide.law().friction * st.normal_force;
+      }
     }
     EXPECT_EQ(test::state_bytes(wide), test::state_bytes(baseline)) << threads << " threads";
-    EXPECT_GT(contact_samples, 1000u) << contact_samples;
+    EXPECT_GT(contacts, 1000u);
+    EXPECT_GT(sliding, 10u);
   }
 }
 

@@ -25,8 +25,8 @@
 #include "dem/model.hpp"
 #include "dem/vec3.hpp"
 
-// Lane4 values in baseline code warn of the AVX calling convention; they are only used inlined
-// into AVX2-target functions (kHasLane4Target), where no call passes them.
+// Lane4 values in baseline code warn of the AVX calling convention; every function taking or
+// returning one is always_inline (see below), so no call passes them.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
 
@@ -39,19 +39,14 @@ using Wide = Lane4;  ///< the widest lane type of the whole build
 #else
 using Wide = Lane2;
 #endif
-/// Lane4 kernels can be compiled into functions marked [[gnu::target("avx2")]] (and run when
-/// the CPU has AVX2) although the build's baseline has no AVX. Such a function must inline every
-/// Lane4 operation ([[gnu::flatten]]): an out-of-line one would be baseline code.
-#if defined(__x86_64__) && !defined(__AVX__)
-inline constexpr bool kHasLane4Target = true;
-#else
-inline constexpr bool kHasLane4Target = false;
-#endif
+// Lane4 kernels also run in AVX2-target functions of a baseline build (the engine's AVX2
+// pass). Every Lane4 operation is therefore always_inline, at every optimisation level: an
+// out-of-line copy would be baseline code, called with the AVX calling convention.
 
 template <class L>
 inline constexpr int kWidth = sizeof(L) / sizeof(double);
 
-inline Lane2 sqrt(Lane2 a) {
+[[gnu::always_inline]] inline Lane2 sqrt(Lane2 a) {
 #if defined(__SSE2__)
   return _mm_sqrt_pd(a);
 #else
@@ -59,7 +54,7 @@ inline Lane2 sqrt(Lane2 a) {
 #endif
 }
 #if defined(__AVX__)
-inline Lane4 sqrt(Lane4 a) {
+[[gnu::always_inline]] inline Lane4 sqrt(Lane4 a) {
   return _mm256_sqrt_pd(a);
 }
 #else
@@ -77,32 +72,32 @@ struct Vec3L {
 };
 
 template <class L>
-inline Vec3L<L> operator+(const Vec3L<L>& a, const Vec3L<L>& b) {
+[[gnu::always_inline]] inline Vec3L<L> operator+(const Vec3L<L>& a, const Vec3L<L>& b) {
   return {a.x + b.x, a.y + b.y, a.z + b.z};
 }
 template <class L>
-inline Vec3L<L> operator-(const Vec3L<L>& a, const Vec3L<L>& b) {
+[[gnu::always_inline]] inline Vec3L<L> operator-(const Vec3L<L>& a, const Vec3L<L>& b) {
   return {a.x - b.x, a.y - b.y, a.z - b.z};
 }
 template <class L>
-inline Vec3L<L> operator*(L s, const Vec3L<L>& a) {
+[[gnu::always_inline]] inline Vec3L<L> operator*(L s, const Vec3L<L>& a) {
   return {s * a.x, s * a.y, s * a.z};
 }
 template <class L>
-inline L dot(const Vec3L<L>& a, const Vec3L<L>& b) {
+[[gnu::always_inline]] inline L dot(const Vec3L<L>& a, const Vec3L<L>& b) {
   return a.x * b.x + a.y * b.y + a.z * b.z;
 }
 template <class L>
-inline Vec3L<L> cross(const Vec3L<L>& a, const Vec3L<L>& b) {
+[[gnu::always_inline]] inline Vec3L<L> cross(const Vec3L<L>& a, const Vec3L<L>& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 template <class L>
-inline L norm2(const Vec3L<L>& a) {
+[[gnu::always_inline]] inline L norm2(const Vec3L<L>& a) {
   return dot(a, a);
 }
 /// Lane-wise m ? a : b (m from a lane comparison: all ones or all zeros per lane).
 template <class M, class L>
-inline Vec3L<L> select(M m, const Vec3L<L>& a, const Vec3L<L>& b) {
+[[gnu::always_inline]] inline Vec3L<L> select(M m, const Vec3L<L>& a, const Vec3L<L>& b) {
   return {m ? a.x : b.x, m ? a.y : b.y, m ? a.z : b.z};
 }
 
@@ -135,7 +130,7 @@ template <class L, class F>
           gather<L>([&](int l) { return vec(l).z; })};
 }
 template <class L>
-inline Vec3 lane(const Vec3L<L>& v, int l) {
+[[gnu::always_inline]] inline Vec3 lane(const Vec3L<L>& v, int l) {
   return {v.x[l], v.y[l], v.z[l]};
 }
 
@@ -211,7 +206,7 @@ template <class L>
 /// damped_velocity() (model.hpp) on kWidth<L> components at once, lane by lane the same
 /// operations (the sign as a select instead of an integer conversion: the same -1, 0 or 1).
 template <class L>
-inline L damped_velocity(L v, L f, L inv_m, double damping, double dt) {
+[[gnu::always_inline]] inline L damped_velocity(L v, L f, L inv_m, double damping, double dt) {
   const L s = f * (v + 0.5 * dt * f * inv_m);
   const L one = L{} + 1.0, zero = L{};
   const L sign = (s > 0.0 ? one : zero) - (s < 0.0 ? one : zero);  // branch-free

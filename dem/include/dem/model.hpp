@@ -114,13 +114,13 @@ struct PairForce {
 namespace detail {
 // rotate_between and twist are templates over the vector type so that the lane kernels
 // (contact_lanes.hpp, V = several contacts per instruction) share their exact expressions.
-// (Their 4-lane forms are only used inlined into AVX2 code: no call passes an AVX vector.)
+// Always inlined: their 4-lane forms run in AVX2 code (see contact_lanes.hpp).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 /// Rotates v (assumed orthogonal to a) by the minimal rotation taking unit a onto unit b.
 template <class V>
-inline V rotate_between(const V& v, const V& a, const V& b) {
+[[gnu::always_inline]] inline V rotate_between(const V& v, const V& a, const V& b) {
   const V k = cross(a, b);
   const auto c = dot(a, b);
   // Rodrigues with sin/cos eliminated: exact rotation for c > -1 (a contact never flips).
@@ -129,7 +129,7 @@ inline V rotate_between(const V& v, const V& a, const V& b) {
 /// Rotates v (orthogonal to unit n) about n by about angle theta, exactly norm preserving
 /// (Cayley form, angle error theta^3/12), cheaper than sin/cos.
 template <class V, class T>
-inline V twist(const V& v, const V& n, T theta) {
+[[gnu::always_inline]] inline V twist(const V& v, const V& n, T theta) {
   const T t = 0.5 * theta;
   const T inv = 1.0 / (1.0 + t * t);
   return ((1.0 - t * t) * inv) * v + (2.0 * t * inv) * cross(n, v);

@@ -22,9 +22,6 @@ struct Numerics {
                                     ///< leave the list
   double servo_gain = 0.25;         ///< fraction of the force error corrected per step, (0, 1]
   int threads = 0;                  ///< OpenMP threads, 0 = OpenMP default
-  /// Contact kernels 4 pairs per instruction where the CPU has AVX2 (else 2, SSE2): the same
-  /// bits either way (not saved; false only to compare the two).
-  bool wide_lanes = true;
 };
 
 /// Interaction lists, made at each rebuild: the sphere pairs that may touch before the next one
@@ -98,6 +95,12 @@ class Simulation {
   }
   const Numerics& numerics() const { return numerics_; }
   void set_threads(int threads) { numerics_.threads = threads; }
+  /// The contact kernels take 4 pairs per instruction where the CPU has AVX2 (the default),
+  /// else 2 (SSE2). The same bits either way: a run-time choice, not saved (false only to
+  /// compare the two).
+  void set_wide_lanes(bool wide) { wide_lanes_ = wide; }
+  /// The particle pass runs 4 contacts per instruction (wide lanes allowed and AVX2 present).
+  bool uses_wide_lanes() const;
   const Interactions& interactions() const { return inter_; }
 
   // --- Capillary bridges (paper §3.1). The bridges themselves live in the pair states (and so
@@ -138,18 +141,20 @@ class Simulation {
   void index_interactions_();
   void plan_threads_(int threads);
   void advance_particles_();
-  // One thread's part of the particle pass, with L-wide contact kernels; entered through
-  // advance_range_baseline_ or advance_range_avx2_ (the same code compiled for AVX2).
+  // One thread's part of the particle pass: particles [p_begin, p_end), and its cross pairs
+  // [cross_begin, cross_end) of n_cross.
+  struct PassRange {
+    std::uint32_t p_begin, p_end;
+    std::size_t n_cross, cross_begin, cross_end;
+  };
+  // With L-wide contact kernels; entered through advance_range_baseline_ or advance_range_avx2_
+  // (the same code compiled for AVX2).
   template <bool kWet, class L>
-  void advance_range_(std::uint32_t p_begin, std::uint32_t p_end, std::size_t n_cross,
-                      std::size_t cross_begin, std::size_t cross_end, double& max_d2,
-                      CapillaryCounters& events);
-  void advance_range_baseline_(bool wet, std::uint32_t p_begin, std::uint32_t p_end,
-                               std::size_t n_cross, std::size_t cross_begin, std::size_t cross_end,
-                               double& max_d2, CapillaryCounters& events);
-  void advance_range_avx2_(bool wet, std::uint32_t p_begin, std::uint32_t p_end,
-                           std::size_t n_cross, std::size_t cross_begin, std::size_t cross_end,
-                           double& max_d2, CapillaryCounters& events);
+  void advance_range_(const PassRange& range, double& max_d2, CapillaryCounters& events);
+  void advance_range_baseline_(bool wet, const PassRange& range, double& max_d2,
+                               CapillaryCounters& events);
+  void advance_range_avx2_(bool wet, const PassRange& range, double& max_d2,
+                           CapillaryCounters& events);
   void advance_walls_();
   void servo_walls_();
   void invalidate_bridge_lookups_();
@@ -168,6 +173,7 @@ class Simulation {
   std::vector<Vec3> reference_position_;
   std::array<double, 6> reference_wall_{};
   bool need_rebuild_ = true;
+  bool wide_lanes_ = true;
   bool list_margin_pairs_ = false;  // the next rebuild lists every pair within the margin
   double max_displacement_ = 0.0;   // m, largest particle displacement since the last rebuild
   // 1/m and 1/I per particle, remade when the particles may have changed.
