@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -130,19 +131,47 @@ std::vector<SeriesColumn> capillary_series_columns() {
   return c;
 }
 
+namespace {
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> fields;
+  std::size_t begin = 0;
+  for (std::size_t k = 0; k <= line.size(); ++k) {
+    if (k == line.size() || line[k] == ',') {
+      fields.push_back(line.substr(begin, k - begin));
+      begin = k + 1;
+    }
+  }
+  return fields;
+}
+}  // namespace
+
 void SeriesWriter::open(const std::filesystem::path& path, std::int64_t keep_until_step) {
   std::vector<std::string> kept;
   if (keep_until_step >= 0) {
     std::ifstream in(path);
     std::string line;
-    bool header = true;
-    while (std::getline(in, line)) {
-      if (header) {
-        header = false;
-        continue;
+    // The kept rows are rewritten in this writer's columns, found by name in the old header, so
+    // that a restart by a version with other columns (a checkpoint from an older dem) keeps a
+    // consistent file: a column the old file lacks is nan in its rows.
+    std::vector<int> from;  // per column: its index in the old rows, or -1
+    if (std::getline(in, line)) {
+      const std::vector<std::string> old_names = split_csv(line);
+      for (const SeriesColumn& c : columns_) {
+        const auto it = std::find(old_names.begin(), old_names.end(), c.name);
+        from.push_back(it == old_names.end() ? -1 : static_cast<int>(it - old_names.begin()));
       }
+    }
+    while (std::getline(in, line)) {
       const double step = std::strtod(line.c_str(), nullptr);
-      if (step <= static_cast<double>(keep_until_step)) kept.push_back(line);
+      if (!(step <= static_cast<double>(keep_until_step))) continue;
+      const std::vector<std::string> values = split_csv(line);
+      std::string row;
+      for (std::size_t k = 0; k < columns_.size(); ++k) {
+        if (k) row += ',';
+        const int i = from[k];
+        row += i >= 0 && static_cast<std::size_t>(i) < values.size() ? values[i] : "nan";
+      }
+      kept.push_back(std::move(row));
     }
   }
   out_.open(path, std::ios::trunc);

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "dem/measure.hpp"
+#include "dem/output.hpp"
 #include "dem/protocol.hpp"
 #include "dem/scene.hpp"
 #include "test_util.hpp"
@@ -73,6 +74,27 @@ INSTANTIATE_TEST_SUITE_P(
                  "stage[0].R = -1 is out of range"},
         BadScene{"[material\n", "TOML syntax error"}),
     [](const auto& param_info) { return "case" + std::to_string(param_info.index); });
+
+// A restart keeps the series rows up to its step in the current columns, matched by name: a
+// file written with other columns (an older dem's checkpoint) stays consistent.
+TEST(Series, RestartRewritesTheKeptRowsInTheCurrentColumns) {
+  const auto dir = temp_dir("series_restart");
+  const auto path = dir / "series.csv";
+  {
+    std::ofstream out(path);
+    out << "step,time,p\n0,0,10\n100,0.5,11\n200,1,12\n";
+  }
+  auto column = [](std::string name) {
+    return SeriesColumn{std::move(name), "", "", [](const SeriesContext&) { return 0.0; }};
+  };
+  SeriesWriter writer({column("step"), column("q"), column("p")});
+  writer.open(path, 100);
+  writer.flush();
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), "step,q,p\n0,nan,10\n100,nan,11\n");
+}
 
 TEST(Scene, NoStagesIsAnError) {
   EXPECT_THROW(parse_scene("[material]\nfriction = 0.3\n", "t"), SceneError);

@@ -43,7 +43,8 @@ class SeriesWriter {
   SeriesWriter(std::vector<SeriesColumn> columns) : columns_(std::move(columns)) {}
   void add_column(SeriesColumn column) { columns_.push_back(std::move(column)); }
   const std::vector<SeriesColumn>& columns() const { return columns_; }
-  /// Opens `path`; with keep_until_step >= 0, keeps the rows with step <= it (restart) and
+  /// Opens `path`; with keep_until_step >= 0, keeps the rows with step <= it (restart),
+  /// rewritten in these columns (matched by name; nan where the old file lacks one), and
   /// appends after them, otherwise starts a new file.
   void open(const std::filesystem::path& path, std::int64_t keep_until_step);
   void write(const SeriesContext& ctx);
