@@ -486,7 +486,8 @@ template <bool kWet, class L>
   double touch_dist[kChunk + kW];
   Vec3 touch_n[kChunk + kW];
   std::uint32_t bridged[kChunk];  // slots of pairs with a bridge (wet), and per bridge:
-  Vec3 bridge_n[kChunk];          // unit normal i -> j
+  const Vec3* bridge_n[kChunk];   // unit normal i -> j (the contact's, or in separated_n)
+  Vec3 separated_n[kChunk];       // normals of the bridges whose spheres do not touch
   double bridge_d[kChunk];        // gap D/R1
   double bridge_r1[kChunk];       // R1, m
   double bridge_f[kChunk];        // table force F/(γ R1)
@@ -645,11 +646,12 @@ template <bool kWet, class L>
           double dist;
           if (st[k].in_contact()) {
             dist = touch_dist[touch_pos[slot]];
-            bridge_n[b] = touch_n[touch_pos[slot]];
+            bridge_n[b] = touch_n + touch_pos[slot];
           } else {
             const Vec3 d = x[j] - x[i];
             dist = std::sqrt(norm2(d));
-            bridge_n[b] = (1.0 / dist) * d;
+            separated_n[b] = (1.0 / dist) * d;
+            bridge_n[b] = separated_n + b;
           }
           bridge_d[b] = detail::bridge_gap(dist, rad[i] + rad[j], rad[i], rad[j], *table,
                                            suction_per_radius, points[k], cells[k], bridge_r1[b]);
@@ -660,7 +662,7 @@ template <bool kWet, class L>
                      bridge_status);
         for (std::uint32_t b = 0; b < n_bridged; ++b) {
           const std::uint32_t slot = bridged[b], k = k0 + slot;
-          count(detail::bridge_apply(bridge_status[b], bridge_f[b], bridge_n[b], bridge_r1[b],
+          count(detail::bridge_apply(bridge_status[b], bridge_f[b], *bridge_n[b], bridge_r1[b],
                                      *table, gamma, st[k], points[k], cells[k], out[slot]));
         }
       }

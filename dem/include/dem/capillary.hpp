@@ -89,6 +89,13 @@ namespace detail {
                                                     double surface_tension, PairState& s,
                                                     tables::PairPoint& point, tables::GapCell& cell,
                                                     PairForce& out) {
+  if (st == tables::LookupStatus::kOk) [[likely]] {
+    if (s.flags & PairState::kBridgeError) [[unlikely]] s.flags &= ~PairState::kBridgeError;
+    const double fc = f * surface_tension * r1;
+    s.bridge_force = fc;
+    out.force += fc * n;  // on i, towards j: attractive
+    return 0;
+  }
   unsigned event = 0;
   if (st == tables::LookupStatus::kNoBridge) {
     s.flags &= ~(PairState::kBridge | PairState::kBridgeError);
