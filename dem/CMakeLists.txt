@@ -12,6 +12,10 @@ target_link_libraries(dem_engine PUBLIC tables OpenMP::OpenMP_CXX PRIVATE pendul
 # the lane kernels must do the scalar kernels' roundings. Public, so that the tests and the
 # benchmark, which inline the kernels, are built the same way.
 target_compile_options(dem_engine PUBLIC -fno-math-errno -ffp-contract=off)
+# GCC notes that 32-byte vectors (the 4-lane kernels' type) pass differently with and without
+# AVX. Every function taking or returning one is always_inline (contact_lanes.hpp), so no call
+# ever passes one; the note is noise.
+target_compile_options(dem_engine PUBLIC -Wno-psabi)
 # Opt-in: code for the build machine's CPU (the contact kernel then runs 4 pairs per instruction
 # with AVX instead of 2 with SSE2; contact_lanes.hpp). Off by default: the binaries must run on
 # other machines (CI); the default build picks its AVX2 pass at run time anyway (as fast, measured).

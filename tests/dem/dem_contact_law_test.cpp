@@ -12,10 +12,6 @@
 #include "dem/contact_lanes.hpp"
 #include "dem/model.hpp"
 
-// GCC notes the AVX calling convention of the Lane4 helpers at the end of the file; they are
-// always_inline (contact_lanes.hpp), so no call ever passes an AVX vector.
-#pragma GCC diagnostic ignored "-Wpsabi"
-
 namespace dem {
 namespace {
 

@@ -25,11 +25,6 @@
 #include "dem/model.hpp"
 #include "dem/vec3.hpp"
 
-// Lane4 values in baseline code warn of the AVX calling convention; every function taking or
-// returning one is always_inline (see below), so no call passes them.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"
-
 namespace dem::lanes {
 
 using Lane2 = double __attribute__((vector_size(16)));
@@ -214,5 +209,3 @@ template <class L>
 }
 
 }  // namespace dem::lanes
-
-#pragma GCC diagnostic pop

@@ -115,8 +115,6 @@ namespace detail {
 // rotate_between and twist are templates over the vector type so that the lane kernels
 // (contact_lanes.hpp, V = several contacts per instruction) share their exact expressions.
 // Always inlined: their 4-lane forms run in AVX2 code (see contact_lanes.hpp).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"
 
 /// Rotates v (assumed orthogonal to a) by the minimal rotation taking unit a onto unit b.
 template <class V>
@@ -129,12 +127,11 @@ template <class V>
 /// Rotates v (orthogonal to unit n) about n by about angle theta, exactly norm preserving
 /// (Cayley form, angle error theta^3/12), cheaper than sin/cos.
 template <class V, class T>
-[[gnu::always_inline]] inline V twist(const V& v, const V& n, T theta) {
+[[gnu::always_inline]] inline V twist(const V& v, const V& n, const T& theta) {
   const T t = 0.5 * theta;
   const T inv = 1.0 / (1.0 + t * t);
   return ((1.0 - t * t) * inv) * v + (2.0 * t * inv) * cross(n, v);
 }
-#pragma GCC diagnostic pop
 inline void update_shear(PairState& s, const Vec3& n, const Vec3& v_rel, double kt, double coulomb,
                          double spin_n, double dt) {
   Vec3 fs = s.shear_force;
