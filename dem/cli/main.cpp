@@ -136,7 +136,7 @@ int main(int argc, char** argv) {
     dem::Runner runner(std::move(scene), opt);
     const auto& sim = runner.simulation();
     fmt::print("[dem] {} spheres, dt = {:.4g} s, threads = {}, output {}\n", sim.particles().size(),
-               sim.numerics().time_step, sim.numerics().threads, opt.output_dir.string());
+               sim.numerics().time_step, sim.team_size(), opt.output_dir.string());
     if (const dem::CapillarySetup* wet = runner.capillary())
       fmt::print(
           "[dem] capillary bridges: table {} ({}), r in [1, {:.5g}], s in [{:.5g}, {:.5g}], "

@@ -30,11 +30,18 @@ constexpr std::size_t kPrefetchStatesAbove = std::size_t{2} << 20;
 // (particle indices stay below 2^29).
 constexpr std::uint32_t kOnlyIfBridged = 0x80000000u;
 
-int team_size(int requested) {
-  return requested > 0 ? requested : omp_get_max_threads();
-}
+// Particles per thread below which another thread gains nothing (measured on the dense
+// bench packings: 1,000 spheres step as fast on 1 thread as on 2, 5,000 1.4x faster on 2), and
+// a thread that waits at every step's barriers only adds the risk of waiting for a core.
+constexpr std::size_t kParticlesPerThread = 2500;
 
 }  // namespace
+
+int Simulation::team_size() const {
+  if (numerics_.threads > 0) return numerics_.threads;
+  const auto useful = std::max<std::size_t>(1, particles_.size() / kParticlesPerThread);
+  return static_cast<int>(std::min<std::size_t>(omp_get_max_threads(), useful));
+}
 
 void Particles::add(const Vec3& x, double r, double density) {
   const double m = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
@@ -126,7 +133,7 @@ void Simulation::rebuild_neighbours_() {
     for (std::size_t p = 0; p < n; ++p) cell_particle_[fill[cell_of_[p]]++] = p;
   }
 
-  const int nt = team_size(numerics_.threads);
+  const int nt = team_size();
   if (static_cast<int>(thread_pairs_.size()) < nt) thread_pairs_.resize(nt);
 #pragma omp parallel num_threads(nt)
   {
@@ -379,7 +386,7 @@ void Simulation::step() {
 // range (a cross pair, a thin layer at each boundary) is computed before the sweep, and its
 // contributions are read back in their place in the order.
 void Simulation::advance_particles_() {
-  const int nt = team_size(numerics_.threads);
+  const int nt = team_size();
   const auto n = static_cast<std::uint32_t>(particles_.size());
   if (planned_threads_ != nt) plan_threads_(nt);
   if (particles_changed_ || inv_mass_.size() != n) {

@@ -2,6 +2,7 @@
 // and bit-identical save/restore.
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <numbers>
@@ -247,6 +248,17 @@ TEST(Engine, WideAndBaselineLanesGiveIdenticalResults) {
     EXPECT_GT(contacts, 1000u);
     EXPECT_GT(sliding, 10u);
   }
+}
+
+// threads = 0 uses the OpenMP default, but one thread per 2,500 particles at most: a second
+// thread gains nothing below that (measured) and waits at every step's barriers.
+TEST(Engine, AutomaticThreadCountFollowsTheParticleCount) {
+  Simulation small = test::random_gas(500, 0.2, 0.5, 0.05, 0.3, 0.1, 5);
+  EXPECT_EQ(small.team_size(), 1);
+  Simulation large = test::random_gas(5000, 0.2, 0.5, 0.05, 0.3, 0.1, 5);
+  EXPECT_EQ(large.team_size(), std::min(omp_get_max_threads(), 2));
+  large.set_threads(3);
+  EXPECT_EQ(large.team_size(), 3);
 }
 
 TEST(Engine, RestoredStateContinuesBitIdentically) {

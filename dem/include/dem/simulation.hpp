@@ -21,7 +21,7 @@ struct Numerics {
                                     ///< 0; wet: the bridge rupture distance); such pairs never
                                     ///< leave the list
   double servo_gain = 0.25;         ///< fraction of the force error corrected per step, (0, 1]
-  int threads = 0;                  ///< OpenMP threads, 0 = OpenMP default
+  int threads = 0;                  ///< OpenMP threads, 0 = automatic (Simulation::team_size)
 };
 
 /// Interaction lists, made at each rebuild: the sphere pairs that may touch before the next one
@@ -95,6 +95,9 @@ class Simulation {
   }
   const Numerics& numerics() const { return numerics_; }
   void set_threads(int threads) { numerics_.threads = threads; }
+  /// Threads a step uses: numerics.threads, or for 0 the OpenMP default capped at one per
+  /// 2,500 particles (fewer gain nothing). Results do not depend on it.
+  int team_size() const;
   /// The contact kernels take 4 pairs per instruction where the CPU has AVX2 (the default),
   /// else 2 (SSE2). The same bits either way: a run-time choice, not saved (false only to
   /// compare the two).
