@@ -19,6 +19,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 STRAINS = (0.005, 0.01, 0.02, 0.03)  # ||eps|| of the printed table
+VANISHED = 100.0  # Pa: below this the dry p_cont or q_cont counts as vanished
 
 
 def read_series(directory):
@@ -70,8 +71,11 @@ def main():
             d, w = at_strain(dry, strain), at_strain(wet, strain)
             if d is None or w is None:
                 continue
+            # A ratio to a vanished dry stress (dilatant paths) means nothing.
+            ratio = (f"{w[0] / d[0]:.2f}, {w[1] / d[1]:.2f}" if abs(d[0]) > VANISHED
+                     and abs(d[1]) > VANISHED else "dry stress vanished")
             print(f"| {label} | {100 * strain:g} % | {d[0] / 1e3:.1f} / {w[0] / 1e3:.1f} "
-                  f"| {d[1] / 1e3:.1f} / {w[1] / 1e3:.1f} | {w[0] / d[0]:.2f}, {w[1] / d[1]:.2f} |")
+                  f"| {d[1] / 1e3:.1f} / {w[1] / 1e3:.1f} | {ratio} |")
     fig.tight_layout()
     fig.savefig(sys.argv[1], dpi=120)
 
