@@ -18,7 +18,7 @@ target_compile_options(dem_engine PUBLIC -fno-math-errno -ffp-contract=off)
 target_compile_options(dem_engine PUBLIC -Wno-psabi)
 # Opt-in: code for the build machine's CPU (the contact kernel then runs 4 pairs per instruction
 # with AVX instead of 2 with SSE2; contact_lanes.hpp). Off by default: the binaries must run on
-# other machines (CI); the default build picks its AVX2 pass at run time anyway (as fast, measured).
+# other machines (CI); the default build picks its AVX2 pass at run time anyway (within ~4 %).
 option(PENDULAR_DEM_NATIVE "Build the DEM engine (and its users) with -march=native" OFF)
 if(PENDULAR_DEM_NATIVE)
   target_compile_options(dem_engine PUBLIC -march=native)
