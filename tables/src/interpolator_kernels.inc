@@ -740,30 +740,33 @@ TABLES_HOT void force_rsd_batch(const detail::LookupData& t, int n, const double
   alignas(64) double e[kBlock];
   for (int k0 = 0; k0 < n; k0 += kBlock) {
     const int m = n - k0 < kBlock ? n - k0 : kBlock;
-    int lane = 0;
-#if TABLES_KERNELS_AVX2
+    // One point's (r, s) half and, once d_rupt's exp is known, its gap half.
+    auto rs_half = [&](int l) {
+      x[l] = 0.0;
+      usable[l] = l < m && prepare_rs(t, r[k0 + l], s[k0 + l], pair[l], x[l]);
+    };
+    auto gap_half = [&](int l) {
+      if (usable[l]) prepare_finish(t, r[k0 + l], e[l], pair[l]);
+      status[k0 + l] = force_argument(t, pair[l], d[k0 + l], x[l]);
+    };
     // Groups of 4 in lanes; a group with an uncommon point goes one by one.
-    for (; lane + 4 <= m; lane += 4) {
-      if (prepare_rs4(t, r + k0 + lane, s + k0 + lane, pair + lane, x + lane)) {
-        for (int j = lane; j < lane + 4; ++j) usable[j] = true;
-        continue;
-      }
-      for (int j = lane; j < lane + 4; ++j) {
-        x[j] = 0.0;
-        usable[j] = prepare_rs(t, r[k0 + j], s[k0 + j], pair[j], x[j]);
+    int l = 0;
+#if TABLES_KERNELS_AVX2
+    for (; l + 4 <= m; l += 4) {
+      if (prepare_rs4(t, r + k0 + l, s + k0 + l, pair + l, x + l)) {
+        for (int j = l; j < l + 4; ++j) usable[j] = true;
+      } else {
+        for (int j = l; j < l + 4; ++j) rs_half(j);
       }
     }
 #endif
-    for (; lane < kBlock; ++lane) {
-      x[lane] = 0.0;
-      usable[lane] = lane < m && prepare_rs(t, r[k0 + lane], s[k0 + lane], pair[lane], x[lane]);
-    }
+    for (; l < kBlock; ++l) rs_half(l);
     if (t.rupture_log) {
       exp_lanes(x, e, kBlock);
     } else {
-      for (int l = 0; l < kBlock; ++l) e[l] = x[l];
+      for (int j = 0; j < kBlock; ++j) e[j] = x[j];
     }
-    int l = 0;
+    l = 0;
 #if TABLES_KERNELS_AVX2
     for (; l + 4 <= m; l += 4) {
       if (usable[l] && usable[l + 1] && usable[l + 2] && usable[l + 3]) {
@@ -772,17 +775,15 @@ TABLES_HOT void force_rsd_batch(const detail::LookupData& t, int n, const double
           for (int j = l; j < l + 4; ++j) status[k0 + j] = LookupStatus::kOk;
           continue;
         }
-      } else {
+        // Finished in lanes; the gap halves one by one (prepare_finish is skipped for them).
         for (int j = l; j < l + 4; ++j)
-          if (usable[j]) prepare_finish(t, r[k0 + j], e[j], pair[j]);
+          status[k0 + j] = force_argument(t, pair[j], d[k0 + j], x[j]);
+      } else {
+        for (int j = l; j < l + 4; ++j) gap_half(j);
       }
-      for (int j = l; j < l + 4; ++j) status[k0 + j] = force_argument(t, pair[j], d[k0 + j], x[j]);
     }
 #endif
-    for (; l < m; ++l) {
-      if (usable[l]) prepare_finish(t, r[k0 + l], e[l], pair[l]);
-      status[k0 + l] = force_argument(t, pair[l], d[k0 + l], x[l]);
-    }
+    for (; l < m; ++l) gap_half(l);
     forces_from_arguments<kBlock>(t, m, x, status + k0, force + k0);
   }
 }
