@@ -692,13 +692,21 @@ template <bool kWet, class L>
   events.deep_overlaps += deep;
 }
 
+template <class L>
+[[gnu::always_inline]] inline void Simulation::advance_range_lanes_(bool wet,
+                                                                    const PassRange& range,
+                                                                    double& max_d2,
+                                                                    CapillaryCounters& events) {
+  if (wet) {
+    advance_range_<true, L>(range, max_d2, events);
+  } else {
+    advance_range_<false, L>(range, max_d2, events);
+  }
+}
+
 void Simulation::advance_range_baseline_(bool wet, const PassRange& range, double& max_d2,
                                          CapillaryCounters& events) {
-  if (wet) {
-    advance_range_<true, lanes::Wide>(range, max_d2, events);
-  } else {
-    advance_range_<false, lanes::Wide>(range, max_d2, events);
-  }
+  advance_range_lanes_<lanes::Wide>(wet, range, max_d2, events);
 }
 
 // The same pass compiled for AVX2: 4 contacts per instruction, every Lane4 operation inlined
@@ -710,11 +718,7 @@ void Simulation::advance_range_baseline_(bool wet, const PassRange& range, doubl
 #pragma GCC target("avx2")
 void Simulation::advance_range_avx2_(bool wet, const PassRange& range, double& max_d2,
                                      CapillaryCounters& events) {
-  if (wet) {
-    advance_range_<true, lanes::Lane4>(range, max_d2, events);
-  } else {
-    advance_range_<false, lanes::Lane4>(range, max_d2, events);
-  }
+  advance_range_lanes_<lanes::Lane4>(wet, range, max_d2, events);
 }
 #pragma GCC pop_options
 
@@ -726,14 +730,14 @@ bool Simulation::uses_wide_lanes() const {
   return wide_lanes_ && avx2;
 }
 #else
-// Built for AVX already (or not x86-64): the baseline pass is the widest.
+// Built for AVX already (or not x86-64): the baseline pass is the widest, and the only one.
 void Simulation::advance_range_avx2_(bool wet, const PassRange& range, double& max_d2,
                                      CapillaryCounters& events) {
   advance_range_baseline_(wet, range, max_d2, events);
 }
 
 bool Simulation::uses_wide_lanes() const {
-  return false;
+  return lanes::kWidth<lanes::Wide> == 4;
 }
 #endif
 

@@ -603,6 +603,9 @@ TEST_F(Wet, RunsAreBitIdenticalAcrossThreadCountsAndSaveRestore) {
 // The AVX2 particle pass (4 contacts per instruction, chosen at run time) and the baseline one
 // (2, SSE2) give the same bits on a wet run where bridges stretch, break and form.
 TEST_F(Wet, WideAndBaselineLanesGiveIdenticalRuns) {
+#if defined(__AVX__)
+  GTEST_SKIP() << "a build for an AVX CPU has one pass, the wide one";
+#endif
   if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2: only the baseline pass runs";
   for (int threads : {1, 2}) {
     Simulation wide = wet_packing(), baseline = wet_packing();

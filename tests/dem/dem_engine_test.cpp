@@ -219,6 +219,9 @@ TEST(Engine, OneAndTwoThreadsGiveIdenticalResults) {
 // (2, SSE2) give the same bits: states, histories and walls, on 1 and 2 threads, with contacts
 // forming, sliding and opening under servo walls.
 TEST(Engine, WideAndBaselineLanesGiveIdenticalResults) {
+#if defined(__AVX__)
+  GTEST_SKIP() << "a build for an AVX CPU has one pass, the wide one";
+#endif
   if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2: only the baseline pass runs";
   for (int threads : {1, 2}) {
     Simulation wide = test::random_gas(500, 0.3, 0.5, 0.05, 0.3, 0.1, 5);

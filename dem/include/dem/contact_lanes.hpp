@@ -1,8 +1,8 @@
 #pragma once
 // The sphere-sphere contact kernel, and the leapfrog update, for several pairs (components) at
 // once, one per SIMD lane: 2 lanes with SSE2, the x86-64 baseline, 4 with AVX: in functions
-// compiled for AVX2 (the engine's particle pass has such a version, chosen at run time; see
-// kHasLane4Target) or in a build for a CPU that has it (PENDULAR_DEM_NATIVE). A contact is a long
+// compiled for AVX2 (the engine's particle pass has such a version, chosen at run time) or in
+// a build for a CPU that has it (PENDULAR_DEM_NATIVE). A contact is a long
 // chain of dependent operations (a sqrt, three divisions) with little else to overlap it; lanes run
 // two or four chains in the instructions of one. Measured on the bench packing: 29 ns per contact
 // scalar, 20 ns with 2 lanes, 14 ns with 4.

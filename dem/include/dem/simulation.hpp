@@ -102,7 +102,8 @@ class Simulation {
   /// else 2 (SSE2). The same bits either way: a run-time choice, not saved (false only to
   /// compare the two).
   void set_wide_lanes(bool wide) { wide_lanes_ = wide; }
-  /// The particle pass runs 4 contacts per instruction (wide lanes allowed and AVX2 present).
+  /// The particle pass runs 4 contacts per instruction: wide lanes allowed and AVX2 present,
+  /// or a build for an AVX CPU (PENDULAR_DEM_NATIVE), whose only pass is the wide one.
   bool uses_wide_lanes() const;
   const Interactions& interactions() const { return inter_; }
 
@@ -154,6 +155,9 @@ class Simulation {
   // (the same code compiled for AVX2).
   template <bool kWet, class L>
   void advance_range_(const PassRange& range, double& max_d2, CapillaryCounters& events);
+  template <class L>
+  void advance_range_lanes_(bool wet, const PassRange& range, double& max_d2,
+                            CapillaryCounters& events);
   void advance_range_baseline_(bool wet, const PassRange& range, double& max_d2,
                                CapillaryCounters& events);
   void advance_range_avx2_(bool wet, const PassRange& range, double& max_d2,
