@@ -229,7 +229,8 @@ class Interpolator {
   /// Force F/(γ R1) only (the fast path; kFieldNotStored if force isn't held).
   LookupStatus force(double r, double s, double d, double& force) const noexcept;
   /// force(r[k], s[k], d[k], force[k]) for k < n (n >= 0), statuses in status[k]: the same
-  /// bits, with the stages of 8 lookups at a time overlapped (throughput rather than latency).
+  /// bits, with the stages of 8 lookups at a time overlapped and, with AVX2, the (r, s) halves
+  /// of 4 in SIMD lanes (throughput rather than latency).
   void force(int n, const double* r, const double* s, const double* d, double* force,
              LookupStatus* status) const noexcept;
   /// Every held field (others in `out` are left untouched).
