@@ -81,6 +81,7 @@ cloud_solid_fraction = 0.25
 [output]
 series_every = 2000
 progress_seconds = 30
+checkpoint_every = 50000              # resume: dem run SCENE --restart OUT/checkpoint.state
 
 [[stage]]
 type = "compress"
@@ -124,6 +125,7 @@ state = "runs/paper/{name}/prepared.state"
 series_every = 1000
 snapshot_every = 100000
 progress_seconds = 30
+checkpoint_every = 50000              # resume: dem run SCENE --restart OUT/checkpoint.state
 
 [[stage]]
 type = "load"
@@ -152,6 +154,7 @@ state = "runs/paper/{name}/prepared.state"
 [output]
 series_every = 2000
 progress_seconds = 30
+checkpoint_every = 50000              # resume: dem run SCENE --restart OUT/checkpoint.state
 
 [[stage]]
 type = "compress"
@@ -186,6 +189,7 @@ state = "runs/paper/{name}_wet/prepared.state"
 series_every = 1000
 snapshot_every = 100000
 progress_seconds = 30
+checkpoint_every = 50000              # resume: dem run SCENE --restart OUT/checkpoint.state
 
 [[stage]]
 type = "load"
