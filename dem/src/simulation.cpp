@@ -441,9 +441,10 @@ void Simulation::advance_particles_() {
 // at a barrier, then each sweeps its range).
 //
 // The sweep goes through the range's pairs in chunks: classify them (touching, bridge, cross,
-// nothing), run the touching ones through the lane kernel (contact_lanes.hpp), add the bridges,
-// then add every chunk's forces to its particles in list order and integrate the particles
-// whose pairs are all done.
+// nothing), look the bridges up (their forces first: a touching pair's joins its contact force
+// in the lane kernel), run the touching ones through the lane kernel (contact_lanes.hpp), then
+// add every chunk's forces to its particles in list order and integrate the particles whose
+// pairs are all done.
 template <bool kWet, class L>
 [[gnu::always_inline]] inline void Simulation::advance_range_(const PassRange& range,
                                                               double& max_d2,
@@ -485,18 +486,17 @@ template <bool kWet, class L>
   PairForce out[kChunk];
   bool adds[kChunk];                    // the pair exerts a force (else its contribution is zero)
   std::uint32_t touching[kChunk + kW];  // pairs in contact, padded to whole lane groups
-  std::uint32_t touch_pos[kChunk];      // slot -> position in `touching` (touching pairs)
-  double touch_dist[kChunk + kW];
-  Vec3 touch_n[kChunk + kW];
-  std::uint32_t bridged[kChunk];  // slots of pairs with a bridge (wet), and per bridge:
-  const Vec3* bridge_n[kChunk];   // unit normal i -> j (the contact's, or in separated_n)
-  Vec3 separated_n[kChunk];       // normals of the bridges whose spheres do not touch
-  double bridge_d[kChunk];        // gap D/R1
-  double bridge_r1[kChunk];       // R1, m
-  double bridge_f[kChunk];        // table force F/(γ R1)
+  // Wet: every touching pair has a bridge (it forms at contact); a bridge may also join spheres
+  // apart.
+  std::uint32_t bridged[kChunk + kW];  // slots of the pairs with a bridge, padded, and per bridge:
+  std::uint32_t separated[kChunk];     // the bridges whose spheres do not touch
+  double bridge_d[kChunk + kW];        // gap D/R1
+  double bridge_r1[kChunk + kW];       // R1, m
+  double bridge_f[kChunk];             // table force F/(γ R1)
   tables::LookupStatus bridge_status[kChunk];
   const tables::PairPoint* bridge_pair[kChunk];
   tables::GapCell* bridge_cell[kChunk];
+  double slot_bridge_force[kChunk];  // per slot (bridged pairs): N, attractive
 
   // Bridge events, counted in locals (registers) and added to `events` at the end.
   std::int64_t created = 0, ruptured = 0, errors = 0, deep = 0;
@@ -587,7 +587,7 @@ template <bool kWet, class L>
     }
 
     // Classify.
-    std::uint32_t n_touch = 0, n_bridged = 0;
+    std::uint32_t n_touch = 0, n_bridged = 0, n_separated = 0;
     for (std::uint32_t k = k0; k < k1; ++k) {
       const std::uint32_t slot = k - k0, i = first[k], j = second[k];
       if (j >= p_end) {  // a cross pair, computed before the sweep
@@ -610,7 +610,6 @@ template <bool kWet, class L>
       }
       adds[slot] = touch || bridge;
       if (touch) {
-        touch_pos[slot] = n_touch;
         touching[n_touch++] = k;
       } else {
         // detail::separate(), storing only what changes (most listed pairs stay apart).
@@ -619,7 +618,47 @@ template <bool kWet, class L>
           st[k].shear_force = Vec3{};
           st[k].normal_force = 0.0;
         }
-        if (bridge) out[slot] = PairForce{};
+        if (bridge) {
+          out[slot] = PairForce{};
+          separated[n_separated++] = n_bridged - 1;
+        }
+      }
+    }
+    // Bridges: their gaps kW at a time, the chunk's lookups in one call (overlapped, exps in
+    // SIMD lanes), then their states and forces (detail::bridge_update in parts).
+    if constexpr (kWet) {
+      if (n_bridged > 0) {
+        for (std::uint32_t b = n_bridged; b % kW != 0; ++b) bridged[b] = bridged[n_bridged - 1];
+        for (std::uint32_t b = 0; b < n_bridged; b += kW) {
+          std::uint32_t li[kW], lj[kW];
+          for (int l = 0; l < kW; ++l) {
+            const std::uint32_t k = k0 + bridged[b + l];
+            li[l] = first[k];
+            lj[l] = second[k];
+          }
+          lanes::bridge_gaps<L>(x, rad, li, lj, bridge_r1 + b, bridge_d + b);
+        }
+        for (std::uint32_t b = 0; b < n_bridged; ++b) {
+          const std::uint32_t k = k0 + bridged[b];
+          bridge_pair[b] = points + k;
+          bridge_cell[b] = cells + k;
+        }
+        table->force(static_cast<int>(n_bridged), bridge_pair, bridge_cell, bridge_d, bridge_f,
+                     bridge_status);
+        for (std::uint32_t b = 0; b < n_bridged; ++b) {
+          const std::uint32_t slot = bridged[b], k = k0 + slot;
+          auto ratio = [&] { return detail::radius_ratio(rad[first[k]], rad[second[k]]); };
+          count(detail::bridge_settle(bridge_status[b], bridge_f[b], bridge_d[b], ratio,
+                                      bridge_r1[b], *table, suction_per_radius, gamma, st[k],
+                                      points[k], cells[k], slot_bridge_force[slot]));
+        }
+        // Apart, the bridge's force alone, along the normal of sphere_sphere_wet.
+        for (std::uint32_t q = 0; q < n_separated; ++q) {
+          const std::uint32_t slot = bridged[separated[q]], k = k0 + slot;
+          const Vec3 d = x[second[k]] - x[first[k]];
+          const Vec3 n = (1.0 / std::sqrt(norm2(d))) * d;
+          out[slot].force += slot_bridge_force[slot] * n;
+        }
       }
     }
     // Contacts, kW at a time; the last group is padded with repeats of its last pair.
@@ -629,45 +668,16 @@ template <bool kWet, class L>
         std::uint32_t li[kW], lj[kW];
         PairState* ls[kW];
         PairForce* lo[kW];
+        double lf[kW];
         for (int l = 0; l < kW; ++l) {
           const std::uint32_t k = touching[t + l];
           li[l] = first[k];
           lj[l] = second[k];
           ls[l] = st + k;
           lo[l] = out + (k - k0);
+          if constexpr (kWet) lf[l] = slot_bridge_force[k - k0];
         }
-        lanes::touching_contacts<L>(x, v, w, rad, li, lj, ls, lo, law, dt, touch_dist + t,
-                                    touch_n + t);
-      }
-    }
-    // Bridges: their gaps, then the chunk's lookups in one call (overlapped, exps in SIMD
-    // lanes), then their forces.
-    if constexpr (kWet) {
-      if (n_bridged > 0) {
-        for (std::uint32_t b = 0; b < n_bridged; ++b) {
-          const std::uint32_t slot = bridged[b], k = k0 + slot, i = first[k], j = second[k];
-          double dist;
-          if (st[k].in_contact()) {
-            dist = touch_dist[touch_pos[slot]];
-            bridge_n[b] = touch_n + touch_pos[slot];
-          } else {
-            const Vec3 d = x[j] - x[i];
-            dist = std::sqrt(norm2(d));
-            separated_n[b] = (1.0 / dist) * d;
-            bridge_n[b] = separated_n + b;
-          }
-          bridge_d[b] = detail::bridge_gap(dist, rad[i] + rad[j], rad[i], rad[j], *table,
-                                           suction_per_radius, points[k], cells[k], bridge_r1[b]);
-          bridge_pair[b] = points + k;
-          bridge_cell[b] = cells + k;
-        }
-        table->force(static_cast<int>(n_bridged), bridge_pair, bridge_cell, bridge_d, bridge_f,
-                     bridge_status);
-        for (std::uint32_t b = 0; b < n_bridged; ++b) {
-          const std::uint32_t slot = bridged[b], k = k0 + slot;
-          count(detail::bridge_apply(bridge_status[b], bridge_f[b], *bridge_n[b], bridge_r1[b],
-                                     *table, gamma, st[k], points[k], cells[k], out[slot]));
-        }
+        lanes::touching_contacts<L, kWet>(x, v, w, rad, li, lj, ls, lo, law, dt, lf);
       }
     }
     // Sums in list order.

@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "dem/capillary.hpp"
 #include "dem/contact_lanes.hpp"
 #include "dem/model.hpp"
 
@@ -172,13 +173,24 @@ TEST(ShearSpring, TwistsWithTheMeanSpinAboutTheNormal) {
 // The engine computes touching pairs with the lane kernels (contact_lanes.hpp); they must give
 // the scalar kernel's results bit for bit, in every branch: new and continuing contacts,
 // sticking and sliding springs, μ = 0, 0.5 and ∞.
-/// The lane kernel on arrays, L-wide: baseline code for Lane2 (and for Lane4 in an AVX build),
-/// an AVX2-target function for Lane4 in a baseline build, as the engine's AVX2 pass runs it.
+/// The lane kernels on arrays, L-wide: baseline code for Lane2 (and for Lane4 in an AVX build),
+/// AVX2-target functions for Lane4 in a baseline build, as the engine's AVX2 pass runs them.
+/// bridge_force: null for the dry kernel.
 template <class L>
 void lane_contacts(const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
                    const std::uint32_t* i, const std::uint32_t* j, PairState* const* s,
-                   PairForce* const* o, const ContactLaw& law, double dt, double* dist, Vec3* n) {
-  lanes::touching_contacts<L>(x, v, w, rad, i, j, s, o, law, dt, dist, n);
+                   PairForce* const* o, const ContactLaw& law, double dt,
+                   const double* bridge_force) {
+  if (bridge_force) {
+    lanes::touching_contacts<L, true>(x, v, w, rad, i, j, s, o, law, dt, bridge_force);
+  } else {
+    lanes::touching_contacts<L>(x, v, w, rad, i, j, s, o, law, dt);
+  }
+}
+template <class L>
+void lane_bridge_gaps(const Vec3* x, const double* rad, const std::uint32_t* i,
+                      const std::uint32_t* j, double* r1, double* gap) {
+  lanes::bridge_gaps<L>(x, rad, i, j, r1, gap);
 }
 #if defined(__x86_64__) && !defined(__AVX__)
 #pragma GCC push_options
@@ -187,16 +199,30 @@ void lane_contacts(const Vec3* x, const Vec3* v, const Vec3* w, const double* ra
                                           const double* rad, const std::uint32_t* i,
                                           const std::uint32_t* j, PairState* const* s,
                                           PairForce* const* o, const ContactLaw& law, double dt,
-                                          double* dist, Vec3* n) {
-  lanes::touching_contacts<lanes::Lane4>(x, v, w, rad, i, j, s, o, law, dt, dist, n);
+                                          const double* bridge_force) {
+  if (bridge_force) {
+    lanes::touching_contacts<lanes::Lane4, true>(x, v, w, rad, i, j, s, o, law, dt, bridge_force);
+  } else {
+    lanes::touching_contacts<lanes::Lane4>(x, v, w, rad, i, j, s, o, law, dt);
+  }
+}
+[[gnu::flatten]] void lane4_bridge_gaps_avx2(const Vec3* x, const double* rad,
+                                             const std::uint32_t* i, const std::uint32_t* j,
+                                             double* r1, double* gap) {
+  lanes::bridge_gaps<lanes::Lane4>(x, rad, i, j, r1, gap);
 }
 #pragma GCC pop_options
 template <>
 void lane_contacts<lanes::Lane4>(const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
                                  const std::uint32_t* i, const std::uint32_t* j,
                                  PairState* const* s, PairForce* const* o, const ContactLaw& law,
-                                 double dt, double* dist, Vec3* n) {
-  lane4_contacts_avx2(x, v, w, rad, i, j, s, o, law, dt, dist, n);
+                                 double dt, const double* bridge_force) {
+  lane4_contacts_avx2(x, v, w, rad, i, j, s, o, law, dt, bridge_force);
+}
+template <>
+void lane_bridge_gaps<lanes::Lane4>(const Vec3* x, const double* rad, const std::uint32_t* i,
+                                    const std::uint32_t* j, double* r1, double* gap) {
+  lane4_bridge_gaps_avx2(x, rad, i, j, r1, gap);
 }
 #endif
 
@@ -244,25 +270,32 @@ void expect_lanes_match_scalar_kernel() {
         ps[l] = s + l;
         po[l] = o + l;
       }
-      double dist[kW];
-      Vec3 n_out[kW];
-      lane_contacts<L>(x.data(), v.data(), w.data(), rad.data(), li, lj, ps, po, law, dt, dist,
-                       n_out);
+      // Every other trial with capillary bridges (forces of either sign exercise the sum).
+      const bool wet = trial % 2 == 1;
+      double bridge_force[kW], r1[kW], gap[kW];
+      for (int l = 0; l < kW; ++l) bridge_force[l] = 1e-6 * u(rng);
+      lane_contacts<L>(x.data(), v.data(), w.data(), rad.data(), li, lj, ps, po, law, dt,
+                       wet ? bridge_force : nullptr);
+      lane_bridge_gaps<L>(x.data(), rad.data(), li, lj, r1, gap);
       for (int l = 0; l < kW; ++l) {
         const int i = li[l], j = lj[l];
         (s_ref[l].in_contact() ? kept : fresh) += 1;
         sphere_sphere_contact(x[i], x[j], v[i], v[j], w[i], w[j], rad[i], rad[j], law, dt, s_ref[l],
                               o_ref[l]);
+        const double dist_ref = std::sqrt(norm2(x[j] - x[i]));
+        const Vec3 n_ref = (1.0 / dist_ref) * (x[j] - x[i]);
+        if (wet) o_ref[l].force += bridge_force[l] * n_ref;  // detail::bridge_update
         // A capped spring sits on the Coulomb limit (to rounding).
         const double limit = law.friction * s_ref[l].normal_force;
         sliding += friction == 0.5 && norm(s_ref[l].shear_force) >= (1.0 - 1e-9) * limit;
         ASSERT_TRUE(s_ref[l].in_contact());
         EXPECT_EQ(std::memcmp(&s[l], &s_ref[l], sizeof(PairState)), 0) << "state, lane " << l;
         EXPECT_EQ(std::memcmp(&o[l], &o_ref[l], sizeof(PairForce)), 0) << "force, lane " << l;
-        const double dist_ref = std::sqrt(norm2(x[j] - x[i]));
-        EXPECT_EQ(dist[l], dist_ref);
-        const Vec3 n_ref = (1.0 / dist_ref) * (x[j] - x[i]);
-        EXPECT_EQ(std::memcmp(&n_out[l], &n_ref, sizeof(Vec3)), 0);
+        double r1_ref;
+        const double gap_ref =
+            detail::bridge_gap(dist_ref, rad[i] + rad[j], rad[i], rad[j], r1_ref);
+        EXPECT_EQ(r1[l], r1_ref);
+        EXPECT_EQ(std::memcmp(&gap[l], &gap_ref, sizeof(double)), 0) << "bridge gap, lane " << l;
       }
     }
   }

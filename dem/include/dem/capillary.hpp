@@ -64,38 +64,47 @@ inline constexpr unsigned kDeepOverlap = 8u;  ///< overlap deeper than tabulated
 
 namespace detail {
 /// The bridge half of sphere_sphere_wet(), for a pair that has a bridge (set by the caller), in
-/// two parts around the table lookup (so that the engine can look up a chunk's bridges at
-/// once). bridge_gap: the smaller radius r1 (m) and the gap d = D/R1 of centre distance `dist`
-/// (m) and radius sum `rsum` = ri + rj; prepares the lookup's (r, s) half when it is not.
+/// two parts around the table lookup, so that the engine looks up a chunk's bridges at once
+/// (and computes their gaps in SIMD lanes: contact_lanes.hpp, the same operations).
+/// bridge_gap: the smaller radius r1 (m) and the gap d = D/R1 of centre distance `dist` (m)
+/// and radius sum `rsum` = ri + rj.
+/// The table's radius ratio r = R2/R1 >= 1 of a pair of radii.
+inline double radius_ratio(double ri, double rj) {
+  return ri < rj ? rj / ri : ri / rj;
+}
 [[gnu::always_inline]] inline double bridge_gap(double dist, double rsum, double ri, double rj,
-                                                const tables::Interpolator& table,
-                                                double suction_per_radius, tables::PairPoint& point,
-                                                tables::GapCell& cell, double& r1) {
+                                                double& r1) {
   r1 = ri < rj ? ri : rj;
-  // A filled cell implies a prepared point: the point's line is read only when it is empty.
-  if (cell.base < 0 && point.status != tables::LookupStatus::kOk) [[unlikely]] {
-    point = table.prepare(ri < rj ? rj / ri : ri / rj, suction_per_radius * r1);
-    cell = tables::GapCell{};
-  }
   return (dist - rsum) / r1;
 }
 
-/// bridge_apply: given the lookup's status `st` and dimensionless force `f`, deletes the bridge
-/// beyond rupture, otherwise adds its force along the unit normal n (i -> j) to `out`, which
-/// holds the contact part.
-[[gnu::always_inline]] inline unsigned bridge_apply(tables::LookupStatus st, double f,
-                                                    const Vec3& n, double r1,
-                                                    const tables::Interpolator& table,
-                                                    double surface_tension, PairState& s,
-                                                    tables::PairPoint& point, tables::GapCell& cell,
-                                                    PairForce& out) {
+/// bridge_settle: given the lookup's status `st` and dimensionless force `f` at gap `gap`,
+/// deletes the bridge beyond rupture, or sets the state's bridge force and returns it in `fc`
+/// (N, attractive along the branch; 0 when the bridge exerts none). A pair whose lookup was
+/// never prepared (its PairPoint is empty, status kOutOfRange, and so is its GapCell) is
+/// prepared here, at the radius ratio r = ratio() >= 1, and looked up again: the first step of
+/// every bridge, and after invalidate_bridge_lookups(). (`ratio` is called only then: the
+/// common path reads no radius.)
+template <class Ratio>
+[[gnu::always_inline]] inline unsigned bridge_settle(
+    tables::LookupStatus st, double f, double gap, Ratio ratio, double r1,
+    const tables::Interpolator& table, double suction_per_radius, double surface_tension,
+    PairState& s, tables::PairPoint& point, tables::GapCell& cell, double& fc) {
+  // A filled cell implies a prepared point: the point's line is read only when it is empty.
+  if (st != tables::LookupStatus::kOk && cell.base < 0 && point.status != tables::LookupStatus::kOk)
+      [[unlikely]] {
+    point = table.prepare(ratio(), suction_per_radius * r1);
+    cell = tables::GapCell{};
+    st = table.force(point, cell, gap, f);
+  }
   if (st == tables::LookupStatus::kOk) [[likely]] {
-    if (s.flags & PairState::kBridgeError) [[unlikely]] s.flags &= ~PairState::kBridgeError;
-    const double fc = f * surface_tension * r1;
+    if (s.flags & PairState::kBridgeError) [[unlikely]]
+      s.flags &= ~PairState::kBridgeError;
+    fc = f * surface_tension * r1;
     s.bridge_force = fc;
-    out.force += fc * n;  // on i, towards j: attractive
     return 0;
   }
+  fc = 0.0;
   unsigned event = 0;
   if (st == tables::LookupStatus::kNoBridge) {
     s.flags &= ~(PairState::kBridge | PairState::kBridgeError);
@@ -114,22 +123,26 @@ namespace detail {
     return event | bridge_event::kError;
   }
   s.flags &= ~PairState::kBridgeError;
-  const double fc = f * surface_tension * r1;
+  fc = f * surface_tension * r1;
   s.bridge_force = fc;
-  out.force += fc * n;  // on i, towards j: attractive
   return event;
 }
 
-/// Both parts with a single lookup.
+/// Both parts with a single lookup, the bridge force added along the unit normal n (i -> j) to
+/// `out`, which holds the contact part.
 [[gnu::always_inline]] inline unsigned bridge_update(
     double dist, const Vec3& n, double rsum, double ri, double rj,
     const tables::Interpolator& table, double suction_per_radius, double surface_tension,
     PairState& s, tables::PairPoint& point, tables::GapCell& cell, PairForce& out) {
   double r1;
-  const double gap = bridge_gap(dist, rsum, ri, rj, table, suction_per_radius, point, cell, r1);
-  double f = 0.0;
+  const double gap = bridge_gap(dist, rsum, ri, rj, r1);
+  double f = 0.0, fc;
   const tables::LookupStatus st = table.force(point, cell, gap, f);
-  return bridge_apply(st, f, n, r1, table, surface_tension, s, point, cell, out);
+  const unsigned event = bridge_settle(
+      st, f, gap, [&] { return radius_ratio(ri, rj); }, r1, table, suction_per_radius,
+      surface_tension, s, point, cell, fc);
+  out.force += fc * n;  // on i, towards j: attractive
+  return event;
 }
 }  // namespace detail
 
@@ -139,8 +152,9 @@ namespace detail {
 /// F (attractive, along the branch) to `out`. `point` and `cell` cache the two halves of the table
 /// lookup for this pair (tables::GapCell); the point is prepared when its status is not kOk (first
 /// bridge of the pair, or suction changed). `suction_per_radius` = u_c/γ (1/m), so that s =
-/// suction_per_radius · R1; γ in N/m. Never throws or allocates. (The engine runs the same two
-/// halves, the contact part for several pairs at once: contact_lanes.hpp.)
+/// suction_per_radius · R1; γ in N/m. Never throws or allocates. (The engine runs the same
+/// operations for several pairs at once: the bridges' gaps and their contacts in SIMD lanes,
+/// contact_lanes.hpp, their lookups in one batched call.)
 [[gnu::always_inline]] inline unsigned sphere_sphere_wet(
     const Vec3& xi, const Vec3& xj, const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj,
     double ri, double rj, const ContactLaw& law, double dt, const tables::Interpolator& table,

@@ -130,15 +130,17 @@ template <class L>
 }
 
 /// touching_contact() for kWidth<L> sphere pairs: lane l is the pair (i[l], j[l]), first i,
-/// with state *s[l] and output *o[l], touching (|x_j - x_i| < r_i + r_j). Also returns each
-/// pair's centre distance and unit normal i -> j, as the scalar kernels compute them, for the
-/// capillary bridges. Lanes may repeat a pair (its results are then written twice, equal).
-template <class L>
+/// with state *s[l] and output *o[l], touching (|x_j - x_i| < r_i + r_j). With kBridges, each
+/// pair also has a capillary bridge whose force bridge_force[l] (N, attractive, from
+/// detail::bridge_settle) is added along the normal, as detail::bridge_update adds it. Lanes may
+/// repeat a pair (its results are then written twice, equal).
+template <class L, bool kBridges = false>
 [[gnu::always_inline]] inline void touching_contacts(const Vec3* x, const Vec3* v, const Vec3* w,
                                                      const double* rad, const std::uint32_t* i,
                                                      const std::uint32_t* j, PairState* const* s,
                                                      PairForce* const* o, const ContactLaw& law,
-                                                     double dt, double* dist_out, Vec3* n_out) {
+                                                     double dt,
+                                                     const double* bridge_force = nullptr) {
   constexpr int kW = kWidth<L>;
   const Vec3L<L> xi = gather3<L>([&](int l) { return x[i[l]]; });
   const Vec3L<L> xj = gather3<L>([&](int l) { return x[j[l]]; });
@@ -181,7 +183,8 @@ template <class L>
   // The Coulomb scale costs a sqrt and a division: only when some lane slides (few do).
   if (any(slides)) fs = select(slides, (coulomb / sqrt(f2)) * fs, fs);
   // Outputs.
-  const Vec3L<L> force = fs - fn * n;
+  Vec3L<L> force = fs - fn * n;
+  if constexpr (kBridges) force = force + gather<L>([&](int l) { return bridge_force[l]; }) * n;
   const Vec3L<L> moment = cross(n, fs);
   for (int l = 0; l < kW; ++l) {
     PairState& sl = *s[l];
@@ -193,8 +196,27 @@ template <class L>
     ol.force = lane(force, l);
     ol.moment = lane(moment, l);
     ol.arm_reduction = h[l];
-    dist_out[l] = dist[l];
-    n_out[l] = lane(n, l);
+  }
+}
+
+/// The gaps of kWidth<L> capillary bridges, lane l the pair (i[l], j[l]): the smaller radius r1
+/// (m) and the gap D/R1 of detail::bridge_gap, from the centre distance as touching_contacts
+/// computes it. Lanes may repeat a pair.
+template <class L>
+[[gnu::always_inline]] inline void bridge_gaps(const Vec3* x, const double* rad,
+                                               const std::uint32_t* i, const std::uint32_t* j,
+                                               double* r1_out, double* gap_out) {
+  constexpr int kW = kWidth<L>;
+  const Vec3L<L> d =
+      gather3<L>([&](int l) { return x[j[l]]; }) - gather3<L>([&](int l) { return x[i[l]]; });
+  const L ri = gather<L>([&](int l) { return rad[i[l]]; });
+  const L rj = gather<L>([&](int l) { return rad[j[l]]; });
+  const L dist = sqrt(norm2(d));
+  const L r1 = ri < rj ? ri : rj;
+  const L gap = (dist - (ri + rj)) / r1;
+  for (int l = 0; l < kW; ++l) {
+    r1_out[l] = r1[l];
+    gap_out[l] = gap[l];
   }
 }
 
