@@ -11,9 +11,9 @@
 // [-708, 708] (outside, std::exp is called); log within 1 ulp of std::log for
 // every positive normal double, log(1) = 0 exactly. Each comes in two flavours,
 // with FMA (the AVX2 kernels) and without (SSE2), and the SIMD versions
-// (exp_lanes_*, log4_core_avx2) do exactly their flavour's scalar operations
-// per lane, so every path of a kernel set gives the same bits for the same
-// argument.
+// (exp_lanes_*, log4_core_avx2, log8_core_avx512) do exactly their flavour's
+// scalar operations per lane, so every path of a kernel set gives the same
+// bits for the same argument.
 //
 // Algorithms (the table-driven ones of glibc ≥ 2.28; FMA only where it keeps one rounding):
 //  exp: x = (k + j/128) ln 2 + r, |r| <= ln2/256; exp(x) = 2^k 2^(j/128) (1 + p(r)),
@@ -256,6 +256,43 @@ template <bool kFma>
   int i = 0;
   for (; i + 8 <= n; i += 8) exp8_avx512(x + i, out + i);
   if (i < n) exp_lanes_avx2(x + i, out + i, n - i);
+}
+
+/// log4_core_avx2 on 8 lanes (zmm), lane for lane the same operations, so log_core<true>'s
+/// bits (positive normal finite x; the caller checks with log_domain_avx512).
+[[gnu::target("avx2,fma,avx512f"), gnu::always_inline]] inline __m512d log8_core_avx512(
+    __m512d x) noexcept {
+  using namespace constants;
+  const __m512i ix = _mm512_castpd_si512(x);
+  const __m512i tmp = _mm512_sub_epi64(ix, _mm512_set1_epi64(static_cast<long long>(kLogOff)));
+  const __m512i i4 =
+      _mm512_slli_epi64(_mm512_and_si512(_mm512_srli_epi64(tmp, 45), _mm512_set1_epi64(127)), 2);
+  // k = tmp >> 52: AVX-512F has the 64-bit arithmetic shift; |k| < 2^11 fits the int32 lanes.
+  const __m512d kd = _mm512_cvtepi32_pd(_mm512_cvtepi64_epi32(_mm512_srai_epi64(tmp, 52)));
+  const __m512d z = _mm512_castsi512_pd(_mm512_sub_epi64(
+      ix, _mm512_and_si512(tmp, _mm512_set1_epi64(static_cast<long long>(0xfffULL << 52)))));
+  const __m512d invc = _mm512_i64gather_pd(i4, &data::kLog[0].invc, 8);
+  const __m512d logc = _mm512_i64gather_pd(i4, &data::kLog[0].logc, 8);
+  const __m512d r = _mm512_fmadd_pd(z, invc, _mm512_set1_pd(-1.0));
+  const __m512d w = _mm512_fmadd_pd(kd, _mm512_set1_pd(kLn2Hi), logc);
+  const __m512d hi = _mm512_add_pd(w, r);
+  const __m512d lo =
+      _mm512_fmadd_pd(kd, _mm512_set1_pd(kLn2Lo), _mm512_add_pd(_mm512_sub_pd(w, hi), r));
+  const __m512d r2 = _mm512_mul_pd(r, r);
+  const __m512d a45 = _mm512_fmadd_pd(r, _mm512_set1_pd(kLogA5), _mm512_set1_pd(kLogA4));
+  const __m512d a23 = _mm512_fmadd_pd(r, _mm512_set1_pd(kLogA3), _mm512_set1_pd(kLogA2));
+  const __m512d a01 = _mm512_fmadd_pd(r, _mm512_set1_pd(kLogA1), _mm512_set1_pd(kLogA0));
+  const __m512d p = _mm512_mul_pd(
+      r2, _mm512_fmadd_pd(_mm512_mul_pd(r2, r2), _mm512_fmadd_pd(r2, _mm512_set1_pd(kLogA6), a45),
+                          _mm512_fmadd_pd(r2, a23, a01)));
+  return _mm512_add_pd(_mm512_add_pd(lo, p), hi);
+}
+
+/// The lanes where x is in log_core's domain (positive normal finite; NaN is not).
+[[gnu::target("avx2,fma,avx512f"), gnu::always_inline]] inline __mmask8 log_domain_avx512(
+    __m512d x) noexcept {
+  const __mmask8 above = _mm512_cmp_pd_mask(x, _mm512_set1_pd(constants::kMinNormal), _CMP_GE_OQ);
+  return _mm512_mask_cmp_pd_mask(above, x, _mm512_set1_pd(constants::kMaxFinite), _CMP_LE_OQ);
 }
 #endif
 

@@ -2,8 +2,9 @@
 //   TABLES_KERNELS_AVX2 = 0: namespace kernels_sse2, the x86-64 baseline (plain C++ elsewhere);
 //   TABLES_KERNELS_AVX2 = 1: namespace kernels_avx2, inside #pragma GCC target("avx2,fma");
 //   TABLES_KERNELS_AVX512 = 1 too: namespace kernels_avx512, target("avx2,fma,avx512f"): the
-//     AVX2 kernels with the all-fields contraction and exps on 8 lanes (zmm), the same
-//     operations per lane, so the same bits as kernels_avx2.
+//     AVX2 kernels with the all-fields contraction, the exps and the batched point lookups
+//     (force_rsd_batch, groups of 8 points) on 8 lanes (zmm), the same operations per lane,
+//     so the same bits as kernels_avx2.
 // Each public lookup of Interpolator is one call into the namespace chosen at
 // construction, and everything below is inlined into it: the two logs, the
 // Lagrange weights, the d_rupt contraction and exp, the gap mapping, the
@@ -120,6 +121,36 @@ TABLES_HOT void transpose4(const __m256d* in, __m256d* out) noexcept {
 }
 #endif
 
+#if TABLES_KERNELS_AVX512
+/// lagrange4_lanes on 8 lanes (zmm): the same operations per lane.
+TABLES_HOT void lagrange4_lanes(__m512d tv, __m512d* w) noexcept {
+  constexpr double kSixth = 1.0 / 6.0;
+  auto weight = [&](double a, double b, double c, double e) {
+    return _mm512_mul_pd(
+        _mm512_mul_pd(_mm512_sub_pd(tv, _mm512_set1_pd(a)), _mm512_sub_pd(tv, _mm512_set1_pd(b))),
+        _mm512_fmadd_pd(tv, _mm512_set1_pd(c), _mm512_set1_pd(e)));
+  };
+  w[0] = weight(1.0, 3.0, -kSixth, 2.0 * kSixth);
+  w[1] = weight(0.0, 2.0, 0.5, -1.5);
+  w[2] = weight(0.0, 1.0, -0.5, 1.5);
+  w[3] = weight(0.0, 1.0, kSixth, -2.0 * kSixth);
+}
+
+/// transpose4 in both 256-bit halves: out[l] = (in[0..3] lane l, in[0..3] lane l + 4), so
+/// 4 vectors of 8 lanes (lane = point) become 8 points' 4-vectors, points l and l + 4 in out[l]
+/// (its own inverse: and back).
+TABLES_HOT void transpose4_halves(const __m512d* in, __m512d* out) noexcept {
+  const __m512d t0 = _mm512_unpacklo_pd(in[0], in[1]), t1 = _mm512_unpackhi_pd(in[0], in[1]);
+  const __m512d t2 = _mm512_unpacklo_pd(in[2], in[3]), t3 = _mm512_unpackhi_pd(in[2], in[3]);
+  const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+  const __m512i odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  out[0] = _mm512_permutex2var_pd(t0, even, t2);
+  out[1] = _mm512_permutex2var_pd(t1, even, t3);
+  out[2] = _mm512_permutex2var_pd(t0, odd, t2);
+  out[3] = _mm512_permutex2var_pd(t1, odd, t3);
+}
+#endif
+
 #if TABLES_KERNELS_AVX2
 TABLES_HOT __m256d fused_pair_sum(__m256d w0, __m256d x0, __m256d w1, __m256d x1, __m256d w2,
                                   __m256d x2, __m256d w3, __m256d x3) noexcept {
@@ -172,11 +203,10 @@ TABLES_HOT double contract_rs(const double* q, std::size_t m_s, const double* wr
 #endif
 }
 
-/// Force alone, the (r, s) half: h[k] = Σ_i wr_i Σ_j ws_j f_ijk at the 4 gap
-/// nodes k of the stencil (adjacent in a row, lanes = k).
-TABLES_HOT void contract_column(const double* p, std::size_t stride_r, std::size_t stride_s,
-                                const double* wr, const double* ws, double* h) noexcept {
 #if TABLES_KERNELS_AVX2
+/// contract_column's AVX2 form, the column in a register.
+TABLES_HOT __m256d contract_column4(const double* p, std::size_t stride_r, std::size_t stride_s,
+                                    const double* wr, const double* ws) noexcept {
   const __m256d s0 = _mm256_set1_pd(ws[0]), s1 = _mm256_set1_pd(ws[1]), s2 = _mm256_set1_pd(ws[2]),
                 s3 = _mm256_set1_pd(ws[3]);
   __m256d g[4];
@@ -185,8 +215,17 @@ TABLES_HOT void contract_column(const double* p, std::size_t stride_r, std::size
     g[i] = fused_pair_sum(s0, _mm256_loadu_pd(q), s1, _mm256_loadu_pd(q + stride_s), s2,
                           _mm256_loadu_pd(q + 2 * stride_s), s3, _mm256_loadu_pd(q + 3 * stride_s));
   }
-  _mm256_storeu_pd(h, fused_pair_sum(_mm256_set1_pd(wr[0]), g[0], _mm256_set1_pd(wr[1]), g[1],
-                                     _mm256_set1_pd(wr[2]), g[2], _mm256_set1_pd(wr[3]), g[3]));
+  return fused_pair_sum(_mm256_set1_pd(wr[0]), g[0], _mm256_set1_pd(wr[1]), g[1],
+                        _mm256_set1_pd(wr[2]), g[2], _mm256_set1_pd(wr[3]), g[3]);
+}
+#endif
+
+/// Force alone, the (r, s) half: h[k] = Σ_i wr_i Σ_j ws_j f_ijk at the 4 gap
+/// nodes k of the stencil (adjacent in a row, lanes = k).
+TABLES_HOT void contract_column(const double* p, std::size_t stride_r, std::size_t stride_s,
+                                const double* wr, const double* ws, double* h) noexcept {
+#if TABLES_KERNELS_AVX2
+  _mm256_storeu_pd(h, contract_column4(p, stride_r, stride_s, wr, ws));
 #elif defined(__SSE2__)
   const __m128d s0 = _mm_set1_pd(ws[0]), s1 = _mm_set1_pd(ws[1]), s2 = _mm_set1_pd(ws[2]),
                 s3 = _mm_set1_pd(ws[3]);
@@ -507,6 +546,104 @@ TABLES_HOT bool prepare_rs4(const detail::LookupData& t, const double* r, const 
 }
 #endif
 
+#if TABLES_KERNELS_AVX512
+/// axis_coordinate4() on 8 lanes (zmm; int32 stencil starts in a ymm).
+TABLES_HOT bool axis_coordinate8(const detail::AxisMap& m, __m512d v, __m256i& base,
+                                 __m512d& t) noexcept {
+  __m512d mv = v;
+  if (m.log) {
+    const __m512d arg = _mm512_add_pd(v, _mm512_set1_pd(m.offset));
+    if (fast_math::log_domain_avx512(arg) != 0xFF) return false;
+    mv = fast_math::log8_core_avx512(arg);
+  }
+  const __m512d u = _mm512_mul_pd(_mm512_sub_pd(mv, _mm512_set1_pd(m.x0)), _mm512_set1_pd(m.inv_h));
+  base = _mm256_min_epi32(
+      _mm256_max_epi32(_mm256_sub_epi32(_mm512_cvttpd_epi32(u), _mm256_set1_epi32(1)),
+                       _mm256_setzero_si256()),
+      _mm256_set1_epi32(m.last_base));
+  const __m512d zero = _mm512_setzero_pd(), lastd = _mm512_set1_pd(m.last_base);
+  __m512d fb = _mm512_sub_pd(_mm512_roundscale_pd(u, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC),
+                             _mm512_set1_pd(1.0));
+  fb = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(fb, zero, _CMP_LT_OQ), fb, zero);
+  fb = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(fb, lastd, _CMP_GT_OQ), fb, lastd);
+  t = _mm512_sub_pd(u, fb);
+  return true;
+}
+
+/// contract_rs's row stage for points a (low half) and b (high half): rows i of both
+/// stencils side by side, times each point's wr_i (broadcast in its half of `wr`).
+TABLES_HOT __m512d contract_rs_rows2(const double* qa, const double* qb, std::size_t m_s,
+                                     __m512d wr) noexcept {
+  auto rows = [&](std::size_t i) {
+    return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(qa + i * m_s)),
+                              _mm256_loadu_pd(qb + i * m_s), 1);
+  };
+  return fused_pair_sum(_mm512_permutex_pd(wr, 0x00), rows(0), _mm512_permutex_pd(wr, 0x55),
+                        rows(1), _mm512_permutex_pd(wr, 0xAA), rows(2),
+                        _mm512_permutex_pd(wr, 0xFF), rows(3));
+}
+
+/// prepare_rs4() of 8 points in zmm lanes, the same operations per lane (so the same bits):
+/// the logs, stencils and weights, and the d_rupt contraction too (contract_rs's, with each
+/// stage in lanes), so that x[0..7] is one store that the exps load.
+TABLES_HOT bool prepare_rs8(const detail::LookupData& t, const double* r, const double* s,
+                            PairPoint* p, double* x) noexcept {
+  const __m512d rv = _mm512_loadu_pd(r), sv = _mm512_loadu_pd(s);
+  __mmask8 in_range = _mm512_cmp_pd_mask(rv, _mm512_set1_pd(t.map_r.lo), _CMP_GE_OQ);
+  in_range = _mm512_mask_cmp_pd_mask(in_range, rv, _mm512_set1_pd(t.map_r.hi), _CMP_LE_OQ);
+  in_range = _mm512_mask_cmp_pd_mask(in_range, sv, _mm512_set1_pd(t.map_s.lo), _CMP_GE_OQ);
+  in_range = _mm512_mask_cmp_pd_mask(in_range, sv, _mm512_set1_pd(t.map_s.hi), _CMP_LE_OQ);
+  if (in_range != 0xFF) return false;
+  __m256i base_r, base_s;
+  __m512d tr, ts;
+  if (!axis_coordinate8(t.map_r, rv, base_r, tr) || !axis_coordinate8(t.map_s, sv, base_s, ts))
+    return false;
+  const __m256i zero = _mm256_setzero_si256();
+  const __m256i br = _mm256_min_epi32(
+      _mm256_max_epi32(_mm256_sub_epi32(base_r, _mm256_set1_epi32(t.map_r.first)), zero),
+      _mm256_set1_epi32(t.map_r.local_last));
+  const __m256i bs = _mm256_min_epi32(
+      _mm256_max_epi32(_mm256_sub_epi32(base_s, _mm256_set1_epi32(t.map_s.first)), zero),
+      _mm256_set1_epi32(t.map_s.local_last));
+  alignas(32) std::uint32_t row[8], cell[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(row),
+                     _mm256_add_epi32(_mm256_mullo_epi32(br, _mm256_set1_epi32(t.m_s)), bs));
+  _mm256_store_si256(reinterpret_cast<__m256i*>(cell),
+                     _mm256_add_epi32(_mm256_mullo_epi32(br, _mm256_set1_epi32(t.m_s - 3)), bs));
+  if (t.has_failures) {
+    for (int l = 0; l < 8; ++l)
+      if (t.bad_rs[cell[l]] != 0) return false;
+  }
+  // Lanes = points (w*_lanes), and each point's 4 weights (points l and l + 4 in w*[l]).
+  __m512d wr_lanes[4], ws_lanes[4], wr[4], ws[4];
+  lagrange4_lanes(tr, wr_lanes);
+  transpose4_halves(wr_lanes, wr);
+  lagrange4_lanes(ts, ws_lanes);
+  transpose4_halves(ws_lanes, ws);
+  // h[l] = points l and l + 4's Σ_i wr_i q[i m_s + j] (lanes j), then lanes = points again.
+  const double* q = t.rupture.data();
+  const auto m_s = static_cast<std::size_t>(t.m_s);
+  __m512d h[4];
+  for (int l = 0; l < 4; ++l) {
+    p[l].row = row[l];
+    p[l].cell = cell[l];
+    p[l + 4].row = row[l + 4];
+    p[l + 4].cell = cell[l + 4];
+    _mm256_storeu_pd(p[l].weight_r, _mm512_castpd512_pd256(wr[l]));
+    _mm256_storeu_pd(p[l + 4].weight_r, _mm512_extractf64x4_pd(wr[l], 1));
+    _mm256_storeu_pd(p[l].weight_s, _mm512_castpd512_pd256(ws[l]));
+    _mm256_storeu_pd(p[l + 4].weight_s, _mm512_extractf64x4_pd(ws[l], 1));
+    h[l] = contract_rs_rows2(q + row[l], q + row[l + 4], m_s, wr[l]);
+  }
+  __m512d hj[4];
+  transpose4_halves(h, hj);
+  // fused_dot4(ws, h) of every point.
+  _mm512_storeu_pd(x, fused_pair_sum(ws_lanes[0], hj[0], ws_lanes[1], hj[1], ws_lanes[2], hj[2],
+                                     ws_lanes[3], hj[3]));
+  return true;
+}
+#endif
+
 /// The rest of the (r, s) half, from the interpolated d_rupt.
 TABLES_HOT void prepare_finish(const detail::LookupData& t, double r, double d_rupt,
                                PairPoint& p) noexcept {
@@ -663,6 +800,18 @@ TABLES_HOT void forces_from_arguments(const detail::LookupData& t, int m, double
 }
 
 #if TABLES_KERNELS_AVX2
+/// What prepare_finish() stores, for n points whose spans and gap scales were computed in lanes.
+TABLES_HOT void finish_pairs(const double* r, const double* d_rupt, const double* span,
+                             const double* scale, int n, PairPoint* p) noexcept {
+  for (int l = 0; l < n; ++l) {
+    p[l].rupture_gap = d_rupt[l];
+    p[l].span = span[l];
+    p[l].gap_scale = scale[l];
+    p[l].ratio = r[l];
+    p[l].status = LookupStatus::kOk;
+  }
+}
+
 /// prepare_finish() of 4 points in lanes (the same operations per lane, the
 /// divisions of both branches, then the lane's branch).
 TABLES_HOT void prepare_finish4(const detail::LookupData& t, const double* r, const double* d_rupt,
@@ -684,13 +833,7 @@ TABLES_HOT void prepare_finish4(const detail::LookupData& t, const double* r, co
   alignas(32) double span_l[4], scale_l[4];
   _mm256_store_pd(span_l, span);
   _mm256_store_pd(scale_l, scale);
-  for (int l = 0; l < 4; ++l) {
-    p[l].rupture_gap = d_rupt[l];
-    p[l].span = span_l[l];
-    p[l].gap_scale = scale_l[l];
-    p[l].ratio = r[l];
-    p[l].status = LookupStatus::kOk;
-  }
+  finish_pairs(r, d_rupt, span_l, scale_l, 4, p);
 }
 
 /// force_argument() of 4 prepared points when all four are the common case (a
@@ -726,16 +869,100 @@ TABLES_HOT bool force_argument4(const detail::LookupData& t, const PairPoint* p,
 }
 #endif
 
-/// force(r, s, d) for n points, stage by stage over blocks of 8 (the (r, s)
+#if TABLES_KERNELS_AVX512
+/// prepare_finish4()'s spans and gap scales of 8 points in zmm lanes, from their d_rupt.
+TABLES_HOT void gap_spans8(const detail::LookupData& t, __m512d dr, __m512d& span,
+                           __m512d& scale) noexcept {
+  const __m512d g = _mm512_set1_pd(-t.gap_min);
+  const __m512d kd = _mm512_mul_pd(_mm512_set1_pd(t.overlap_factor), dr);
+  const __mmask8 smooth =
+      t.overlap_factor > 0.0 ? _mm512_cmp_pd_mask(kd, _mm512_setzero_pd(), _CMP_GT_OQ) : 0;
+  const __m512d g_kd = _mm512_add_pd(g, kd);
+  const __m512d plain = _mm512_add_pd(dr, g);
+  span = _mm512_mask_blend_pd(smooth, plain,
+                              _mm512_add_pd(dr, _mm512_div_pd(_mm512_mul_pd(g, kd), g_kd)));
+  const __m512d a = _mm512_mask_blend_pd(smooth, _mm512_set1_pd(1.0), g_kd);
+  const __m512d b = _mm512_mask_blend_pd(smooth, plain,
+                                         _mm512_add_pd(_mm512_mul_pd(dr, a), _mm512_mul_pd(g, kd)));
+  scale = _mm512_div_pd(_mm512_mul_pd(_mm512_set1_pd(t.inv_h_w * t.inv_h_w), a), b);
+}
+
+/// finish_pairs() from gap_spans8's lanes (for the gap halves that fall back).
+TABLES_HOT void finish_pairs8(const double* r, const double* d_rupt, __m512d span, __m512d scale,
+                              PairPoint* p) noexcept {
+  alignas(64) double span_l[8], scale_l[8];
+  _mm512_store_pd(span_l, span);
+  _mm512_store_pd(scale_l, scale);
+  finish_pairs(r, d_rupt, span_l, scale_l, 8, p);
+}
+
+/// locate_gap4() on 8 lanes (zmm).
+TABLES_HOT bool locate_gap8(const detail::LookupData& t, __m512d rupture_gap, __m512d span,
+                            __m512d gap_scale, const double* d, int* base, __m512d& tv) noexcept {
+  const __m512d dv = _mm512_loadu_pd(d);
+  const __m512d num = _mm512_sub_pd(rupture_gap, dv);
+  __mmask8 inside = _mm512_cmp_pd_mask(dv, rupture_gap, _CMP_LE_OQ);
+  inside = _mm512_mask_cmp_pd_mask(inside, num, span, _CMP_LE_OQ);
+  if (inside != 0xFF) return false;
+  const __m512d q =
+      _mm512_mask_blend_pd(_mm512_cmp_pd_mask(num, span, _CMP_EQ_OQ), _mm512_mul_pd(num, gap_scale),
+                           _mm512_set1_pd(t.inv_h_w * t.inv_h_w));
+  alignas(64) double qa[8];
+  _mm512_store_pd(qa, q);
+  for (int l = 0; l < 8; ++l) base[l] = w_stencil_base(t, qa[l]);
+  tv = _mm512_sub_pd(_mm512_sqrt_pd(q),
+                     _mm512_cvtepi32_pd(_mm256_setr_epi32(base[0], base[1], base[2], base[3],
+                                                          base[4], base[5], base[6], base[7])));
+  return true;
+}
+
+/// force_argument4() of 8 points whose spans and gap scales are in lanes: the gap halves in
+/// lanes, each point's column (contract_column4), then the columns' combination in lanes
+/// (fused_dot4's operations), so that x[0..7] is one store that the exps load.
+TABLES_HOT bool force_argument8(const detail::LookupData& t, const PairPoint* p, __m512d rg,
+                                __m512d span, __m512d gs, const double* d, double* x) noexcept {
+  if (t.force_slot < 0 || t.w_base.empty()) return false;
+  int base[8];
+  __m512d tv;
+  if (!locate_gap8(t, rg, span, gs, d, base, tv)) return false;
+  for (int l = 0; l < 8; ++l)
+    if (stencil_failed(t, p[l], base[l])) return false;
+  __m512d ww[4];
+  lagrange4_lanes(tv, ww);
+  const auto n_w = static_cast<std::size_t>(t.n_w);
+  const auto stride_r = static_cast<std::size_t>(t.m_s) * n_w;
+  auto column = [&](int l) {
+    const double* node = t.force.data() + static_cast<std::size_t>(p[l].row) * n_w +
+                         static_cast<std::size_t>(base[l]);
+    return contract_column4(node, stride_r, n_w, p[l].weight_r, p[l].weight_s);
+  };
+  // Columns of points l and l + 4 side by side, then lanes = points.
+  __m512d h[4], hk[4];
+  for (int l = 0; l < 4; ++l)
+    h[l] = _mm512_insertf64x4(_mm512_castpd256_pd512(column(l)), column(l + 4), 1);
+  transpose4_halves(h, hk);
+  _mm512_storeu_pd(x, fused_pair_sum(ww[0], hk[0], ww[1], hk[1], ww[2], hk[2], ww[3], hk[3]));
+  return true;
+}
+#endif
+
+/// force(r, s, d) for n points, stage by stage over blocks of 8 (16 with AVX-512: the (r, s)
 /// halves, their d_rupt exps in SIMD lanes, the gap halves, the force exps in
 /// lanes): the stages of independent lookups overlap in the core where one
 /// lookup is a chain of dependent steps. Same bits as n single lookups.
 TABLES_HOT void force_rsd_batch(const detail::LookupData& t, int n, const double* r,
                                 const double* s, const double* d, double* force,
                                 LookupStatus* status) noexcept {
+#if TABLES_KERNELS_AVX512
+  constexpr int kBlock = 16;  // two groups of 8 in zmm lanes: more independent work per stage
+#else
   constexpr int kBlock = 8;
+#endif
   PairPoint pair[kBlock];
   bool usable[kBlock];
+#if TABLES_KERNELS_AVX2
+  bool wide[kBlock / 8] = {};  // the groups of 8 done in zmm lanes (AVX-512 only)
+#endif
   alignas(64) double x[kBlock];
   alignas(64) double e[kBlock];
   for (int k0 = 0; k0 < n; k0 += kBlock) {
@@ -749,10 +976,19 @@ TABLES_HOT void force_rsd_batch(const detail::LookupData& t, int n, const double
       if (usable[l]) prepare_finish(t, r[k0 + l], e[l], pair[l]);
       status[k0 + l] = force_argument(t, pair[l], d[k0 + l], x[l]);
     };
-    // Groups of 4 in lanes; a group with an uncommon point goes one by one.
+    // Groups of 8 in zmm lanes (AVX-512), else groups of 4 in lanes; a group with an uncommon
+    // point goes one by one.
     int l = 0;
+#if TABLES_KERNELS_AVX512
+    for (int b = 0; b < kBlock / 8; ++b) {
+      wide[b] =
+          8 * b + 8 <= m && prepare_rs8(t, r + k0 + 8 * b, s + k0 + 8 * b, pair + 8 * b, x + 8 * b);
+      for (int j = 8 * b; j < 8 * b + 8; ++j) usable[j] = wide[b];
+    }
+#endif
 #if TABLES_KERNELS_AVX2
     for (; l + 4 <= m; l += 4) {
+      if (wide[l / 8]) continue;
       if (prepare_rs4(t, r + k0 + l, s + k0 + l, pair + l, x + l)) {
         for (int j = l; j < l + 4; ++j) usable[j] = true;
       } else {
@@ -768,16 +1004,38 @@ TABLES_HOT void force_rsd_batch(const detail::LookupData& t, int n, const double
     }
     l = 0;
 #if TABLES_KERNELS_AVX2
+    // The gap halves of 4 points finished in lanes: in lanes too, else one by one.
+    auto finished_gap_halves4 = [&](int g) {
+      if (force_argument4(t, pair + g, d + k0 + g, x + g)) {
+        for (int j = g; j < g + 4; ++j) status[k0 + j] = LookupStatus::kOk;
+        return;
+      }
+      for (int j = g; j < g + 4; ++j) status[k0 + j] = force_argument(t, pair[j], d[k0 + j], x[j]);
+    };
+#endif
+#if TABLES_KERNELS_AVX512
+    // A group of 8 whose (r, s) halves were in zmm lanes: its gap halves too, else by 4.
+    for (int b = 0; b < kBlock / 8; ++b) {
+      if (!wide[b]) continue;
+      const int o = 8 * b;
+      const __m512d rg = _mm512_load_pd(e + o);
+      __m512d span, scale;
+      gap_spans8(t, rg, span, scale);
+      if (force_argument8(t, pair + o, rg, span, scale, d + k0 + o, x + o)) {
+        for (int j = o; j < o + 8; ++j) status[k0 + j] = LookupStatus::kOk;
+      } else {
+        finish_pairs8(r + k0 + o, e + o, span, scale, pair + o);
+        finished_gap_halves4(o);
+        finished_gap_halves4(o + 4);
+      }
+    }
+#endif
+#if TABLES_KERNELS_AVX2
     for (; l + 4 <= m; l += 4) {
+      if (wide[l / 8]) continue;
       if (usable[l] && usable[l + 1] && usable[l + 2] && usable[l + 3]) {
         prepare_finish4(t, r + k0 + l, e + l, pair + l);
-        if (force_argument4(t, pair + l, d + k0 + l, x + l)) {
-          for (int j = l; j < l + 4; ++j) status[k0 + j] = LookupStatus::kOk;
-          continue;
-        }
-        // Finished in lanes; the gap halves one by one (prepare_finish is skipped for them).
-        for (int j = l; j < l + 4; ++j)
-          status[k0 + j] = force_argument(t, pair[j], d[k0 + j], x[j]);
+        finished_gap_halves4(l);
       } else {
         for (int j = l; j < l + 4; ++j) gap_half(j);
       }

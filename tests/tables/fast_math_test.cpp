@@ -60,6 +60,16 @@ bool same_bits(double a, double b) {
 [[gnu::target("avx2,fma,avx512f")]] void lanes_avx512(const double* x, double* out, int n) {
   exp_lanes_avx512(x, out, n);
 }
+/// log8_core_avx512 of x[0..n) (n a multiple of 8) and its domain mask (1 = in the domain).
+[[gnu::target("avx2,fma,avx512f")]] void log_lanes_avx512(const double* x, double* out,
+                                                          int* in_domain, int n) {
+  for (int i = 0; i < n; i += 8) {
+    const __m512d v = _mm512_loadu_pd(x + i);
+    _mm512_storeu_pd(out + i, log8_core_avx512(v));
+    const unsigned mask = log_domain_avx512(v);
+    for (int k = 0; k < 8; ++k) in_domain[i + k] = (mask >> k) & 1;
+  }
+}
 #pragma GCC diagnostic pop
 #endif
 
@@ -185,28 +195,63 @@ TEST(FastMath, LanesGiveTheScalarBits) {
 #endif
 }
 
-// The lane log of the batched lookups' axes: log<true>'s bits in every lane, over every binade
-// and around 1, and its domain mask exactly log's fast-path test (0, subnormals, inf, NaN and
-// negatives out).
-TEST(FastMath, LogLanesGiveTheScalarBits) {
 #if defined(__x86_64__)
-  if (!cpu_has_avx2_fma()) GTEST_SKIP() << "no AVX2+FMA on this CPU";
+using LogLanes = void (*)(const double*, double*, int*, int);
+
+/// A lane log (`width` lanes per vector) against log<true>: its bits in every lane, over every
+/// binade, around 1 and at the domain's edges, and its domain mask exactly log's fast-path test
+/// (0, subnormals, inf, NaN and negatives out), also lane by lane among in-domain values.
+void expect_scalar_log_bits(LogLanes lanes, int width) {
   std::vector<double> x = log_arguments(40000);
-  while (x.size() % 4 != 0) x.push_back(1.0);  // whole groups, the edge values kept
+  for (double v : {0x1p-1022, std::nextafter(0x1p-1022, 1.0), std::nextafter(0x1.6p-1, 0.0),
+                   std::nextafter(0x1.6p0, 0.0), std::nextafter(1.0, 0.0), std::nextafter(1.0, 2.0),
+                   std::nextafter(0x1.fffffffffffffp1023, 0.0)})
+    x.push_back(v);
+  while (x.size() % width != 0) x.push_back(1.0);  // whole vectors, the edge values kept
   std::vector<double> out(x.size());
   std::vector<int> in_domain(x.size());
-  log_lanes_avx2(x.data(), out.data(), in_domain.data(), static_cast<int>(x.size()));
+  lanes(x.data(), out.data(), in_domain.data(), static_cast<int>(x.size()));
   for (std::size_t i = 0; i < x.size(); ++i) {
     ASSERT_EQ(in_domain[i], 1) << x[i];
     ASSERT_TRUE(same_bits(out[i], log_fma(x[i]))) << "lane " << i << ": " << x[i];
   }
-  const std::vector<double> outside = {
-      0.0,  -0.0, 0x1p-1074, 0x0.fffffffffffffp-1022, -1.0, std::numeric_limits<double>::infinity(),
-      kNaN, -kNaN};
-  std::vector<double> o(outside.size());
-  std::vector<int> m(outside.size());
-  log_lanes_avx2(outside.data(), o.data(), m.data(), static_cast<int>(outside.size()));
-  for (std::size_t i = 0; i < outside.size(); ++i) EXPECT_EQ(m[i], 0) << outside[i];
+  // Each outside value in every lane position, among in-domain values.
+  const std::vector<double> outside = {0.0,       -0.0, 0x1p-1074,  0x0.fffffffffffffp-1022,
+                                       0x1p-1030, -1.0, -0x1p-1022, kInf,
+                                       -kInf,     kNaN, -kNaN};
+  std::vector<double> mixed;
+  for (double o : outside) {
+    for (int lane = 0; lane < width; ++lane) {
+      for (int k = 0; k < width; ++k) mixed.push_back(k == lane ? o : x[mixed.size() % 1000]);
+    }
+  }
+  std::vector<double> o(mixed.size());
+  std::vector<int> m(mixed.size());
+  lanes(mixed.data(), o.data(), m.data(), static_cast<int>(mixed.size()));
+  for (std::size_t i = 0; i < mixed.size(); ++i) {
+    const bool inside = mixed[i] >= 0x1p-1022 && mixed[i] <= 0x1.fffffffffffffp1023;
+    ASSERT_EQ(m[i], inside ? 1 : 0) << "lane " << i % width << ": " << mixed[i];
+    if (inside) {
+      ASSERT_TRUE(same_bits(o[i], log_fma(mixed[i]))) << "lane " << i % width;
+    }
+  }
+}
+#endif
+
+// The lane logs of the batched lookups' axes: 4 lanes (AVX2) and 8 (AVX-512).
+TEST(FastMath, LogLanesGiveTheScalarBits) {
+#if defined(__x86_64__)
+  if (!cpu_has_avx2_fma()) GTEST_SKIP() << "no AVX2+FMA on this CPU";
+  expect_scalar_log_bits(log_lanes_avx2, 4);
+#else
+  GTEST_SKIP() << "x86-64 only";
+#endif
+}
+
+TEST(FastMath, Log8LanesGiveTheScalarBits) {
+#if defined(__x86_64__)
+  if (!cpu_has_avx512f()) GTEST_SKIP() << "no AVX-512F on this CPU";
+  expect_scalar_log_bits(log_lanes_avx512, 8);
 #else
   GTEST_SKIP() << "x86-64 only";
 #endif

@@ -434,7 +434,8 @@ TEST(Interpolator, BatchedForcesAgreeBitForBit) {
 // force-less and linearly mapped interpolators), with failed nodes and a failed column. The
 // points: random gaps, gaps exactly at rupture, at the deepest tabulated gap and an ulp beyond
 // each, w nodes, (r, s) nodes and axis ends, out of range and NaN/inf; in random order (groups
-// of 4 mixing every case) and sorted, in batches of 4, 5, 12 and 43 (groups, tails, blocks).
+// of 4 mixing every case) and sorted, in batches of 4, 5, 8, 12, 43 and 64 (groups, tails,
+// blocks: whole blocks of 8 common points take the AVX-512 kernels' 8-lane (r, s) halves).
 struct BatchedCase {
   std::string name;
   TableGrid grid;
@@ -549,7 +550,7 @@ TEST_P(BatchedPointLookups, AgreeWithSingleLookupsBitForBit) {
   const double s_hi = c.slice ? c.slice->suction_max : c.grid.suction.max();
   const std::vector<test::Sample> points = batched_points(c.grid, interp, r_lo, r_hi, s_lo, s_hi);
   std::array<std::size_t, 8> seen{};
-  for (const int n : {4, 5, 12, 43}) {
+  for (const int n : {4, 5, 8, 12, 43, 64}) {
     for (std::size_t k0 = 0; k0 < points.size(); k0 += n) {
       const int m = static_cast<int>(std::min<std::size_t>(n, points.size() - k0));
       std::vector<double> r(m), s(m), d(m), f(m, -1.0);
@@ -572,7 +573,7 @@ TEST_P(BatchedPointLookups, AgreeWithSingleLookupsBitForBit) {
   }
   // Every case was met (a force-less interpolator answers kFieldNotStored to everything).
   if (!c.fields.contains(Field::kForce)) {
-    EXPECT_EQ(seen[static_cast<int>(LookupStatus::kFieldNotStored)], 4 * points.size());
+    EXPECT_EQ(seen[static_cast<int>(LookupStatus::kFieldNotStored)], 6 * points.size());
     return;
   }
   for (LookupStatus st : {LookupStatus::kOk, LookupStatus::kNoBridge, LookupStatus::kOutOfRange,

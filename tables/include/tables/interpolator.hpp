@@ -230,7 +230,7 @@ class Interpolator {
   LookupStatus force(double r, double s, double d, double& force) const noexcept;
   /// force(r[k], s[k], d[k], force[k]) for k < n (n >= 0), statuses in status[k]: the same
   /// bits, with the stages of 8 lookups at a time overlapped and, with AVX2, the (r, s) halves
-  /// of 4 in SIMD lanes (throughput rather than latency).
+  /// of 4 in SIMD lanes, with AVX-512 both halves of 8 (throughput rather than latency).
   void force(int n, const double* r, const double* s, const double* d, double* force,
              LookupStatus* status) const noexcept;
   /// Every held field (others in `out` are left untouched).
