@@ -488,11 +488,11 @@ template <bool kWet, class L>
   std::uint32_t touching[kChunk + kW];  // pairs in contact, padded to whole lane groups
   // Wet: every touching pair has a bridge (it forms at contact); a bridge may also join spheres
   // apart.
-  std::uint32_t bridged[kChunk + kW];  // slots of the pairs with a bridge, padded, and per bridge:
-  std::uint32_t separated[kChunk];     // the bridges whose spheres do not touch
-  double bridge_d[kChunk + kW];        // gap D/R1
-  double bridge_r1[kChunk + kW];       // R1, m
-  double bridge_f[kChunk];             // table force F/(γ R1)
+  std::uint32_t bridged[kChunk];    // slots of the pairs with a bridge, and per bridge:
+  std::uint32_t separated[kChunk];  // the bridges whose spheres do not touch
+  double bridge_d[kChunk];          // gap D/R1
+  double bridge_r1[kChunk];         // R1, m
+  double bridge_f[kChunk];          // table force F/(γ R1)
   tables::LookupStatus bridge_status[kChunk];
   const tables::PairPoint* bridge_pair[kChunk];
   tables::GapCell* bridge_cell[kChunk];
@@ -588,11 +588,13 @@ template <bool kWet, class L>
 
     // Classify.
     std::uint32_t n_touch = 0, n_bridged = 0, n_separated = 0;
+    bool has_cross = false;
     for (std::uint32_t k = k0; k < k1; ++k) {
       const std::uint32_t slot = k - k0, i = first[k], j = second[k];
       if (j >= p_end) {  // a cross pair, computed before the sweep
         out[slot] = cross_out[c++];
         adds[slot] = true;
+        has_cross = true;
         continue;
       }
       const double rsum = rad[i] + rad[j];
@@ -606,7 +608,13 @@ template <bool kWet, class L>
           st[k].flags |= PairState::kBridge;
           ++created;
         }
-        if (bridge) bridged[n_bridged++] = slot;
+        if (bridge) {
+          bridge_d[n_bridged] =
+              detail::bridge_gap(std::sqrt(dist2), rsum, rad[i], rad[j], bridge_r1[n_bridged]);
+          bridge_pair[n_bridged] = points + k;
+          bridge_cell[n_bridged] = cells + k;
+          bridged[n_bridged++] = slot;
+        }
       }
       adds[slot] = touch || bridge;
       if (touch) {
@@ -624,25 +632,10 @@ template <bool kWet, class L>
         }
       }
     }
-    // Bridges: their gaps kW at a time, the chunk's lookups in one call (overlapped, exps in
+    // Bridges (gaps from the classification): the chunk's lookups in one call (overlapped, in
     // SIMD lanes), then their states and forces (detail::bridge_update in parts).
     if constexpr (kWet) {
       if (n_bridged > 0) {
-        for (std::uint32_t b = n_bridged; b % kW != 0; ++b) bridged[b] = bridged[n_bridged - 1];
-        for (std::uint32_t b = 0; b < n_bridged; b += kW) {
-          std::uint32_t li[kW], lj[kW];
-          for (int l = 0; l < kW; ++l) {
-            const std::uint32_t k = k0 + bridged[b + l];
-            li[l] = first[k];
-            lj[l] = second[k];
-          }
-          lanes::bridge_gaps<L>(x, rad, li, lj, bridge_r1 + b, bridge_d + b);
-        }
-        for (std::uint32_t b = 0; b < n_bridged; ++b) {
-          const std::uint32_t k = k0 + bridged[b];
-          bridge_pair[b] = points + k;
-          bridge_cell[b] = cells + k;
-        }
         table->force(static_cast<int>(n_bridged), bridge_pair, bridge_cell, bridge_d, bridge_f,
                      bridge_status);
         for (std::uint32_t b = 0; b < n_bridged; ++b) {
@@ -661,7 +654,11 @@ template <bool kWet, class L>
         }
       }
     }
-    // Contacts, kW at a time; the last group is padded with repeats of its last pair.
+    // Contacts, kW at a time; the last group is padded with repeats of its last pair. When the
+    // touching pairs are the chunk's only forces (no cross pair, no bridge apart), the lane
+    // kernel adds them to the spheres itself, in list order: the sums below, without the
+    // round trip through `out`.
+    const bool direct = !has_cross && n_separated == 0;
     if (n_touch > 0) {
       for (std::uint32_t t = n_touch; t % kW != 0; ++t) touching[t] = touching[n_touch - 1];
       for (std::uint32_t t = 0; t < n_touch; t += kW) {
@@ -677,11 +674,14 @@ template <bool kWet, class L>
           lo[l] = out + (k - k0);
           if constexpr (kWet) lf[l] = slot_bridge_force[k - k0];
         }
-        lanes::touching_contacts<L, kWet>(x, v, w, rad, li, lj, ls, lo, law, dt, lf);
+        const lanes::SphereSums sums{f, tq,
+                                     static_cast<int>(std::min<std::uint32_t>(kW, n_touch - t))};
+        lanes::touching_contacts<L, kWet>(x, v, w, rad, li, lj, ls, lo, law, dt, lf,
+                                          direct ? &sums : nullptr);
       }
     }
     // Sums in list order.
-    for (std::uint32_t k = k0; k < k1; ++k) {
+    for (std::uint32_t k = k0; !direct && k < k1; ++k) {
       const std::uint32_t slot = k - k0;
       if (!adds[slot]) continue;
       const std::uint32_t i = first[k], j = second[k];

@@ -9,7 +9,6 @@
 #include <random>
 #include <vector>
 
-#include "dem/capillary.hpp"
 #include "dem/contact_lanes.hpp"
 #include "dem/model.hpp"
 
@@ -175,22 +174,17 @@ TEST(ShearSpring, TwistsWithTheMeanSpinAboutTheNormal) {
 // sticking and sliding springs, μ = 0, 0.5 and ∞.
 /// The lane kernels on arrays, L-wide: baseline code for Lane2 (and for Lane4 in an AVX build),
 /// AVX2-target functions for Lane4 in a baseline build, as the engine's AVX2 pass runs them.
-/// bridge_force: null for the dry kernel.
+/// bridge_force: null for the dry kernel; sums: null to write the PairForces.
 template <class L>
 void lane_contacts(const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
                    const std::uint32_t* i, const std::uint32_t* j, PairState* const* s,
                    PairForce* const* o, const ContactLaw& law, double dt,
-                   const double* bridge_force) {
+                   const double* bridge_force, const lanes::SphereSums* sums) {
   if (bridge_force) {
-    lanes::touching_contacts<L, true>(x, v, w, rad, i, j, s, o, law, dt, bridge_force);
+    lanes::touching_contacts<L, true>(x, v, w, rad, i, j, s, o, law, dt, bridge_force, sums);
   } else {
-    lanes::touching_contacts<L>(x, v, w, rad, i, j, s, o, law, dt);
+    lanes::touching_contacts<L>(x, v, w, rad, i, j, s, o, law, dt, nullptr, sums);
   }
-}
-template <class L>
-void lane_bridge_gaps(const Vec3* x, const double* rad, const std::uint32_t* i,
-                      const std::uint32_t* j, double* r1, double* gap) {
-  lanes::bridge_gaps<L>(x, rad, i, j, r1, gap);
 }
 #if defined(__x86_64__) && !defined(__AVX__)
 #pragma GCC push_options
@@ -199,30 +193,23 @@ void lane_bridge_gaps(const Vec3* x, const double* rad, const std::uint32_t* i,
                                           const double* rad, const std::uint32_t* i,
                                           const std::uint32_t* j, PairState* const* s,
                                           PairForce* const* o, const ContactLaw& law, double dt,
-                                          const double* bridge_force) {
+                                          const double* bridge_force,
+                                          const lanes::SphereSums* sums) {
   if (bridge_force) {
-    lanes::touching_contacts<lanes::Lane4, true>(x, v, w, rad, i, j, s, o, law, dt, bridge_force);
+    lanes::touching_contacts<lanes::Lane4, true>(x, v, w, rad, i, j, s, o, law, dt, bridge_force,
+                                                 sums);
   } else {
-    lanes::touching_contacts<lanes::Lane4>(x, v, w, rad, i, j, s, o, law, dt);
+    lanes::touching_contacts<lanes::Lane4>(x, v, w, rad, i, j, s, o, law, dt, nullptr, sums);
   }
-}
-[[gnu::flatten]] void lane4_bridge_gaps_avx2(const Vec3* x, const double* rad,
-                                             const std::uint32_t* i, const std::uint32_t* j,
-                                             double* r1, double* gap) {
-  lanes::bridge_gaps<lanes::Lane4>(x, rad, i, j, r1, gap);
 }
 #pragma GCC pop_options
 template <>
 void lane_contacts<lanes::Lane4>(const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
                                  const std::uint32_t* i, const std::uint32_t* j,
                                  PairState* const* s, PairForce* const* o, const ContactLaw& law,
-                                 double dt, const double* bridge_force) {
-  lane4_contacts_avx2(x, v, w, rad, i, j, s, o, law, dt, bridge_force);
-}
-template <>
-void lane_bridge_gaps<lanes::Lane4>(const Vec3* x, const double* rad, const std::uint32_t* i,
-                                    const std::uint32_t* j, double* r1, double* gap) {
-  lane4_bridge_gaps_avx2(x, rad, i, j, r1, gap);
+                                 double dt, const double* bridge_force,
+                                 const lanes::SphereSums* sums) {
+  lane4_contacts_avx2(x, v, w, rad, i, j, s, o, law, dt, bridge_force, sums);
 }
 #endif
 
@@ -272,11 +259,15 @@ void expect_lanes_match_scalar_kernel() {
       }
       // Every other trial with capillary bridges (forces of either sign exercise the sum).
       const bool wet = trial % 2 == 1;
-      double bridge_force[kW], r1[kW], gap[kW];
+      double bridge_force[kW];
       for (int l = 0; l < kW; ++l) bridge_force[l] = 1e-6 * u(rng);
+      // Every third trial adds the forces straight to the spheres (the first kW - 1 lanes:
+      // the last one repeats a pair in the engine's padded groups).
+      const bool summed = trial % 3 == 2;
+      std::vector<Vec3> f(2 * kW), tq(2 * kW), f_ref(2 * kW), tq_ref(2 * kW);
+      const lanes::SphereSums sums{f.data(), tq.data(), kW - 1};
       lane_contacts<L>(x.data(), v.data(), w.data(), rad.data(), li, lj, ps, po, law, dt,
-                       wet ? bridge_force : nullptr);
-      lane_bridge_gaps<L>(x.data(), rad.data(), li, lj, r1, gap);
+                       wet ? bridge_force : nullptr, summed ? &sums : nullptr);
       for (int l = 0; l < kW; ++l) {
         const int i = li[l], j = lj[l];
         (s_ref[l].in_contact() ? kept : fresh) += 1;
@@ -290,12 +281,20 @@ void expect_lanes_match_scalar_kernel() {
         sliding += friction == 0.5 && norm(s_ref[l].shear_force) >= (1.0 - 1e-9) * limit;
         ASSERT_TRUE(s_ref[l].in_contact());
         EXPECT_EQ(std::memcmp(&s[l], &s_ref[l], sizeof(PairState)), 0) << "state, lane " << l;
-        EXPECT_EQ(std::memcmp(&o[l], &o_ref[l], sizeof(PairForce)), 0) << "force, lane " << l;
-        double r1_ref;
-        const double gap_ref =
-            detail::bridge_gap(dist_ref, rad[i] + rad[j], rad[i], rad[j], r1_ref);
-        EXPECT_EQ(r1[l], r1_ref);
-        EXPECT_EQ(std::memcmp(&gap[l], &gap_ref, sizeof(double)), 0) << "bridge gap, lane " << l;
+        if (summed) {
+          if (l < sums.count) {  // the engine's list-order sum
+            f_ref[i] += o_ref[l].force;
+            tq_ref[i] += (rad[i] - o_ref[l].arm_reduction) * o_ref[l].moment;
+            f_ref[j] -= o_ref[l].force;
+            tq_ref[j] += (rad[j] - o_ref[l].arm_reduction) * o_ref[l].moment;
+          }
+        } else {
+          EXPECT_EQ(std::memcmp(&o[l], &o_ref[l], sizeof(PairForce)), 0) << "force, lane " << l;
+        }
+      }
+      if (summed) {
+        EXPECT_EQ(std::memcmp(f.data(), f_ref.data(), f.size() * sizeof(Vec3)), 0) << "sums";
+        EXPECT_EQ(std::memcmp(tq.data(), tq_ref.data(), tq.size() * sizeof(Vec3)), 0) << "sums";
       }
     }
   }

@@ -64,8 +64,7 @@ inline constexpr unsigned kDeepOverlap = 8u;  ///< overlap deeper than tabulated
 
 namespace detail {
 /// The bridge half of sphere_sphere_wet(), for a pair that has a bridge (set by the caller), in
-/// two parts around the table lookup, so that the engine looks up a chunk's bridges at once
-/// (and computes their gaps in SIMD lanes: contact_lanes.hpp, the same operations).
+/// two parts around the table lookup, so that the engine looks up a chunk's bridges at once.
 /// bridge_gap: the smaller radius r1 (m) and the gap d = D/R1 of centre distance `dist` (m)
 /// and radius sum `rsum` = ri + rj.
 /// The table's radius ratio r = R2/R1 >= 1 of a pair of radii.
@@ -153,8 +152,8 @@ template <class Ratio>
 /// lookup for this pair (tables::GapCell); the point is prepared when its status is not kOk (first
 /// bridge of the pair, or suction changed). `suction_per_radius` = u_c/γ (1/m), so that s =
 /// suction_per_radius · R1; γ in N/m. Never throws or allocates. (The engine runs the same
-/// operations for several pairs at once: the bridges' gaps and their contacts in SIMD lanes,
-/// contact_lanes.hpp, their lookups in one batched call.)
+/// operations for several pairs at once: the contacts, with their bridge forces, in SIMD lanes
+/// (contact_lanes.hpp), the bridges' lookups in one batched call.)
 [[gnu::always_inline]] inline unsigned sphere_sphere_wet(
     const Vec3& xi, const Vec3& xj, const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj,
     double ri, double rj, const ContactLaw& law, double dt, const tables::Interpolator& table,

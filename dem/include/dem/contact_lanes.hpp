@@ -129,18 +129,28 @@ template <class L>
   return {v.x[l], v.y[l], v.z[l]};
 }
 
+/// Where touching_contacts() puts a group's forces when the caller has no list-order sum to
+/// interleave them with: straight into the spheres' sums, lanes [0, count) in order.
+struct SphereSums {
+  Vec3* force;   ///< N, per sphere
+  Vec3* torque;  ///< N m, per sphere
+  int count;     ///< lanes to add (the others repeat a pair)
+};
+
 /// touching_contact() for kWidth<L> sphere pairs: lane l is the pair (i[l], j[l]), first i,
-/// with state *s[l] and output *o[l], touching (|x_j - x_i| < r_i + r_j). With kBridges, each
-/// pair also has a capillary bridge whose force bridge_force[l] (N, attractive, from
-/// detail::bridge_settle) is added along the normal, as detail::bridge_update adds it. Lanes may
-/// repeat a pair (its results are then written twice, equal).
+/// with state *s[l], touching (|x_j - x_i| < r_i + r_j). With kBridges, each pair also has a
+/// capillary bridge whose force bridge_force[l] (N, attractive, from detail::bridge_settle) is
+/// added along the normal, as detail::bridge_update adds it. The pair's PairForce goes to *o[l]
+/// or, with `sums`, is added to both spheres' force and torque (the engine's list-order sum:
+/// f_i += F, t_i += (r_i - h) M, f_j -= F, t_j += (r_j - h) M). Lanes may repeat a pair (its
+/// results are then written twice, equal; `sums` adds only the first `count` lanes).
 template <class L, bool kBridges = false>
 [[gnu::always_inline]] inline void touching_contacts(const Vec3* x, const Vec3* v, const Vec3* w,
                                                      const double* rad, const std::uint32_t* i,
                                                      const std::uint32_t* j, PairState* const* s,
                                                      PairForce* const* o, const ContactLaw& law,
-                                                     double dt,
-                                                     const double* bridge_force = nullptr) {
+                                                     double dt, const double* bridge_force,
+                                                     const SphereSums* sums = nullptr) {
   constexpr int kW = kWidth<L>;
   const Vec3L<L> xi = gather3<L>([&](int l) { return x[i[l]]; });
   const Vec3L<L> xj = gather3<L>([&](int l) { return x[j[l]]; });
@@ -192,31 +202,23 @@ template <class L, bool kBridges = false>
     sl.normal = lane(n, l);
     sl.normal_force = fn[l];
     sl.flags |= PairState::kInContact;
+  }
+  if (sums) {
+    const Vec3L<L> torque_i = ai * moment, torque_j = aj * moment;
+    for (int l = 0; l < sums->count; ++l) {
+      const Vec3 fl = lane(force, l);
+      sums->force[i[l]] += fl;
+      sums->torque[i[l]] += lane(torque_i, l);
+      sums->force[j[l]] -= fl;
+      sums->torque[j[l]] += lane(torque_j, l);
+    }
+    return;
+  }
+  for (int l = 0; l < kW; ++l) {
     PairForce& ol = *o[l];
     ol.force = lane(force, l);
     ol.moment = lane(moment, l);
     ol.arm_reduction = h[l];
-  }
-}
-
-/// The gaps of kWidth<L> capillary bridges, lane l the pair (i[l], j[l]): the smaller radius r1
-/// (m) and the gap D/R1 of detail::bridge_gap, from the centre distance as touching_contacts
-/// computes it. Lanes may repeat a pair.
-template <class L>
-[[gnu::always_inline]] inline void bridge_gaps(const Vec3* x, const double* rad,
-                                               const std::uint32_t* i, const std::uint32_t* j,
-                                               double* r1_out, double* gap_out) {
-  constexpr int kW = kWidth<L>;
-  const Vec3L<L> d =
-      gather3<L>([&](int l) { return x[j[l]]; }) - gather3<L>([&](int l) { return x[i[l]]; });
-  const L ri = gather<L>([&](int l) { return rad[i[l]]; });
-  const L rj = gather<L>([&](int l) { return rad[j[l]]; });
-  const L dist = sqrt(norm2(d));
-  const L r1 = ri < rj ? ri : rj;
-  const L gap = (dist - (ri + rj)) / r1;
-  for (int l = 0; l < kW; ++l) {
-    r1_out[l] = r1[l];
-    gap_out[l] = gap[l];
   }
 }
 
