@@ -216,27 +216,57 @@ void set_time_per_lookup(benchmark::State& state, std::size_t per_iteration) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// The points of BM_Force/BM_AllFields as arrays, for the batched overloads, 64 per call.
+struct PointArrays {
+  std::vector<double> r, s, d;
+  explicit PointArrays(const std::vector<Point>& pts) {
+    for (const Point& p : pts) {
+      r.push_back(p.r);
+      s.push_back(p.s);
+      d.push_back(p.d);
+    }
+  }
+};
+constexpr std::size_t kBatch = 64;
+
 // force(r, s, d) for 64 points per call (the batched overload), random or
 // coherent points as BM_Force; s/lookup is the time per point.
 void BM_ForceBatched(benchmark::State& state) {
   const Fixture& f = fixture(static_cast<int>(state.range(0)));
-  const std::vector<Point> pts = points(*f.interp, f.grid, state.range(1) != 0);
-  const std::size_t n = pts.size();
-  std::vector<double> r(n), s(n), d(n), force(n);
+  const PointArrays a(points(*f.interp, f.grid, state.range(1) != 0));
+  const std::size_t n = a.r.size();
+  std::vector<double> force(n);
   std::vector<LookupStatus> status(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    r[k] = pts[k].r;
-    s[k] = pts[k].s;
-    d[k] = pts[k].d;
-  }
-  constexpr std::size_t kBatch = 64;
   std::size_t k0 = 0;
   int failures = 0;
   for (auto _ : state) {
-    f.interp->force(static_cast<int>(kBatch), r.data() + k0, s.data() + k0, d.data() + k0,
+    f.interp->force(static_cast<int>(kBatch), a.r.data() + k0, a.s.data() + k0, a.d.data() + k0,
                     force.data() + k0, status.data() + k0);
     failures += status[k0] != LookupStatus::kOk;
     benchmark::DoNotOptimize(force.data() + k0);
+    k0 = (k0 + kBatch) & (n - 1);
+  }
+  if (failures > 0) state.SkipWithError("lookups failed");
+  set_counters(state, f);
+  set_time_per_lookup(state, kBatch);
+}
+
+// All fields for 64 points per call (lookup(n, r, s, d, mask, ...)), the points of
+// BM_AllFields, into one buffer of 64 as BM_AllFields reuses one BridgeQuantities; s/lookup is
+// the time per point.
+void BM_AllFieldsBatched(benchmark::State& state) {
+  const Fixture& f = fixture(static_cast<int>(state.range(0)));
+  const PointArrays a(points(*f.interp, f.grid, state.range(1) != 0));
+  const std::size_t n = a.r.size();
+  std::vector<BridgeQuantities> q(kBatch);
+  std::vector<LookupStatus> status(kBatch);
+  std::size_t k0 = 0;
+  int failures = 0;
+  for (auto _ : state) {
+    f.interp->lookup(static_cast<int>(kBatch), a.r.data() + k0, a.s.data() + k0, a.d.data() + k0,
+                     f.interp->fields(), q.data(), status.data());
+    for (LookupStatus st : status) failures += st != LookupStatus::kOk;
+    benchmark::DoNotOptimize(q.data());
     k0 = (k0 + kBatch) & (n - 1);
   }
   if (failures > 0) state.SkipWithError("lookups failed");
@@ -347,6 +377,7 @@ BENCHMARK(BM_Force)->Apply(resolutions_and_access);
 BENCHMARK(BM_AllFields)->Apply(resolutions_and_access);
 BENCHMARK(BM_ForcePrepared)->Apply(resolutions_and_access);
 BENCHMARK(BM_ForceBatched)->Apply(resolutions_and_access);
+BENCHMARK(BM_AllFieldsBatched)->Apply(resolutions_and_access);
 BENCHMARK(BM_ForceTracked)
     ->ArgNames({"res", "batched"})
     ->ArgsProduct({{1, 3}, {0, 1}})

@@ -467,6 +467,11 @@ LookupStatus Interpolator::lookup(double r, double s, double d, FieldMask mask,
   return TABLES_DISPATCH(lookup_rsd, t_, fields_, r, s, d, mask, out);
 }
 
+void Interpolator::lookup(int n, const double* r, const double* s, const double* d, FieldMask mask,
+                          BridgeQuantities* out, LookupStatus* status) const noexcept {
+  TABLES_DISPATCH(lookup_points, t_, fields_, n, r, s, d, mask, out, status);
+}
+
 LookupStatus Interpolator::lookup(double r, double s, double d,
                                   BridgeQuantities& out) const noexcept {
   return lookup(r, s, d, fields_, out);

@@ -3,8 +3,8 @@
 //   TABLES_KERNELS_AVX2 = 1: namespace kernels_avx2, inside #pragma GCC target("avx2,fma");
 //   TABLES_KERNELS_AVX512 = 1 too: namespace kernels_avx512, target("avx2,fma,avx512f"): the
 //     AVX2 kernels with the all-fields contraction, the exps and the batched point lookups
-//     (force_rsd_batch, groups of 8 points) on 8 lanes (zmm), the same operations per lane,
-//     so the same bits as kernels_avx2.
+//     (rs_halves, force_rsd_batch, groups of 8 points) on 8 lanes (zmm), the same operations per
+//     lane, so the same bits as kernels_avx2.
 // Each public lookup of Interpolator is one call into the namespace chosen at
 // construction, and everything below is inlined into it: the two logs, the
 // Lagrange weights, the d_rupt contraction and exp, the gap mapping, the
@@ -946,63 +946,69 @@ TABLES_HOT bool force_argument8(const detail::LookupData& t, const PairPoint* p,
 }
 #endif
 
-/// force(r, s, d) for n points, stage by stage over blocks of 8 (16 with AVX-512: the (r, s)
-/// halves, their d_rupt exps in SIMD lanes, the gap halves, the force exps in
-/// lanes): the stages of independent lookups overlap in the core where one
-/// lookup is a chain of dependent steps. Same bits as n single lookups.
+#if TABLES_KERNELS_AVX512
+constexpr int kPointBlock = 16;  // two groups of 8 in zmm lanes: more independent work per stage
+#else
+constexpr int kPointBlock = 8;
+#endif
+
+/// The first stage of the batched point lookups: the (r, s) halves of m <= kPointBlock points
+/// up to their mapped d_rupt x and its exp e (x = 0 where unusable), by 8 in zmm lanes
+/// (AVX-512, whole groups: wide[b]), else by 4 in lanes (AVX2); a group with an uncommon point
+/// goes one by one. usable[l]: point l's (r, s) half succeeded; else pair[l] is failed.
+TABLES_HOT void rs_halves(const detail::LookupData& t, int m, const double* r, const double* s,
+                          PairPoint* pair, bool* usable, [[maybe_unused]] bool* wide, double* x,
+                          double* e) noexcept {
+  auto rs_half = [&](int l) {
+    x[l] = 0.0;
+    usable[l] = l < m && prepare_rs(t, r[l], s[l], pair[l], x[l]);
+  };
+  int l = 0;
+#if TABLES_KERNELS_AVX512
+  for (int b = 0; b < kPointBlock / 8; ++b) {
+    wide[b] = 8 * b + 8 <= m && prepare_rs8(t, r + 8 * b, s + 8 * b, pair + 8 * b, x + 8 * b);
+    for (int j = 8 * b; j < 8 * b + 8; ++j) usable[j] = wide[b];
+  }
+#endif
+#if TABLES_KERNELS_AVX2
+  for (; l + 4 <= m; l += 4) {
+    if (wide[l / 8]) continue;
+    if (prepare_rs4(t, r + l, s + l, pair + l, x + l)) {
+      for (int j = l; j < l + 4; ++j) usable[j] = true;
+    } else {
+      for (int j = l; j < l + 4; ++j) rs_half(j);
+    }
+  }
+#endif
+  for (; l < kPointBlock; ++l) rs_half(l);
+  if (t.rupture_log) {
+    exp_lanes(x, e, kPointBlock);
+  } else {
+    for (int j = 0; j < kPointBlock; ++j) e[j] = x[j];
+  }
+}
+
+/// force(r, s, d) for n points, stage by stage over blocks of kPointBlock (rs_halves, the gap
+/// halves, the force exps in lanes): the stages of independent lookups overlap in the core
+/// where one lookup is a chain of dependent steps. Same bits as n single lookups.
 TABLES_HOT void force_rsd_batch(const detail::LookupData& t, int n, const double* r,
                                 const double* s, const double* d, double* force,
                                 LookupStatus* status) noexcept {
-#if TABLES_KERNELS_AVX512
-  constexpr int kBlock = 16;  // two groups of 8 in zmm lanes: more independent work per stage
-#else
-  constexpr int kBlock = 8;
-#endif
+  constexpr int kBlock = kPointBlock;
   PairPoint pair[kBlock];
   bool usable[kBlock];
-#if TABLES_KERNELS_AVX2
   bool wide[kBlock / 8] = {};  // the groups of 8 done in zmm lanes (AVX-512 only)
-#endif
   alignas(64) double x[kBlock];
   alignas(64) double e[kBlock];
   for (int k0 = 0; k0 < n; k0 += kBlock) {
     const int m = n - k0 < kBlock ? n - k0 : kBlock;
-    // One point's (r, s) half and, once d_rupt's exp is known, its gap half.
-    auto rs_half = [&](int l) {
-      x[l] = 0.0;
-      usable[l] = l < m && prepare_rs(t, r[k0 + l], s[k0 + l], pair[l], x[l]);
-    };
+    rs_halves(t, m, r + k0, s + k0, pair, usable, wide, x, e);
+    // One point's gap half, once d_rupt's exp is known.
     auto gap_half = [&](int l) {
       if (usable[l]) prepare_finish(t, r[k0 + l], e[l], pair[l]);
       status[k0 + l] = force_argument(t, pair[l], d[k0 + l], x[l]);
     };
-    // Groups of 8 in zmm lanes (AVX-512), else groups of 4 in lanes; a group with an uncommon
-    // point goes one by one.
     int l = 0;
-#if TABLES_KERNELS_AVX512
-    for (int b = 0; b < kBlock / 8; ++b) {
-      wide[b] =
-          8 * b + 8 <= m && prepare_rs8(t, r + k0 + 8 * b, s + k0 + 8 * b, pair + 8 * b, x + 8 * b);
-      for (int j = 8 * b; j < 8 * b + 8; ++j) usable[j] = wide[b];
-    }
-#endif
-#if TABLES_KERNELS_AVX2
-    for (; l + 4 <= m; l += 4) {
-      if (wide[l / 8]) continue;
-      if (prepare_rs4(t, r + k0 + l, s + k0 + l, pair + l, x + l)) {
-        for (int j = l; j < l + 4; ++j) usable[j] = true;
-      } else {
-        for (int j = l; j < l + 4; ++j) rs_half(j);
-      }
-    }
-#endif
-    for (; l < kBlock; ++l) rs_half(l);
-    if (t.rupture_log) {
-      exp_lanes(x, e, kBlock);
-    } else {
-      for (int j = 0; j < kBlock; ++j) e[j] = x[j];
-    }
-    l = 0;
 #if TABLES_KERNELS_AVX2
     // The gap halves of 4 points finished in lanes: in lanes too, else one by one.
     auto finished_gap_halves4 = [&](int g) {
@@ -1144,14 +1150,11 @@ TABLES_HOT void force_batch(const detail::LookupData& t, int n, const PairPoint*
   }
 }
 
-/// The packed fields at (pair, d) into values[0, packed_stride), still mapped
+/// The packed fields (packed_count > 0) at the located stencil g of pair into
+/// values[0, packed_stride), still mapped
 /// (ln|v|, v / v(w = 0)).
-TABLES_HOT LookupStatus evaluate(const detail::LookupData& t, const PairPoint& pair, double d,
-                                 double* values) noexcept {
-  if (pair.status != LookupStatus::kOk) return pair.status;
-  GapStencil g;
-  const LookupStatus status = locate_gap(t, pair, d, g);
-  if (status != LookupStatus::kOk || t.packed_count == 0) return status;
+TABLES_HOT void evaluate(const detail::LookupData& t, const PairPoint& pair, const GapStencil& g,
+                         double* values) noexcept {
   const auto n_w = static_cast<std::size_t>(t.n_w);
   const auto stride = static_cast<std::size_t>(t.packed_stride);
   const double* base = t.packed.empty() ? t.force.data() : t.packed.data();
@@ -1193,22 +1196,19 @@ TABLES_HOT LookupStatus evaluate(const detail::LookupData& t, const PairPoint& p
       contract_packed<detail::kMaxPackedStride>(p, stride_r, stride_s, wr, ws, g.weight, values);
       break;
   }
-  return LookupStatus::kOk;
 }
 
-TABLES_HOT LookupStatus lookup_at(const detail::LookupData& t, FieldMask held,
-                                  const PairPoint& pair, double d, FieldMask mask,
-                                  BridgeQuantities& out) noexcept {
-  if (!held.contains(mask)) {
-    zero(mask, out);
-    return LookupStatus::kFieldNotStored;
-  }
-  double values[detail::kMaxPackedStride];
-  const LookupStatus status = evaluate(t, pair, d, values);
-  if (status != LookupStatus::kOk) {
-    zero(mask, out);
-    return status;
-  }
+/// The located stencil of (pair, d) into g: the pair's status, else locate_gap()'s.
+TABLES_HOT LookupStatus locate(const detail::LookupData& t, const PairPoint& pair, double d,
+                               GapStencil& g) noexcept {
+  return pair.status != LookupStatus::kOk ? pair.status : locate_gap(t, pair, d, g);
+}
+
+/// lookup_at() from the contracted values (packed_count > 0 lanes, still mapped) on: the
+/// exps and the outputs of `mask`.
+TABLES_HOT void store_fields(const detail::LookupData& t, FieldMask held, const PairPoint& pair,
+                             double d, FieldMask mask, const double* values,
+                             BridgeQuantities& out) noexcept {
   // ln|v| back to ±v, every lane at once: exp of the log lanes (0 elsewhere),
   // the sign as a bit flip, the other lanes as they are. The ln of the column
   // scales of scaled fields, interpolated in (r, s) like d_rupt, ride in the
@@ -1253,7 +1253,97 @@ TABLES_HOT LookupStatus lookup_at(const detail::LookupData& t, FieldMask held,
   }
   if (t.volume_slot >= 0 && mask.contains(Field::kVolume)) out.volume += lens_volume(pair.ratio, d);
   if (mask.contains(Field::kRuptureGap)) out.rupture_gap = pair.rupture_gap;
+}
+
+/// lookup_at() once (pair, d) is located: `status` is locate()'s, g the stencil when kOk.
+TABLES_HOT LookupStatus lookup_located(const detail::LookupData& t, FieldMask held,
+                                       const PairPoint& pair, double d, const GapStencil& g,
+                                       LookupStatus status, FieldMask mask,
+                                       BridgeQuantities& out) noexcept {
+  if (status != LookupStatus::kOk) {
+    zero(mask, out);
+    return status;
+  }
+  if (t.packed_count > 0) {
+    double values[detail::kMaxPackedStride];
+    evaluate(t, pair, g, values);
+    store_fields(t, held, pair, d, mask, values, out);
+  } else if (mask.contains(Field::kRuptureGap)) {  // d_rupt alone
+    out.rupture_gap = pair.rupture_gap;
+  }
   return LookupStatus::kOk;
+}
+
+TABLES_HOT LookupStatus lookup_at(const detail::LookupData& t, FieldMask held,
+                                  const PairPoint& pair, double d, FieldMask mask,
+                                  BridgeQuantities& out) noexcept {
+  if (!held.contains(mask)) {
+    zero(mask, out);
+    return LookupStatus::kFieldNotStored;
+  }
+  GapStencil g;
+  const LookupStatus status = locate(t, pair, d, g);
+  return lookup_located(t, held, pair, d, g, status, mask, out);
+}
+
+/// The rest of prepare() for rs_halves' points: pair[0, m) as prepare() makes them, bit for
+/// bit (the spans and gap scales of whole groups in lanes).
+TABLES_HOT void finish_halves(const detail::LookupData& t, int m, const double* r, PairPoint* pair,
+                              const bool* usable, [[maybe_unused]] const bool* wide,
+                              const double* e) noexcept {
+  int l = 0;
+#if TABLES_KERNELS_AVX512
+  for (int b = 0; b < kPointBlock / 8; ++b) {
+    if (!wide[b]) continue;
+    __m512d span, scale;
+    gap_spans8(t, _mm512_load_pd(e + 8 * b), span, scale);
+    finish_pairs8(r + 8 * b, e + 8 * b, span, scale, pair + 8 * b);
+  }
+#endif
+#if TABLES_KERNELS_AVX2
+  for (; l + 4 <= m; l += 4) {
+    if (wide[l / 8]) continue;
+    if (usable[l] && usable[l + 1] && usable[l + 2] && usable[l + 3]) {
+      prepare_finish4(t, r + l, e + l, pair + l);
+    } else {
+      for (int j = l; j < l + 4; ++j)
+        if (usable[j]) prepare_finish(t, r[j], e[j], pair[j]);
+    }
+  }
+#endif
+  for (; l < m; ++l)
+    if (usable[l]) prepare_finish(t, r[l], e[l], pair[l]);
+}
+
+/// lookup(r, s, d, mask) for n points, a block of kPointBlock at a time: the (r, s) halves in
+/// lanes (rs_halves, finish_halves), the gap halves, then the contractions, independent chains
+/// that overlap in the core where single lookups wait on one another's steps. Same bits,
+/// statuses and zeroed outputs as n single lookups.
+TABLES_HOT void lookup_rsd_batch(const detail::LookupData& t, FieldMask held, int n,
+                                 const double* r, const double* s, const double* d, FieldMask mask,
+                                 BridgeQuantities* out, LookupStatus* status) noexcept {
+  if (!held.contains(mask)) {
+    for (int k = 0; k < n; ++k) {
+      zero(mask, out[k]);
+      status[k] = LookupStatus::kFieldNotStored;
+    }
+    return;
+  }
+  PairPoint pair[kPointBlock];
+  GapStencil g[kPointBlock];
+  bool usable[kPointBlock];
+  bool wide[kPointBlock / 8] = {};
+  alignas(64) double x[kPointBlock];
+  alignas(64) double e[kPointBlock];
+  for (int k0 = 0; k0 < n; k0 += kPointBlock) {
+    const int m = n - k0 < kPointBlock ? n - k0 : kPointBlock;
+    rs_halves(t, m, r + k0, s + k0, pair, usable, wide, x, e);
+    finish_halves(t, m, r + k0, pair, usable, wide, e);
+    // All gap halves first (their sqrt chains overlap), then the contractions.
+    for (int l = 0; l < m; ++l) status[k0 + l] = locate(t, pair[l], d[k0 + l], g[l]);
+    for (int l = 0; l < m; ++l)
+      lookup_located(t, held, pair[l], d[k0 + l], g[l], status[k0 + l], mask, out[k0 + l]);
+  }
 }
 
 // --- Entry points: one call per public lookup. ---
@@ -1298,6 +1388,13 @@ TABLES_HOT LookupStatus lookup_at(const detail::LookupData& t, FieldMask held,
   PairPoint pair;
   prepare(t, r, s, pair);
   return lookup_at(t, held, pair, d, mask, out);
+}
+
+[[gnu::noinline]] void lookup_points(const detail::LookupData& t, FieldMask held, int n,
+                                     const double* r, const double* s, const double* d,
+                                     FieldMask mask, BridgeQuantities* out,
+                                     LookupStatus* status) noexcept {
+  lookup_rsd_batch(t, held, n, r, s, d, mask, out, status);
 }
 
 [[gnu::noinline]] LookupStatus lookup_pair(const detail::LookupData& t, FieldMask held,

@@ -67,6 +67,8 @@ TEST(Interpolator, LookupsNeverAllocate) {
     const double rs[1] = {p.r}, ss[1] = {p.s}, ds[1] = {p.d};
     interp.force(1, rs, ss, ds, forces, batch);
     statuses += static_cast<int>(batch[0]);
+    interp.lookup(1, rs, ss, ds, FieldMask::all(), &q, batch);
+    statuses += static_cast<int>(batch[0]);
     sum += f + q.volume;
   }
   counting = false;

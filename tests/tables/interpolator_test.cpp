@@ -10,6 +10,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <random>
@@ -532,8 +533,8 @@ void PrintTo(const BatchedCase& c, std::ostream* os) {
 
 class BatchedPointLookups : public ::testing::TestWithParam<BatchedCase> {};
 
-TEST_P(BatchedPointLookups, AgreeWithSingleLookupsBitForBit) {
-  const BatchedCase& c = GetParam();
+// A case's table, with its failed nodes and column.
+BridgeTable batched_table(const BatchedCase& c) {
   BridgeTable table = synthetic::make_table(c.grid);
   const int nr = c.grid.ratio.size(), ns = c.grid.suction.size(), nw = c.grid.w.size();
   if (c.failures) {
@@ -542,13 +543,28 @@ TEST_P(BatchedPointLookups, AgreeWithSingleLookupsBitForBit) {
     table.set_node_status(nr - 2, ns - 3, nw - 1, NodeStatus::kSolverFailure);
     table.set_column_failed(nr - 4, 3);
   }
-  const Interpolator interp = c.slice ? Interpolator(table, *c.slice, c.fields, c.mapping)
-                                      : Interpolator(table, c.fields, c.mapping);
+  return table;
+}
+
+Interpolator batched_interpolator(const BatchedCase& c, const BridgeTable& table,
+                                  FieldMask fields) {
+  return c.slice ? Interpolator(table, *c.slice, fields, c.mapping)
+                 : Interpolator(table, fields, c.mapping);
+}
+
+// batched_points() over the case's table or slice.
+std::vector<test::Sample> batched_points(const BatchedCase& c, const Interpolator& interp) {
   const double r_lo = c.slice ? c.slice->ratio_min : c.grid.ratio.min();
   const double r_hi = c.slice ? c.slice->ratio_max : c.grid.ratio.max();
   const double s_lo = c.slice ? c.slice->suction_min : c.grid.suction.min();
   const double s_hi = c.slice ? c.slice->suction_max : c.grid.suction.max();
-  const std::vector<test::Sample> points = batched_points(c.grid, interp, r_lo, r_hi, s_lo, s_hi);
+  return batched_points(c.grid, interp, r_lo, r_hi, s_lo, s_hi);
+}
+
+TEST_P(BatchedPointLookups, AgreeWithSingleLookupsBitForBit) {
+  const BatchedCase& c = GetParam();
+  const Interpolator interp = batched_interpolator(c, batched_table(c), c.fields);
+  const std::vector<test::Sample> points = batched_points(c, interp);
   std::array<std::size_t, 8> seen{};
   for (const int n : {4, 5, 8, 12, 43, 64}) {
     for (std::size_t k0 = 0; k0 < points.size(); k0 += n) {
@@ -578,6 +594,64 @@ TEST_P(BatchedPointLookups, AgreeWithSingleLookupsBitForBit) {
   }
   for (LookupStatus st : {LookupStatus::kOk, LookupStatus::kNoBridge, LookupStatus::kOutOfRange,
                           LookupStatus::kGapBelowRange}) {
+    EXPECT_GT(seen[static_cast<int>(st)], 0) << to_string(st);
+  }
+  if (c.failures && !c.slice) {
+    EXPECT_GT(seen[static_cast<int>(LookupStatus::kFailedNode)], 0);
+  }
+}
+
+// lookup(n, r, s, d, mask, out, status) against n single lookup(r, s, d, mask, out), memcmp'd
+// over the whole BridgeQuantities (fields outside the mask untouched, requested ones zeroed on
+// failure), on the case's tables and points with the case's fields and with all fields held,
+// for masks of every field, the held ones, a subset and force alone, in batches of 1, 5, 16
+// and 64 (one call of 0 writes nothing).
+TEST_P(BatchedPointLookups, AllFieldsAgreeWithSingleLookupsBitForBit) {
+  const BatchedCase& c = GetParam();
+  const BridgeTable table = batched_table(c);
+  BridgeQuantities before;  // what the outputs hold before a lookup: set, distinct bits
+  for (std::size_t i = 0; i < kQuantityCount; ++i) before.*kQuantities[i].member = -1.0 - i;
+  std::array<std::size_t, 8> seen{};
+  for (const FieldMask fields : {c.fields, FieldMask::all()}) {
+    const Interpolator interp = batched_interpolator(c, table, fields);
+    const std::vector<test::Sample> points = batched_points(c, interp);
+    const FieldMask subset{Field::kVolume, Field::kRuptureGap, Field::kMuSnwAxial,
+                           Field::kMuGammaTransverse};
+    for (const FieldMask mask :
+         {FieldMask::all(), interp.fields(), subset, FieldMask{Field::kForce}}) {
+      BridgeQuantities untouched = before;
+      LookupStatus st_untouched = LookupStatus::kOk;
+      interp.lookup(0, nullptr, nullptr, nullptr, mask, &untouched, &st_untouched);
+      ASSERT_EQ(std::memcmp(&untouched, &before, sizeof before), 0);
+      for (const int n : {1, 5, 16, 64}) {
+        for (std::size_t k0 = 0; k0 < points.size(); k0 += n) {
+          const int m = static_cast<int>(std::min<std::size_t>(n, points.size() - k0));
+          std::vector<double> r(m), s(m), d(m);
+          std::vector<BridgeQuantities> q(m, before);
+          std::vector<LookupStatus> st(m);
+          for (int k = 0; k < m; ++k) {
+            r[k] = points[k0 + k].r;
+            s[k] = points[k0 + k].s;
+            d[k] = points[k0 + k].d;
+          }
+          interp.lookup(m, r.data(), s.data(), d.data(), mask, q.data(), st.data());
+          for (int k = 0; k < m; ++k) {
+            BridgeQuantities single = before;
+            ASSERT_EQ(st[k], interp.lookup(r[k], s[k], d[k], mask, single))
+                << "batch " << n << ", point " << k0 + k << ": " << r[k] << " " << s[k] << " "
+                << d[k];
+            ASSERT_EQ(std::memcmp(&q[k], &single, sizeof single), 0)
+                << "batch " << n << ", point " << k0 + k << ": " << r[k] << " " << s[k] << " "
+                << d[k] << ", mask " << mask.bits();
+            ++seen[static_cast<int>(st[k])];
+          }
+        }
+      }
+    }
+  }
+  for (LookupStatus st : {LookupStatus::kOk, LookupStatus::kNoBridge, LookupStatus::kOutOfRange,
+                          LookupStatus::kGapBelowRange, LookupStatus::kFieldNotStored}) {
+    if (st == LookupStatus::kFieldNotStored && c.fields == FieldMask::all()) continue;
     EXPECT_GT(seen[static_cast<int>(st)], 0) << to_string(st);
   }
   if (c.failures && !c.slice) {

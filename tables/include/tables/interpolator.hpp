@@ -238,6 +238,13 @@ class Interpolator {
   /// The fields of `mask` (others untouched); kFieldNotStored if one isn't held.
   LookupStatus lookup(double r, double s, double d, FieldMask mask,
                       BridgeQuantities& out) const noexcept;
+  /// lookup(r[k], s[k], d[k], mask, out[k]) for k < n (n >= 0), statuses in status[k]: the
+  /// same bits, statuses and zeroed outputs (fields outside `mask` untouched). Per block of
+  /// 16 points (8 without AVX-512): the (r, s) halves in SIMD lanes as in force(n, r, s, d,
+  /// ...), then the gap halves, then the contractions, so that independent lookups overlap
+  /// (throughput rather than latency).
+  void lookup(int n, const double* r, const double* s, const double* d, FieldMask mask,
+              BridgeQuantities* out, LookupStatus* status) const noexcept;
   /// Interpolated rupture gap d_rupt(r, s) = D_rupt/R1: d > it means no bridge.
   LookupStatus rupture_gap(double r, double s, double& rupture_gap) const noexcept;
 
