@@ -443,8 +443,9 @@ void Simulation::advance_particles_() {
 // The sweep goes through the range's pairs in chunks: classify them (touching, bridge, cross,
 // nothing), look the bridges up (their forces first: a touching pair's joins its contact force
 // in the lane kernel), run the touching ones through the lane kernel (contact_lanes.hpp), then
-// add every chunk's forces to its particles in list order and integrate the particles whose
-// pairs are all done.
+// add every chunk's forces to its particles in list order (the lane kernel adds them itself
+// when its pairs are the chunk's only forces) and integrate the particles whose pairs are all
+// done.
 template <bool kWet, class L>
 [[gnu::always_inline]] inline void Simulation::advance_range_(const PassRange& range,
                                                               double& max_d2,

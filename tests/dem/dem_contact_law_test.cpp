@@ -174,12 +174,24 @@ TEST(ShearSpring, TwistsWithTheMeanSpinAboutTheNormal) {
 // sticking and sliding springs, μ = 0, 0.5 and ∞.
 /// The lane kernels on arrays, L-wide: baseline code for Lane2 (and for Lane4 in an AVX build),
 /// AVX2-target functions for Lane4 in a baseline build, as the engine's AVX2 pass runs them.
+/// The engine's SphereSums, recording the order of the lanes it is given (the kernel must add
+/// them in list order, lane 0 first).
+struct RecordedSums {
+  lanes::SphereSums spheres;
+  std::vector<int>* order;
+  void operator()(int l, std::uint32_t i, std::uint32_t j, const Vec3& f, const Vec3& torque_i,
+                  const Vec3& torque_j) const {
+    order->push_back(l);
+    spheres(l, i, j, f, torque_i, torque_j);
+  }
+};
+
 /// bridge_force: null for the dry kernel; sums: null to write the PairForces.
 template <class L>
 void lane_contacts(const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
                    const std::uint32_t* i, const std::uint32_t* j, PairState* const* s,
                    PairForce* const* o, const ContactLaw& law, double dt,
-                   const double* bridge_force, const lanes::SphereSums* sums) {
+                   const double* bridge_force, const RecordedSums* sums) {
   if (bridge_force) {
     lanes::touching_contacts<L, true>(x, v, w, rad, i, j, s, o, law, dt, bridge_force, sums);
   } else {
@@ -193,8 +205,7 @@ void lane_contacts(const Vec3* x, const Vec3* v, const Vec3* w, const double* ra
                                           const double* rad, const std::uint32_t* i,
                                           const std::uint32_t* j, PairState* const* s,
                                           PairForce* const* o, const ContactLaw& law, double dt,
-                                          const double* bridge_force,
-                                          const lanes::SphereSums* sums) {
+                                          const double* bridge_force, const RecordedSums* sums) {
   if (bridge_force) {
     lanes::touching_contacts<lanes::Lane4, true>(x, v, w, rad, i, j, s, o, law, dt, bridge_force,
                                                  sums);
@@ -207,8 +218,7 @@ template <>
 void lane_contacts<lanes::Lane4>(const Vec3* x, const Vec3* v, const Vec3* w, const double* rad,
                                  const std::uint32_t* i, const std::uint32_t* j,
                                  PairState* const* s, PairForce* const* o, const ContactLaw& law,
-                                 double dt, const double* bridge_force,
-                                 const lanes::SphereSums* sums) {
+                                 double dt, const double* bridge_force, const RecordedSums* sums) {
   lane4_contacts_avx2(x, v, w, rad, i, j, s, o, law, dt, bridge_force, sums);
 }
 #endif
@@ -261,11 +271,12 @@ void expect_lanes_match_scalar_kernel() {
       const bool wet = trial % 2 == 1;
       double bridge_force[kW];
       for (int l = 0; l < kW; ++l) bridge_force[l] = 1e-6 * u(rng);
-      // Every third trial adds the forces straight to the spheres (the first kW - 1 lanes:
-      // the last one repeats a pair in the engine's padded groups).
+      // Every third trial adds the forces straight to the spheres: lanes in order, the first
+      // 1..kW of them (the others stand for the repeats that pad the engine's last group).
       const bool summed = trial % 3 == 2;
       std::vector<Vec3> f(2 * kW), tq(2 * kW), f_ref(2 * kW), tq_ref(2 * kW);
-      const lanes::SphereSums sums{f.data(), tq.data(), kW - 1};
+      std::vector<int> order;
+      const RecordedSums sums{{f.data(), tq.data(), 1 + trial % kW}, &order};  // 1..kW lanes
       lane_contacts<L>(x.data(), v.data(), w.data(), rad.data(), li, lj, ps, po, law, dt,
                        wet ? bridge_force : nullptr, summed ? &sums : nullptr);
       for (int l = 0; l < kW; ++l) {
@@ -282,7 +293,7 @@ void expect_lanes_match_scalar_kernel() {
         ASSERT_TRUE(s_ref[l].in_contact());
         EXPECT_EQ(std::memcmp(&s[l], &s_ref[l], sizeof(PairState)), 0) << "state, lane " << l;
         if (summed) {
-          if (l < sums.count) {  // the engine's list-order sum
+          if (l < sums.spheres.count) {  // the engine's list-order sum
             f_ref[i] += o_ref[l].force;
             tq_ref[i] += (rad[i] - o_ref[l].arm_reduction) * o_ref[l].moment;
             f_ref[j] -= o_ref[l].force;
@@ -293,6 +304,9 @@ void expect_lanes_match_scalar_kernel() {
         }
       }
       if (summed) {
+        std::vector<int> lanes_in_order(kW);
+        for (int l = 0; l < kW; ++l) lanes_in_order[l] = l;
+        EXPECT_EQ(order, lanes_in_order);
         EXPECT_EQ(std::memcmp(f.data(), f_ref.data(), f.size() * sizeof(Vec3)), 0) << "sums";
         EXPECT_EQ(std::memcmp(tq.data(), tq_ref.data(), tq.size() * sizeof(Vec3)), 0) << "sums";
       }

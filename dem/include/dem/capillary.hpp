@@ -63,14 +63,15 @@ inline constexpr unsigned kDeepOverlap = 8u;  ///< overlap deeper than tabulated
 }  // namespace bridge_event
 
 namespace detail {
-/// The bridge half of sphere_sphere_wet(), for a pair that has a bridge (set by the caller), in
-/// two parts around the table lookup, so that the engine looks up a chunk's bridges at once.
-/// bridge_gap: the smaller radius r1 (m) and the gap d = D/R1 of centre distance `dist` (m)
-/// and radius sum `rsum` = ri + rj.
 /// The table's radius ratio r = R2/R1 >= 1 of a pair of radii.
 inline double radius_ratio(double ri, double rj) {
   return ri < rj ? rj / ri : ri / rj;
 }
+
+/// The bridge half of sphere_sphere_wet(), for a pair that has a bridge (set by the caller), in
+/// two parts around the table lookup, so that the engine looks up a chunk's bridges at once.
+/// bridge_gap: the smaller radius r1 (m) and the gap d = D/R1 of centre distance `dist` (m)
+/// and radius sum `rsum` = ri + rj.
 [[gnu::always_inline]] inline double bridge_gap(double dist, double rsum, double ri, double rj,
                                                 double& r1) {
   r1 = ri < rj ? ri : rj;
@@ -79,11 +80,12 @@ inline double radius_ratio(double ri, double rj) {
 
 /// bridge_settle: given the lookup's status `st` and dimensionless force `f` at gap `gap`,
 /// deletes the bridge beyond rupture, or sets the state's bridge force and returns it in `fc`
-/// (N, attractive along the branch; 0 when the bridge exerts none). A pair whose lookup was
-/// never prepared (its PairPoint is empty, status kOutOfRange, and so is its GapCell) is
-/// prepared here, at the radius ratio r = ratio() >= 1, and looked up again: the first step of
-/// every bridge, and after invalidate_bridge_lookups(). (`ratio` is called only then: the
-/// common path reads no radius.)
+/// (N, attractive along the branch; 0 when the bridge exerts none). A pair whose lookup is not
+/// prepared (its GapCell is empty and its PairPoint's status is not kOk) is prepared here, at
+/// the radius ratio r = ratio() >= 1, and looked up again: the first step of every bridge,
+/// after invalidate_bridge_lookups() (suction or radius change), and, every step, a pair whose
+/// preparation fails (out of the table's range, failed nodes: a counted lookup error).
+/// (`ratio` is called only then: the common path reads no radius.)
 template <class Ratio>
 [[gnu::always_inline]] inline unsigned bridge_settle(
     tables::LookupStatus st, double f, double gap, Ratio ratio, double r1,
@@ -150,7 +152,7 @@ template <class Ratio>
 /// (D <= 0), is deleted beyond the interpolated rupture gap, and otherwise adds the table force
 /// F (attractive, along the branch) to `out`. `point` and `cell` cache the two halves of the table
 /// lookup for this pair (tables::GapCell); the point is prepared when its status is not kOk (first
-/// bridge of the pair, or suction changed). `suction_per_radius` = u_c/γ (1/m), so that s =
+/// bridge of the pair, suction or radius changed). `suction_per_radius` = u_c/γ (1/m), so that s =
 /// suction_per_radius · R1; γ in N/m. Never throws or allocates. (The engine runs the same
 /// operations for several pairs at once: the contacts, with their bridge forces, in SIMD lanes
 /// (contact_lanes.hpp), the bridges' lookups in one batched call.)

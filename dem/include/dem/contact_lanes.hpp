@@ -135,6 +135,16 @@ struct SphereSums {
   Vec3* force;   ///< N, per sphere
   Vec3* torque;  ///< N m, per sphere
   int count;     ///< lanes to add (the others repeat a pair)
+
+  /// Lane l, the pair (i, j): its force on i (N) and the torques on i and j (N m).
+  [[gnu::always_inline]] void operator()(int l, std::uint32_t i, std::uint32_t j, const Vec3& f,
+                                         const Vec3& torque_i, const Vec3& torque_j) const {
+    if (l >= count) return;
+    force[i] += f;
+    torque[i] += torque_i;
+    force[j] -= f;
+    torque[j] += torque_j;
+  }
 };
 
 /// touching_contact() for kWidth<L> sphere pairs: lane l is the pair (i[l], j[l]), first i,
@@ -143,14 +153,15 @@ struct SphereSums {
 /// added along the normal, as detail::bridge_update adds it. The pair's PairForce goes to *o[l]
 /// or, with `sums`, is added to both spheres' force and torque (the engine's list-order sum:
 /// f_i += F, t_i += (r_i - h) M, f_j -= F, t_j += (r_j - h) M). Lanes may repeat a pair (its
-/// results are then written twice, equal; `sums` adds only the first `count` lanes).
-template <class L, bool kBridges = false>
+/// results are then written twice, equal; SphereSums adds only the first `count` lanes). Sums:
+/// SphereSums, or any type with its call operator (a test records the lane order).
+template <class L, bool kBridges = false, class Sums = const SphereSums>
 [[gnu::always_inline]] inline void touching_contacts(const Vec3* x, const Vec3* v, const Vec3* w,
                                                      const double* rad, const std::uint32_t* i,
                                                      const std::uint32_t* j, PairState* const* s,
                                                      PairForce* const* o, const ContactLaw& law,
                                                      double dt, const double* bridge_force,
-                                                     const SphereSums* sums = nullptr) {
+                                                     Sums* sums = nullptr) {
   constexpr int kW = kWidth<L>;
   const Vec3L<L> xi = gather3<L>([&](int l) { return x[i[l]]; });
   const Vec3L<L> xj = gather3<L>([&](int l) { return x[j[l]]; });
@@ -205,13 +216,8 @@ template <class L, bool kBridges = false>
   }
   if (sums) {
     const Vec3L<L> torque_i = ai * moment, torque_j = aj * moment;
-    for (int l = 0; l < sums->count; ++l) {
-      const Vec3 fl = lane(force, l);
-      sums->force[i[l]] += fl;
-      sums->torque[i[l]] += lane(torque_i, l);
-      sums->force[j[l]] -= fl;
-      sums->torque[j[l]] += lane(torque_j, l);
-    }
+    for (int l = 0; l < kW; ++l)
+      (*sums)(l, i[l], j[l], lane(force, l), lane(torque_i, l), lane(torque_j, l));
     return;
   }
   for (int l = 0; l < kW; ++l) {
