@@ -229,21 +229,15 @@ struct PointArrays {
 };
 constexpr std::size_t kBatch = 64;
 
-// force(r, s, d) for 64 points per call (the batched overload), random or
-// coherent points as BM_Force; s/lookup is the time per point.
-void BM_ForceBatched(benchmark::State& state) {
-  const Fixture& f = fixture(static_cast<int>(state.range(0)));
-  const PointArrays a(points(*f.interp, f.grid, state.range(1) != 0));
+// A batched overload on the points of BM_Force/BM_AllFields, 64 per call: lookup(k0) looks up
+// points [k0, k0 + 64) and returns its failures; s/lookup is the time per point.
+template <class Lookup>
+void batched_loop(benchmark::State& state, const Fixture& f, const PointArrays& a, Lookup lookup) {
   const std::size_t n = a.r.size();
-  std::vector<double> force(n);
-  std::vector<LookupStatus> status(n);
   std::size_t k0 = 0;
   int failures = 0;
   for (auto _ : state) {
-    f.interp->force(static_cast<int>(kBatch), a.r.data() + k0, a.s.data() + k0, a.d.data() + k0,
-                    force.data() + k0, status.data() + k0);
-    failures += status[k0] != LookupStatus::kOk;
-    benchmark::DoNotOptimize(force.data() + k0);
+    failures += lookup(k0);
     k0 = (k0 + kBatch) & (n - 1);
   }
   if (failures > 0) state.SkipWithError("lookups failed");
@@ -251,27 +245,36 @@ void BM_ForceBatched(benchmark::State& state) {
   set_time_per_lookup(state, kBatch);
 }
 
+// force(r, s, d) for 64 points per call (the batched overload), random or
+// coherent points as BM_Force.
+void BM_ForceBatched(benchmark::State& state) {
+  const Fixture& f = fixture(static_cast<int>(state.range(0)));
+  const PointArrays a(points(*f.interp, f.grid, state.range(1) != 0));
+  std::vector<double> force(a.r.size());
+  std::vector<LookupStatus> status(a.r.size());
+  batched_loop(state, f, a, [&](std::size_t k0) {
+    f.interp->force(static_cast<int>(kBatch), a.r.data() + k0, a.s.data() + k0, a.d.data() + k0,
+                    force.data() + k0, status.data() + k0);
+    benchmark::DoNotOptimize(force.data() + k0);
+    return status[k0] != LookupStatus::kOk ? 1 : 0;
+  });
+}
+
 // All fields for 64 points per call (lookup(n, r, s, d, mask, ...)), the points of
-// BM_AllFields, into one buffer of 64 as BM_AllFields reuses one BridgeQuantities; s/lookup is
-// the time per point.
+// BM_AllFields, into one buffer of 64 as BM_AllFields reuses one BridgeQuantities.
 void BM_AllFieldsBatched(benchmark::State& state) {
   const Fixture& f = fixture(static_cast<int>(state.range(0)));
   const PointArrays a(points(*f.interp, f.grid, state.range(1) != 0));
-  const std::size_t n = a.r.size();
   std::vector<BridgeQuantities> q(kBatch);
   std::vector<LookupStatus> status(kBatch);
-  std::size_t k0 = 0;
-  int failures = 0;
-  for (auto _ : state) {
+  batched_loop(state, f, a, [&](std::size_t k0) {
     f.interp->lookup(static_cast<int>(kBatch), a.r.data() + k0, a.s.data() + k0, a.d.data() + k0,
                      f.interp->fields(), q.data(), status.data());
-    for (LookupStatus st : status) failures += st != LookupStatus::kOk;
     benchmark::DoNotOptimize(q.data());
-    k0 = (k0 + kBatch) & (n - 1);
-  }
-  if (failures > 0) state.SkipWithError("lookups failed");
-  set_counters(state, f);
-  set_time_per_lookup(state, kBatch);
+    int failures = 0;
+    for (LookupStatus st : status) failures += st != LookupStatus::kOk;
+    return failures;
+  });
 }
 
 // A DEM's bridges: 16,384 pairs at fixed (r, s), each with its PairPoint and

@@ -490,7 +490,8 @@ template <bool kWet, class L>
   // Wet: every touching pair has a bridge (it forms at contact); a bridge may also join spheres
   // apart.
   std::uint32_t bridged[kChunk];    // slots of the pairs with a bridge, and per bridge:
-  std::uint32_t separated[kChunk];  // the bridges whose spheres do not touch
+  std::uint32_t separated[kChunk];  // the bridges whose spheres do not touch, and their
+  Vec3 separated_n[kChunk];         // unit normals i -> j
   double bridge_d[kChunk];          // gap D/R1
   double bridge_r1[kChunk];         // R1, m
   double bridge_f[kChunk];          // table force F/(γ R1)
@@ -599,7 +600,8 @@ template <bool kWet, class L>
         continue;
       }
       const double rsum = rad[i] + rad[j];
-      const double dist2 = norm2(x[j] - x[i]);
+      const Vec3 d = x[j] - x[i];
+      const double dist2 = norm2(d);
       const bool touch = dist2 < rsum * rsum;
       bool bridge = false;
       if constexpr (kWet) {
@@ -610,8 +612,13 @@ template <bool kWet, class L>
           ++created;
         }
         if (bridge) {
+          const double dist = std::sqrt(dist2);
           bridge_d[n_bridged] =
-              detail::bridge_gap(std::sqrt(dist2), rsum, rad[i], rad[j], bridge_r1[n_bridged]);
+              detail::bridge_gap(dist, rsum, rad[i], rad[j], bridge_r1[n_bridged]);
+          if (!touch) {  // the normal of sphere_sphere_wet, for the bridge's force alone
+            separated[n_separated] = n_bridged;
+            separated_n[n_separated++] = (1.0 / dist) * d;
+          }
           bridge_pair[n_bridged] = points + k;
           bridge_cell[n_bridged] = cells + k;
           bridged[n_bridged++] = slot;
@@ -627,10 +634,7 @@ template <bool kWet, class L>
           st[k].shear_force = Vec3{};
           st[k].normal_force = 0.0;
         }
-        if (bridge) {
-          out[slot] = PairForce{};
-          separated[n_separated++] = n_bridged - 1;
-        }
+        if (bridge) out[slot] = PairForce{};
       }
     }
     // Bridges (gaps from the classification): the chunk's lookups in one call (overlapped, in
@@ -646,12 +650,10 @@ template <bool kWet, class L>
                                       bridge_r1[b], *table, suction_per_radius, gamma, st[k],
                                       points[k], cells[k], slot_bridge_force[slot]));
         }
-        // Apart, the bridge's force alone, along the normal of sphere_sphere_wet.
+        // Apart, the bridge's force alone.
         for (std::uint32_t q = 0; q < n_separated; ++q) {
-          const std::uint32_t slot = bridged[separated[q]], k = k0 + slot;
-          const Vec3 d = x[second[k]] - x[first[k]];
-          const Vec3 n = (1.0 / std::sqrt(norm2(d))) * d;
-          out[slot].force += slot_bridge_force[slot] * n;
+          const std::uint32_t slot = bridged[separated[q]];
+          out[slot].force += slot_bridge_force[slot] * separated_n[q];
         }
       }
     }
