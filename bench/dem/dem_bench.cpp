@@ -9,6 +9,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -32,7 +33,13 @@ Simulation prepare_packing(std::size_t n) {
       std::filesystem::path(DEM_BENCH_CACHE) / ("packing_" + std::to_string(n) + ".state");
   if (std::filesystem::exists(cache)) {
     std::ifstream in(cache, std::ios::binary);
-    return Simulation::load(in);
+    Simulation sim = Simulation::load(in);
+    // Packings cached before generate_cloud's locality order: renumbered as a new one would be
+    // (a no-op for those, up to spheres that changed cells during the compression).
+    const auto& r = sim.particles().radius;
+    sim.reorder_particles(
+        dem::locality_order(sim.particles().position, 2.0 * *std::max_element(r.begin(), r.end())));
+    return sim;
   }
   dem::CloudSpec spec;
   spec.count = n;

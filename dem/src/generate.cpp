@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <numeric>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -71,22 +70,46 @@ Particles generate_cloud(const CloudSpec& spec, Box& box) {
                                std::to_string(spec.count) +
                                " in the cloud: lower the cloud solid fraction");
   }
-  // Cell order (z, y, x) keeps neighbours close in memory for the force loop.
-  std::vector<std::size_t> order(spec.count);
-  std::iota(order.begin(), order.end(), 0);
-  auto key = [&](std::size_t p) {
-    return coord(pos[p].x) +
-           nc * (coord(pos[p].y) + static_cast<std::size_t>(nc) * coord(pos[p].z));
-  };
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
   Particles particles;
-  for (const std::size_t p : order) particles.add(pos[p], radius[p], spec.density);
+  for (const std::uint32_t p : locality_order(pos, cell))
+    particles.add(pos[p], radius[p], spec.density);
   for (int w = 0; w < 6; ++w) {
     box.walls[w] = Wall{};
     box.walls[w].position = (w % 2) ? side : 0.0;
   }
   return particles;
+}
+
+std::vector<std::uint32_t> locality_order(const std::vector<Vec3>& position, double cell) {
+  if (!(cell > 0.0) || !std::isfinite(cell))
+    throw std::invalid_argument("locality_order: cell width must be finite and > 0");
+  const std::size_t n = position.size();
+  if (n >= (std::size_t{1} << 32)) throw std::invalid_argument("locality_order: too many spheres");
+  Vec3 lo{0.0, 0.0, 0.0};
+  if (n > 0) lo = position[0];
+  for (const Vec3& x : position)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], x[k]);
+  struct Key {
+    std::uint64_t major, minor;  // (slab, z), (y, x)
+    std::uint32_t index;
+  };
+  std::vector<Key> keys(n);
+  for (std::size_t p = 0; p < n; ++p) {
+    std::uint64_t c[3];
+    for (int k = 0; k < 3; ++k) {
+      const double u = (position[p][k] - lo[k]) / cell;
+      if (!(u < 0x1p31)) throw std::invalid_argument("locality_order: non-finite position");
+      c[k] = static_cast<std::uint64_t>(u);
+    }
+    keys[p] = {(c[0] / kLocalityTileCells) << 32 | c[2], c[1] << 32 | c[0] % kLocalityTileCells,
+               static_cast<std::uint32_t>(p)};
+  }
+  std::stable_sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+    return a.major != b.major ? a.major < b.major : a.minor < b.minor;
+  });
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t p = 0; p < n; ++p) order[p] = keys[p].index;
+  return order;
 }
 
 }  // namespace dem

@@ -310,6 +310,87 @@ void Simulation::index_interactions_() {
   planned_threads_ = 0;  // the thread plan depends on the lists
 }
 
+void Simulation::reorder_particles(const std::vector<std::uint32_t>& order) {
+  const std::size_t n = particles_.size();
+  if (order.size() != n)
+    throw std::invalid_argument("reorder_particles: order has " + std::to_string(order.size()) +
+                                " entries for " + std::to_string(n) + " spheres");
+  std::vector<std::uint32_t> rank(n, 0xffffffffu);  // rank[old] = new
+  for (std::size_t k = 0; k < n; ++k) {
+    if (order[k] >= n || rank[order[k]] != 0xffffffffu)
+      throw std::invalid_argument("reorder_particles: order is not a permutation of 0.." +
+                                  std::to_string(n - 1));
+    rank[order[k]] = static_cast<std::uint32_t>(k);
+  }
+  auto permute = [&](auto& v) {
+    if (v.size() != n) return;  // derived data not made yet
+    auto old = v;
+    for (std::size_t k = 0; k < n; ++k) v[k] = old[order[k]];
+  };
+  Particles& p = particles_;
+  permute(p.position);
+  permute(p.velocity);
+  permute(p.angular_velocity);
+  permute(p.force);
+  permute(p.torque);
+  permute(p.radius);
+  permute(p.mass);
+  permute(p.inertia);
+  permute(reference_position_);
+  permute(inv_mass_);
+  permute(inv_inertia_);
+
+  // Pairs keep first < second: a pair whose spheres swap ranks is seen from the other side, its
+  // shear force (on the first body) and normal (first -> second) negated, exactly. Then the
+  // lists are sorted again, as the force loop and the rebuild merge require.
+  Interactions& in = inter_;
+  const std::size_t np = in.first.size();
+  std::vector<std::uint64_t> key(np);
+  for (std::size_t k = 0; k < np; ++k) {
+    std::uint32_t a = rank[in.first[k]], b = rank[in.second[k]];
+    if (a > b) {
+      std::swap(a, b);
+      in.state[k].shear_force = -in.state[k].shear_force;
+      in.state[k].normal = -in.state[k].normal;
+    }
+    key[k] = std::uint64_t{a} << 32 | b;
+  }
+  std::vector<std::uint32_t> by_key(np);
+  for (std::size_t k = 0; k < np; ++k) by_key[k] = static_cast<std::uint32_t>(k);
+  std::sort(by_key.begin(), by_key.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  const std::vector<PairState> old_state = in.state;
+  for (std::size_t k = 0; k < np; ++k) {
+    in.first[k] = static_cast<std::uint32_t>(key[by_key[k]] >> 32);
+    in.second[k] = static_cast<std::uint32_t>(key[by_key[k]]);
+    in.state[k] = old_state[by_key[k]];
+  }
+  // Wall entries, sorted by (particle, wall) again.
+  const std::size_t nwall = in.wall_particle.size();
+  std::vector<std::uint32_t> by_wall(nwall);
+  for (std::size_t e = 0; e < nwall; ++e) by_wall[e] = static_cast<std::uint32_t>(e);
+  auto wall_key = [&](std::uint32_t e) {
+    return std::uint64_t{rank[in.wall_particle[e]]} << 3 | in.wall_index[e];
+  };
+  std::sort(by_wall.begin(), by_wall.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return wall_key(a) < wall_key(b); });
+  const std::vector<std::uint32_t> old_particle = in.wall_particle;
+  const std::vector<std::uint8_t> old_index = in.wall_index;
+  const std::vector<PairState> old_wall_state = in.wall_state;
+  const std::vector<PairForce> old_out = in.wall_out;
+  for (std::size_t e = 0; e < nwall; ++e) {
+    const std::uint32_t o = by_wall[e];
+    in.wall_particle[e] = rank[old_particle[o]];
+    in.wall_index[e] = old_index[o];
+    in.wall_state[e] = old_wall_state[o];
+    in.wall_out[e] = old_out[o];
+  }
+  // The cached bridge lookups are derived data: prepared again at the next step.
+  in.bridge_point.clear();
+  in.bridge_cell.clear();
+  index_interactions_();
+}
+
 void Simulation::plan_threads_(int threads) {
   const std::size_t n = particles_.size();
   const std::uint32_t* po = inter_.pair_offset.data();

@@ -4,10 +4,14 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <numeric>
+#include <random>
 #include <sstream>
 
+#include "dem/generate.hpp"
 #include "dem/measure.hpp"
 #include "dem/simulation.hpp"
 #include "test_util.hpp"
@@ -275,6 +279,82 @@ TEST(Engine, RestoredStateContinuesBitIdentically) {
   resumed.run(1500);
   EXPECT_EQ(resumed.step_count(), whole.step_count());
   EXPECT_EQ(test::state_bytes(resumed), test::state_bytes(whole));
+}
+
+// A sheared, servo-compressed packing renumbered at random runs on as the same system: every
+// sphere follows its unrenumbered twin (only the summation order differs, so the two drift
+// apart by rounding alone), and the inverse renumbering restores the state byte for byte.
+TEST(Engine, ReorderedParticlesRunAsTheSameSystem) {
+  Simulation a = test::random_gas(500, 0.3, 0.5, 0.05, 0.3, 0.1, 5);
+  for (Wall& wl : a.mutable_box().walls) {
+    wl.mode = WallMode::kStress;
+    wl.target_stress = 50e3;
+    wl.max_speed = 0.5;
+  }
+  a.run(1500);
+  std::size_t contacts = 0, walls = 0;
+  for (const PairState& st : a.interactions().state) contacts += st.in_contact();
+  for (const PairState& st : a.interactions().wall_state) walls += st.in_contact();
+  ASSERT_GT(contacts, 500u);
+  ASSERT_GT(walls, 20u);
+
+  const std::size_t n = a.particles().size();
+  std::vector<std::uint32_t> order(n), inverse(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::shuffle(order.begin(), order.end(), std::mt19937_64(3));
+  for (std::size_t k = 0; k < n; ++k) inverse[order[k]] = static_cast<std::uint32_t>(k);
+  Simulation b = a;
+  b.reorder_particles(order);
+  Simulation back = b;
+  back.reorder_particles(inverse);
+  EXPECT_EQ(test::state_bytes(back), test::state_bytes(a));
+
+  const std::vector<Vec3> x0 = a.particles().position;
+  a.run(300);
+  b.run(300);
+  double moved = 0.0, apart = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t p = order[k];
+    moved = std::max(moved, norm(a.particles().position[p] - x0[p]));
+    apart = std::max(apart, norm(b.particles().position[k] - a.particles().position[p]));
+  }
+  ASSERT_GT(moved, 1e-3 * a.particles().radius[0]);
+  // Rounding differences after 300 steps stay tiny against the motion (measured 2e-11); a pair
+  // history not mirrored when its spheres swap ranks moves them by about the motion itself.
+  EXPECT_LT(apart, 1e-9 * moved);
+  EXPECT_NEAR(b.box().walls[1].position, a.box().walls[1].position, 1e-9 * moved);
+}
+
+TEST(Engine, ReorderRejectsWhatIsNotAPermutation) {
+  Simulation sim = test::random_gas(20, 0.2, 0.5, 0.05, 0.3, 0.1);
+  std::vector<std::uint32_t> order(20);
+  std::iota(order.begin(), order.end(), 0u);
+  order[3] = 4;  // 4 twice, 3 missing
+  EXPECT_THROW(sim.reorder_particles(order), std::invalid_argument);
+  order[3] = 20;  // out of range
+  EXPECT_THROW(sim.reorder_particles(order), std::invalid_argument);
+  order.pop_back();
+  EXPECT_THROW(sim.reorder_particles(order), std::invalid_argument);
+}
+
+// Slabs of kLocalityTileCells cells along x, one after the other, each in (z, y, x) cell order.
+TEST(Locality, OrdersSlabsThenLayersThenRowsThenCells) {
+  const double cell = 2.0;
+  auto at = [&](int cx, int cy, int cz) {
+    return Vec3{(cx + 0.5) * cell, (cy + 0.5) * cell, (cz + 0.5) * cell};
+  };
+  const int t = kLocalityTileCells;
+  const std::vector<Vec3> position = {
+      at(t, 0, 0),      // 0: second slab
+      at(0, 0, 1),      // 1: first slab, layer 1
+      at(t - 1, 0, 0),  // 2: first slab, layer 0, row 0, last cell
+      at(0, 1, 0),      // 3: first slab, layer 0, row 1
+      at(0, 0, 0),      // 4: first slab, layer 0, row 0, first cell
+      at(0, 0, 0),      // 5: same cell as 4, after it (stable)
+  };
+  const std::vector<std::uint32_t> expected = {4, 5, 2, 3, 1, 0};
+  EXPECT_EQ(locality_order(position, cell), expected);
+  EXPECT_THROW(locality_order(position, 0.0), std::invalid_argument);
 }
 
 TEST(Engine, LoadRejectsForeignData) {

@@ -2,6 +2,7 @@
 // Sample generation: a seeded random loose cloud of non-overlapping spheres in a cubic box.
 
 #include <cstdint>
+#include <vector>
 
 #include "dem/model.hpp"
 
@@ -17,9 +18,20 @@ struct CloudSpec {
 };
 
 /// Places the spheres at random without overlap (random sequential addition, reproducible for a
-/// seed on any platform), then orders them along a cell grid for memory locality. The walls of
+/// seed on any platform), then orders them for memory locality (locality_order, cells one
+/// maximum diameter wide). The walls of
 /// `box` are set to the cube faces, at rest and position controlled.
 /// Throws std::runtime_error if the cloud is too dense to place.
 Particles generate_cloud(const CloudSpec& spec, Box& box);
+
+/// A memory order of spheres for the force pass: order[new index] = old index. Cells `cell` (m,
+/// > 0) wide are grouped into slabs kLocalityTileCells cells thick along x; the slabs come one
+/// after the other, each in (z, y, x) cell order, spheres of one cell in their old order. A
+/// sphere is touched as the partner of its neighbours one z-layer below, then as its own; in
+/// (z, y, x) order over the whole box the pass streams a whole layer of the box in between,
+/// within one slab only the slab's part of it (at 100k spheres +27 % M particle-steps/s, at
+/// 20k +5 %; Morton order gains nothing). Stable: positions sharing cells keep their order.
+std::vector<std::uint32_t> locality_order(const std::vector<Vec3>& position, double cell);
+inline constexpr int kLocalityTileCells = 16;
 
 }  // namespace dem

@@ -81,6 +81,12 @@ class Simulation {
     particles_changed_ = true;  // masses or radii may change (the bridge lookups are redone)
     return particles_;
   }
+  /// Renumbers the spheres: sphere `order[k]` becomes sphere k (a permutation of 0..n-1, e.g.
+  /// locality_order()). Everything moves with them (contact and bridge histories, wall entries,
+  /// Verlet references; a pair's history is mirrored when its two spheres swap ranks), so the
+  /// run goes on as the same physical system, with only the summation order of the forces
+  /// changed. Throws std::invalid_argument if `order` is not such a permutation.
+  void reorder_particles(const std::vector<std::uint32_t>& order);
   const Box& box() const { return box_; }
   Box& mutable_box() { return box_; }
   const ContactLaw& law() const { return law_; }
