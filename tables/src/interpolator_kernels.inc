@@ -1120,9 +1120,43 @@ TABLES_HOT bool gap_half4(const detail::LookupData& t, GapCell* const* cells, co
 }
 #endif
 
-/// force_at(pair, cell) for n pairs: the lanes' gap halves one after the other
-/// (independent: they overlap in the core), then their exps in SIMD lanes
-/// (exp_lanes: the scalar exp's bits). Same results as n single lookups.
+#if TABLES_KERNELS_AVX512
+/// gap_half4 on 8 lanes (zmm): per lane the same operations, so the same bits. Writes x[0..7]
+/// and returns true, or writes nothing and returns false.
+TABLES_HOT bool gap_half8(const detail::LookupData& t, GapCell* const* cells, const double* d,
+                          double* x) noexcept {
+  int any_empty = 0;
+  for (int l = 0; l < 8; ++l) any_empty |= cells[l]->base;
+  if (any_empty < 0) return false;
+  auto lanes = [&](double GapCell::*member) {
+    return _mm512_setr_pd(cells[0]->*member, cells[1]->*member, cells[2]->*member,
+                          cells[3]->*member, cells[4]->*member, cells[5]->*member,
+                          cells[6]->*member, cells[7]->*member);
+  };
+  int base[8];
+  __m512d tv;
+  if (!locate_gap8(t, lanes(&GapCell::rupture_gap), lanes(&GapCell::span),
+                   lanes(&GapCell::gap_scale), d, base, tv))
+    return false;
+  for (int l = 0; l < 8; ++l)
+    if (base[l] != cells[l]->base) return false;
+  __m512d w[4];
+  lagrange4_lanes(tv, w);
+  // Columns of cells l and l + 4 side by side, then lanes = cells: h[j] = column[j] of each.
+  __m512d columns[4], h[4];
+  for (int l = 0; l < 4; ++l)
+    columns[l] = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(cells[l]->column)),
+                                    _mm256_loadu_pd(cells[l + 4]->column), 1);
+  transpose4_halves(columns, h);
+  _mm512_storeu_pd(x, fused_pair_sum(w[0], h[0], w[1], h[1], w[2], h[2], w[3], h[3]));
+  return true;
+}
+#endif
+
+/// force_at(pair, cell) for n pairs: the gap halves of groups of 8 (AVX-512) or 4 (AVX2) cells
+/// that are all the common case in lanes, the others one after the other (independent: they
+/// overlap in the core), then their exps in SIMD lanes (exp_lanes: the scalar exp's bits). Same
+/// results as n single lookups.
 TABLES_HOT void force_batch(const detail::LookupData& t, int n, const PairPoint* const* pairs,
                             GapCell* const* cells, const double* d, double* force,
                             LookupStatus* status) noexcept {
@@ -1133,7 +1167,20 @@ TABLES_HOT void force_batch(const detail::LookupData& t, int n, const PairPoint*
 #if TABLES_KERNELS_AVX2
     int scalar_end = 0;  // lanes below it go one by one (their group of 4 was not common)
 #endif
+#if TABLES_KERNELS_AVX512
+    int narrow_end = 0;  // lanes below it go by 4 (their group of 8 was not common)
+#endif
     for (int l = 0; l < m; ++l) {
+#if TABLES_KERNELS_AVX512
+      if (l >= narrow_end && l + 8 <= m && !t.w_base.empty()) {
+        if (gap_half8(t, cells + k0 + l, d + k0 + l, x + l)) {
+          for (int j = 0; j < 8; ++j) status[k0 + l + j] = LookupStatus::kOk;
+          l += 7;
+          continue;
+        }
+        narrow_end = l + 8;
+      }
+#endif
 #if TABLES_KERNELS_AVX2
       if (l >= scalar_end && l + 4 <= m && !t.w_base.empty()) {
         if (gap_half4(t, cells + k0 + l, d + k0 + l, x + l)) {

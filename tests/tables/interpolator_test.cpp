@@ -388,8 +388,13 @@ TEST(Interpolator, GapCellAgreesBitForBitAlongTrajectories) {
 }
 
 // The batched form on 37 pairs (two blocks and a tail; one pair out of range)
-// whose gaps follow different trajectories: the single lookups' bits and statuses.
-TEST(Interpolator, BatchedForcesAgreeBitForBit) {
+// whose gaps follow different trajectories: the single lookups' bits and statuses. Wide
+// swings cross w cells and rupture often (groups of cells mix every case); slow ones stay in
+// their cells, as most DEM bridges do (whole groups of 8 and 4 take the lanes).
+class BatchedForces : public ::testing::TestWithParam<double> {};
+
+TEST_P(BatchedForces, AgreeBitForBitWithSingleLookups) {
+  const double swing = GetParam();  // amplitude of the gap trajectories, fraction of the span
   const TableGrid grid = test::small_grid();
   const Interpolator interp(synthetic::make_table(grid));
   const auto samples = test::random_samples(grid, 36, 0.05);
@@ -411,7 +416,7 @@ TEST(Interpolator, BatchedForcesAgreeBitForBit) {
     for (int k = 0; k < n; ++k) {
       const PairPoint& p = pairs[k];
       const double mid = k < n - 1 ? p.rupture_gap - 0.5 * p.span : 0.0;
-      const double amp = k < n - 1 ? 0.6 * p.span : 0.1;
+      const double amp = k < n - 1 ? swing * p.span : 0.1;
       d[k] = mid + amp * std::sin(0.05 * step * (1.0 + 0.1 * k) + k);
     }
     interp.force(n, pair_ptr.data(), cell_ptr.data(), d.data(), f.data(), st.data());
@@ -422,12 +427,18 @@ TEST(Interpolator, BatchedForcesAgreeBitForBit) {
       ++seen[static_cast<int>(st[k])];
     }
   }
-  // All of ok, beyond rupture, below the deepest gap and out of range occurred.
   EXPECT_GT(seen[static_cast<int>(LookupStatus::kOk)], 1000);
-  EXPECT_GT(seen[static_cast<int>(LookupStatus::kNoBridge)], 100);
-  EXPECT_GT(seen[static_cast<int>(LookupStatus::kGapBelowRange)], 100);
   EXPECT_EQ(seen[static_cast<int>(LookupStatus::kOutOfRange)], 300);
+  if (swing > 0.5) {  // beyond rupture and below the deepest gap occurred too
+    EXPECT_GT(seen[static_cast<int>(LookupStatus::kNoBridge)], 100);
+    EXPECT_GT(seen[static_cast<int>(LookupStatus::kGapBelowRange)], 100);
+  }
 }
+
+INSTANTIATE_TEST_SUITE_P(Swings, BatchedForces, ::testing::Values(0.6, 0.002),
+                         [](const ::testing::TestParamInfo<double>& swing) {
+                           return swing.param > 0.5 ? "Wide" : "Slow";
+                         });
 
 // Batched (r, s, d) lookups against single ones, bit for bit and status for status, on tables
 // and slices of every shape the lane code distinguishes (linear or log axes, log offsets 0 and
