@@ -31,15 +31,17 @@ using dem::Simulation;
 Simulation prepare_packing(std::size_t n) {
   const std::filesystem::path cache =
       std::filesystem::path(DEM_BENCH_CACHE) / ("packing_" + std::to_string(n) + ".state");
-  if (std::filesystem::exists(cache)) {
-    std::ifstream in(cache, std::ios::binary);
-    Simulation sim = Simulation::load(in);
-    // Packings cached before generate_cloud's locality order: renumbered as a new one would be
-    // (a no-op for those, up to spheres that changed cells during the compression).
+  // Every packing is timed in the locality order of its compressed positions (cells one
+  // maximum diameter wide), whether it was just prepared or cached, by this or an older build.
+  auto renumbered = [](Simulation sim) {
     const auto& r = sim.particles().radius;
     sim.reorder_particles(
         dem::locality_order(sim.particles().position, 2.0 * *std::max_element(r.begin(), r.end())));
     return sim;
+  };
+  if (std::filesystem::exists(cache)) {
+    std::ifstream in(cache, std::ios::binary);
+    return renumbered(Simulation::load(in));
   }
   dem::CloudSpec spec;
   spec.count = n;
@@ -76,7 +78,7 @@ Simulation prepare_packing(std::size_t n) {
   }
   std::ofstream out(cache, std::ios::binary);
   sim.save(out);
-  return sim;
+  return renumbered(std::move(sim));
 }
 
 Simulation& packing(std::size_t n) {

@@ -98,7 +98,10 @@ std::vector<std::uint32_t> locality_order(const std::vector<Vec3>& position, dou
     std::uint64_t c[3];
     for (int k = 0; k < 3; ++k) {
       const double u = (position[p][k] - lo[k]) / cell;
-      if (!(u < 0x1p31)) throw std::invalid_argument("locality_order: non-finite position");
+      if (!(u < 0x1p31))
+        throw std::invalid_argument(
+            "locality_order: position not finite, or 2^31 cells or more from the lowest (is "
+            "the cell width in metres?)");
       c[k] = static_cast<std::uint64_t>(u);
     }
     keys[p] = {(c[0] / kLocalityTileCells) << 32 | c[2], c[1] << 32 | c[0] % kLocalityTileCells,

@@ -322,12 +322,14 @@ void Simulation::reorder_particles(const std::vector<std::uint32_t>& order) {
                                   std::to_string(n - 1));
     rank[order[k]] = static_cast<std::uint32_t>(k);
   }
+  Particles& p = particles_;
+  if (p.velocity.size() != n || p.angular_velocity.size() != n || p.force.size() != n ||
+      p.torque.size() != n || p.radius.size() != n || p.mass.size() != n || p.inertia.size() != n)
+    throw std::invalid_argument("reorder_particles: particle arrays differ in length");
   auto permute = [&](auto& v) {
-    if (v.size() != n) return;  // derived data not made yet
     auto old = v;
     for (std::size_t k = 0; k < n; ++k) v[k] = old[order[k]];
   };
-  Particles& p = particles_;
   permute(p.position);
   permute(p.velocity);
   permute(p.angular_velocity);
@@ -336,9 +338,10 @@ void Simulation::reorder_particles(const std::vector<std::uint32_t>& order) {
   permute(p.radius);
   permute(p.mass);
   permute(p.inertia);
-  permute(reference_position_);
-  permute(inv_mass_);
-  permute(inv_inertia_);
+  // Derived arrays, once made (before the first step they are empty).
+  if (reference_position_.size() == n) permute(reference_position_);
+  if (inv_mass_.size() == n) permute(inv_mass_);
+  if (inv_inertia_.size() == n) permute(inv_inertia_);
 
   // Pairs keep first < second: a pair whose spheres swap ranks is seen from the other side, its
   // shear force (on the first body) and normal (first -> second) negated, exactly. Then the

@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <random>
 #include <sstream>
 #include <string>
 
@@ -598,6 +599,42 @@ TEST_F(Wet, RunsAreBitIdenticalAcrossThreadCountsAndSaveRestore) {
   EXPECT_TRUE(test::same_motion(one, restored));
   EXPECT_EQ(test::state_bytes(one), test::state_bytes(restored));
   EXPECT_GT(one.capillary_counters().ruptured, 0);
+}
+
+// A wet packing renumbered at random (Simulation::reorder_particles) runs on as the same system
+// while bridges stretch, break and form: the renumbered bridges (states mirrored, lookups
+// prepared again) give every sphere its twin's motion up to rounding, and the same events.
+TEST_F(Wet, RenumberedBridgesRunAsTheSameSystem) {
+  Simulation a = wet_packing();
+  blow_apart(a);
+  a.run(20);
+  const std::size_t n = a.particles().size();
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = static_cast<std::uint32_t>(k);
+  std::shuffle(order.begin(), order.end(), std::mt19937_64(5));
+  Simulation b = a;
+  b.reorder_particles(order);
+  EXPECT_EQ(test::renumbering_difference(a, b, order), "");
+  std::size_t bridges = 0;
+  for (const PairState& st : b.interactions().state) bridges += st.has_bridge();
+  ASSERT_GT(bridges, n);
+  const std::vector<Vec3> x0 = a.particles().position;
+  a.reset_capillary_counters();
+  b.reset_capillary_counters();
+  a.run(200);
+  b.run(200);
+  double moved = 0.0, apart = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t p = order[k];
+    moved = std::max(moved, norm(a.particles().position[p] - x0[p]));
+    apart = std::max(apart, norm(b.particles().position[k] - a.particles().position[p]));
+  }
+  ASSERT_GT(moved, 0.0);
+  EXPECT_LT(apart, 1e-9 * moved);  // rounding alone: see the dry Engine test
+  EXPECT_GT(a.capillary_counters().ruptured, 0);
+  EXPECT_EQ(b.capillary_counters().ruptured, a.capillary_counters().ruptured);
+  EXPECT_EQ(b.capillary_counters().created, a.capillary_counters().created);
+  EXPECT_EQ(b.capillary_counters().lookup_errors, a.capillary_counters().lookup_errors);
 }
 
 // The AVX2 particle pass (4 contacts per instruction, chosen at run time) and the baseline one

@@ -305,13 +305,19 @@ TEST(Engine, ReorderedParticlesRunAsTheSameSystem) {
   for (std::size_t k = 0; k < n; ++k) inverse[order[k]] = static_cast<std::uint32_t>(k);
   Simulation b = a;
   b.reorder_particles(order);
+  EXPECT_EQ(test::renumbering_difference(a, b, order), "");
   Simulation back = b;
   back.reorder_particles(inverse);
   EXPECT_EQ(test::state_bytes(back), test::state_bytes(a));
 
   const std::vector<Vec3> x0 = a.particles().position;
-  a.run(300);
-  b.run(300);
+  // The Verlet references moved with the spheres: the lists are rebuilt at the same steps (with
+  // stale ones, at the second step already).
+  for (int k = 0; k < 300; ++k) {
+    a.step();
+    b.step();
+    ASSERT_EQ(b.timings().rebuilds, a.timings().rebuilds) << "step " << k;
+  }
   double moved = 0.0, apart = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t p = order[k];

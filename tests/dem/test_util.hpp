@@ -3,12 +3,15 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "dem/generate.hpp"
 #include "dem/simulation.hpp"
@@ -73,6 +76,65 @@ inline bool same_motion(const Simulation& a, const Simulation& b) {
   };
   return eq(pa.position, pb.position) && eq(pa.velocity, pb.velocity) &&
          eq(pa.angular_velocity, pb.angular_velocity);
+}
+
+/// The first difference between `b` and a renumbering of `a` (sphere order[k] of a is sphere k
+/// of b), or "" if there is none: spheres, pair states (mirrored where a pair's spheres swapped
+/// ranks: shear force and normal negated) and wall entries, all bit for bit, and b's lists in
+/// their sorted order with first < second.
+inline std::string renumbering_difference(const Simulation& a, const Simulation& b,
+                                          const std::vector<std::uint32_t>& order) {
+  auto same = [](const auto& x, const auto& y) { return std::memcmp(&x, &y, sizeof x) == 0; };
+  const Particles &pa = a.particles(), &pb = b.particles();
+  const std::size_t n = pa.size();
+  if (pb.size() != n || order.size() != n) return "sphere count";
+  std::vector<std::uint32_t> rank(n);
+  for (std::size_t k = 0; k < n; ++k) rank[order[k]] = static_cast<std::uint32_t>(k);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t o = order[k];
+    if (!same(pa.position[o], pb.position[k]) || !same(pa.velocity[o], pb.velocity[k]) ||
+        !same(pa.angular_velocity[o], pb.angular_velocity[k]) || !same(pa.force[o], pb.force[k]) ||
+        !same(pa.torque[o], pb.torque[k]) || !same(pa.radius[o], pb.radius[k]) ||
+        !same(pa.mass[o], pb.mass[k]) || !same(pa.inertia[o], pb.inertia[k]))
+      return "sphere " + std::to_string(k);
+  }
+  const Interactions &ia = a.interactions(), &ib = b.interactions();
+  const std::size_t np = ia.first.size();
+  if (ib.first.size() != np || ib.state.size() != np) return "pair count";
+  std::vector<std::uint64_t> keys(np);
+  for (std::size_t k = 0; k < np; ++k) {
+    keys[k] = std::uint64_t{ib.first[k]} << 32 | ib.second[k];
+    if (ib.first[k] >= ib.second[k] || (k > 0 && keys[k] <= keys[k - 1]))
+      return "pair list order at " + std::to_string(k);
+  }
+  for (std::size_t k = 0; k < np; ++k) {
+    std::uint32_t i = rank[ia.first[k]], j = rank[ia.second[k]];
+    PairState expected = ia.state[k];
+    if (i > j) {
+      std::swap(i, j);
+      expected.shear_force = -expected.shear_force;
+      expected.normal = -expected.normal;
+    }
+    const auto at = std::lower_bound(keys.begin(), keys.end(), std::uint64_t{i} << 32 | j);
+    if (at == keys.end() || *at != (std::uint64_t{i} << 32 | j))
+      return "pair " + std::to_string(k) + " missing";
+    if (!same(expected, ib.state[at - keys.begin()])) return "pair state " + std::to_string(k);
+  }
+  const std::size_t nw = ia.wall_particle.size();
+  if (ib.wall_particle.size() != nw) return "wall entry count";
+  for (std::size_t e = 0; e < nw; ++e) {
+    std::size_t f = 0;
+    while (f < nw && !(ib.wall_particle[f] == rank[ia.wall_particle[e]] &&
+                       ib.wall_index[f] == ia.wall_index[e]))
+      ++f;
+    if (f == nw) return "wall entry " + std::to_string(e) + " missing";
+    if (!same(ia.wall_state[e], ib.wall_state[f]) || !same(ia.wall_out[e], ib.wall_out[f]))
+      return "wall entry " + std::to_string(e);
+    if (f > 0 && (std::uint64_t{ib.wall_particle[f - 1]} << 3 | ib.wall_index[f - 1]) >=
+                     (std::uint64_t{ib.wall_particle[f]} << 3 | ib.wall_index[f]))
+      return "wall entry order at " + std::to_string(f);
+  }
+  return "";
 }
 
 }  // namespace dem::test

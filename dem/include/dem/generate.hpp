@@ -24,14 +24,16 @@ struct CloudSpec {
 /// Throws std::runtime_error if the cloud is too dense to place.
 Particles generate_cloud(const CloudSpec& spec, Box& box);
 
-/// A memory order of spheres for the force pass: order[new index] = old index. Cells `cell` (m,
-/// > 0) wide are grouped into slabs kLocalityTileCells cells thick along x; the slabs come one
-/// after the other, each in (z, y, x) cell order, spheres of one cell in their old order. A
-/// sphere is touched as the partner of its neighbours one z-layer below, then as its own; in
-/// (z, y, x) order over the whole box the pass streams a whole layer of the box in between,
-/// within one slab only the slab's part of it (at 100k spheres +27 % M particle-steps/s, at
-/// 20k +5 %; Morton order gains nothing). Stable: positions sharing cells keep their order.
-std::vector<std::uint32_t> locality_order(const std::vector<Vec3>& position, double cell);
+/// Thickness of locality_order's slabs, in cells (8 to 32 measure alike at 100k spheres).
 inline constexpr int kLocalityTileCells = 16;
+
+/// A memory order of spheres for the force pass: order[new index] = old index. Cells `cell` (m,
+/// > 0) wide, counted from the lowest position, are grouped into slabs kLocalityTileCells cells
+/// thick along x; the slabs come one after the other, each in (z, y, x) cell order, spheres of
+/// one cell in their old order. A sphere is touched as the partner of its neighbours one
+/// z-layer below, then as its own: in (z, y, x) order over the whole box the pass streams a
+/// whole layer of the box in between, within a slab only the slab's part of it (dem/README.md,
+/// Status, session 6). Throws std::invalid_argument for a bad cell width or position.
+std::vector<std::uint32_t> locality_order(const std::vector<Vec3>& position, double cell);
 
 }  // namespace dem
