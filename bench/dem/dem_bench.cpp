@@ -5,7 +5,8 @@
 //
 // The packings (frictionless fast servo compression of a seeded cloud to 10 kPa, then μ = 0.5)
 // are prepared on first use and cached next to the binary as packing_N.state. 100k spheres
-// run only with DEM_BENCH_LARGE=1 (its preparation takes minutes).
+// run only with DEM_BENCH_LARGE=1 (its preparation takes minutes). DEM_BENCH_LANES=2|4|8 caps
+// the lanes of the particle pass (default: the widest the CPU has; reported as `lanes`).
 
 #include <benchmark/benchmark.h>
 
@@ -121,6 +122,9 @@ void BM_DenseStep(benchmark::State& state) {
   const bool wet_margin = state.range(3) != 0;
   Simulation sim = packing(n);  // copy: every run starts from the same state
   sim.set_threads(threads);
+  // DEM_BENCH_LANES=2|4|8 caps the contacts per instruction of the particle pass (to compare).
+  if (const char* lanes = std::getenv("DEM_BENCH_LANES")) sim.set_lane_limit(std::atoi(lanes));
+  state.counters["lanes"] = sim.lane_width();
   const WetSetup* wet = nullptr;
   if (suction_kpa > 0.0 || wet_margin) {
     wet = &wet_setup(sim, suction_kpa > 0.0 ? suction_kpa : 25.0);

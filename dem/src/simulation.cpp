@@ -488,8 +488,11 @@ void Simulation::advance_particles_() {
   const std::size_t n_cross = cross_pair_.size();
   const bool wet = cap_.on();
   if (wet && inter_.bridge_cell.size() != inter_.first.size()) invalidate_bridge_lookups_();
-  const auto pass =
-      uses_wide_lanes() ? &Simulation::advance_range_avx2_ : &Simulation::advance_range_baseline_;
+  const int width = lane_width();
+  const auto pass = width == 8 ? &Simulation::advance_range_avx512_
+                    : width == 4 && lanes::kWidth<lanes::Wide> == 2
+                        ? &Simulation::advance_range_avx2_
+                        : &Simulation::advance_range_baseline_;
   double max_d2 = 0.0;
   std::int64_t created = 0, ruptured = 0, errors = 0, deep = 0;
 #pragma omp parallel num_threads(nt) reduction(max : max_d2) \
@@ -806,10 +809,11 @@ void Simulation::advance_range_baseline_(bool wet, const PassRange& range, doubl
   advance_range_lanes_<lanes::Wide>(wet, range, max_d2, events);
 }
 
-// The same pass compiled for AVX2: 4 contacts per instruction, every Lane4 operation inlined
-// (always_inline, contact_lanes.hpp). A plain function, not a template, because the Lane2 and
-// Lane4 instantiations of the pass need different targets. No FMA (not in the target, and the
-// engine is built with -ffp-contract=off): the bits of the baseline pass (tested).
+// The same pass compiled for AVX2 (4 contacts per instruction) and for AVX-512F (8), every
+// Lane4 and Lane8 operation inlined (always_inline, contact_lanes.hpp). Plain functions, not
+// templates, because the instantiations of the pass need different targets. No FMA (the engine
+// is built with -ffp-contract=off, and the kernels use none): the bits of the baseline pass
+// (tested).
 #if defined(__x86_64__) && !defined(__AVX__)
 #pragma GCC push_options
 #pragma GCC target("avx2")
@@ -818,25 +822,53 @@ void Simulation::advance_range_avx2_(bool wet, const PassRange& range, double& m
   advance_range_lanes_<lanes::Lane4>(wet, range, max_d2, events);
 }
 #pragma GCC pop_options
-
-bool Simulation::uses_wide_lanes() const {
-  static const bool avx2 = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") != 0;
-  }();
-  return wide_lanes_ && avx2;
-}
 #else
-// Built for AVX already (or not x86-64): the baseline pass is the widest, and the only one.
+// Built for AVX already (or not x86-64): the baseline pass has 4 lanes (2 without x86-64's
+// AVX), the widest below AVX-512F.
 void Simulation::advance_range_avx2_(bool wet, const PassRange& range, double& max_d2,
                                      CapillaryCounters& events) {
   advance_range_baseline_(wet, range, max_d2, events);
 }
+#endif
 
-bool Simulation::uses_wide_lanes() const {
-  return lanes::kWidth<lanes::Wide> == 4;
+#if defined(__x86_64__)
+#if !defined(__AVX512F__)
+#pragma GCC push_options
+#pragma GCC target("avx512f,avx2")
+#endif
+void Simulation::advance_range_avx512_(bool wet, const PassRange& range, double& max_d2,
+                                       CapillaryCounters& events) {
+  advance_range_lanes_<lanes::Lane8>(wet, range, max_d2, events);
+}
+#if !defined(__AVX512F__)
+#pragma GCC pop_options
+#endif
+#else
+void Simulation::advance_range_avx512_(bool wet, const PassRange& range, double& max_d2,
+                                       CapillaryCounters& events) {
+  advance_range_baseline_(wet, range, max_d2, events);
 }
 #endif
+
+void Simulation::set_lane_limit(int lanes) {
+  if (lanes != 2 && lanes != 4 && lanes != 8)
+    throw std::invalid_argument("lane limit must be 2, 4 or 8, got " + std::to_string(lanes));
+  lane_limit_ = lanes;
+}
+
+int Simulation::lane_width() const {
+  // The widest pass the CPU runs: the baseline's lanes, 4 with AVX2, 8 with AVX-512F.
+  static const int widest = [] {
+    int w = lanes::kWidth<lanes::Wide>;
+#if defined(__x86_64__)
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx2")) w = std::max(w, 4);
+    if (__builtin_cpu_supports("avx512f")) w = 8;
+#endif
+    return w;
+  }();
+  return std::max(std::min(widest, lane_limit_), lanes::kWidth<lanes::Wide>);
+}
 
 // Wall forces (sums over the wall entries in list order), servo, wall motion, list check.
 void Simulation::advance_walls_() {

@@ -637,25 +637,31 @@ TEST_F(Wet, RenumberedBridgesRunAsTheSameSystem) {
   EXPECT_EQ(b.capillary_counters().lookup_errors, a.capillary_counters().lookup_errors);
 }
 
-// The AVX2 particle pass (4 contacts per instruction, chosen at run time) and the baseline one
-// (2, SSE2) give the same bits on a wet run where bridges stretch, break and form.
-TEST_F(Wet, WideAndBaselineLanesGiveIdenticalRuns) {
-#if defined(__AVX__)
-  GTEST_SKIP() << "a build for an AVX CPU has one pass, the wide one";
-#endif
-  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2: only the baseline pass runs";
+// The particle passes of every lane width the CPU runs (2, 4 and 8 contacts per instruction,
+// chosen at run time) give the same bits on a wet run where bridges stretch, break and form.
+TEST_F(Wet, EveryLaneWidthGivesIdenticalRuns) {
+  Simulation probe = wet_packing();
+  const int widest = probe.lane_width();
+  probe.set_lane_limit(2);
+  const int narrowest = probe.lane_width();
+  if (widest == narrowest) GTEST_SKIP() << "one pass only (" << widest << " lanes)";
   for (int threads : {1, 2}) {
-    Simulation wide = wet_packing(), baseline = wet_packing();
-    baseline.set_wide_lanes(false);
-    ASSERT_TRUE(wide.uses_wide_lanes());
-    ASSERT_FALSE(baseline.uses_wide_lanes());
-    for (Simulation* sim : {&wide, &baseline}) {
-      sim->set_threads(threads);
-      blow_apart(*sim);
-      sim->run(200);
+    Simulation reference = wet_packing();
+    reference.set_lane_limit(narrowest);
+    reference.set_threads(threads);
+    blow_apart(reference);
+    reference.run(200);
+    EXPECT_GT(reference.capillary_counters().ruptured, 0);
+    for (int lanes = 2 * narrowest; lanes <= widest; lanes *= 2) {
+      Simulation sim = wet_packing();
+      sim.set_lane_limit(lanes);
+      ASSERT_EQ(sim.lane_width(), lanes);
+      sim.set_threads(threads);
+      blow_apart(sim);
+      sim.run(200);
+      EXPECT_EQ(test::state_bytes(sim), test::state_bytes(reference))
+          << lanes << " lanes against " << narrowest << ", " << threads << " threads";
     }
-    EXPECT_EQ(test::state_bytes(wide), test::state_bytes(baseline)) << threads << " threads";
-    EXPECT_GT(wide.capillary_counters().ruptured, 0);
   }
 }
 

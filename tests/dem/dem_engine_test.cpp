@@ -219,42 +219,55 @@ TEST(Engine, OneAndTwoThreadsGiveIdenticalResults) {
   EXPECT_TRUE(test::same_motion(a, b));
 }
 
-// The AVX2 particle pass (4 contacts per instruction, chosen at run time) and the baseline one
-// (2, SSE2) give the same bits: states, histories and walls, on 1 and 2 threads, with contacts
-// forming, sliding and opening under servo walls.
-TEST(Engine, WideAndBaselineLanesGiveIdenticalResults) {
-#if defined(__AVX__)
-  GTEST_SKIP() << "a build for an AVX CPU has one pass, the wide one";
-#endif
-  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2: only the baseline pass runs";
-  for (int threads : {1, 2}) {
-    Simulation wide = test::random_gas(500, 0.3, 0.5, 0.05, 0.3, 0.1, 5);
-    Simulation baseline = test::random_gas(500, 0.3, 0.5, 0.05, 0.3, 0.1, 5);
-    baseline.set_wide_lanes(false);
-    for (Simulation* sim : {&wide, &baseline}) {
-      sim->set_threads(threads);
-      for (Wall& wl : sim->mutable_box().walls) {
-        wl.mode = WallMode::kStress;
-        wl.target_stress = 50e3;
-        wl.max_speed = 0.5;
-      }
+// The particle passes of every lane width the CPU runs (2 contacts per instruction with SSE2, 4
+// with AVX2, 8 with AVX-512F, chosen at run time) give the same bits: states, histories and
+// walls, on 1 and 2 threads, with contacts forming, sliding and opening under servo walls.
+TEST(Engine, EveryLaneWidthGivesIdenticalResults) {
+  auto compressed = [](int lanes, int threads) {
+    Simulation sim = test::random_gas(500, 0.3, 0.5, 0.05, 0.3, 0.1, 5);
+    sim.set_lane_limit(lanes);
+    sim.set_threads(threads);
+    for (Wall& wl : sim.mutable_box().walls) {
+      wl.mode = WallMode::kStress;
+      wl.target_stress = 50e3;
+      wl.max_speed = 0.5;
     }
-    ASSERT_TRUE(wide.uses_wide_lanes());
-    ASSERT_FALSE(baseline.uses_wide_lanes());
+    return sim;
+  };
+  Simulation probe = compressed(8, 1);
+  const int widest = probe.lane_width();
+  probe.set_lane_limit(2);
+  const int narrowest = probe.lane_width();
+  if (widest == narrowest) GTEST_SKIP() << "one pass only (" << widest << " lanes)";
+  for (int threads : {1, 2}) {
+    Simulation reference = compressed(narrowest, threads);
     std::size_t contacts = 0, sliding = 0;
     for (int k = 0; k < 10; ++k) {
-      wide.run(100);
-      baseline.run(100);
-      for (const PairState& st : wide.interactions().state) {
+      reference.run(100);
+      for (const PairState& st : reference.interactions().state) {
         contacts += st.in_contact();
-        sliding += st.in_contact() &&
-                   norm(st.shear_force) >= (1.0 - 1e-9) * wide.law().friction * st.normal_force;
+        sliding += st.in_contact() && norm(st.shear_force) >=
+                                          (1.0 - 1e-9) * reference.law().friction * st.normal_force;
       }
     }
-    EXPECT_EQ(test::state_bytes(wide), test::state_bytes(baseline)) << threads << " threads";
     EXPECT_GT(contacts, 1000u);
     EXPECT_GT(sliding, 10u);
+    for (int lanes = 2 * narrowest; lanes <= widest; lanes *= 2) {
+      Simulation sim = compressed(lanes, threads);
+      ASSERT_EQ(sim.lane_width(), lanes);
+      sim.run(1000);
+      EXPECT_EQ(test::state_bytes(sim), test::state_bytes(reference))
+          << lanes << " lanes against " << narrowest << ", " << threads << " threads";
+    }
   }
+}
+
+TEST(Engine, LaneLimitIsTwoFourOrEight) {
+  Simulation sim = test::random_gas(20, 0.2, 0.5, 0.05, 0.3, 0.1);
+  EXPECT_THROW(sim.set_lane_limit(3), std::invalid_argument);
+  EXPECT_THROW(sim.set_lane_limit(16), std::invalid_argument);
+  sim.set_lane_limit(2);
+  EXPECT_LE(sim.lane_width(), 4);  // 4 in a build for an AVX CPU (no 2-lane pass)
 }
 
 // threads = 0 uses the OpenMP default, but one thread per 2,500 particles at most: a second

@@ -1,11 +1,12 @@
 #pragma once
 // The sphere-sphere contact kernel, and the leapfrog update, for several pairs (components) at
-// once, one per SIMD lane: 2 lanes with SSE2, the x86-64 baseline, 4 with AVX: in functions
-// compiled for AVX2 (the engine's particle pass has such a version, chosen at run time) or in
-// a build for a CPU that has it (PENDULAR_DEM_NATIVE). A contact is a long
-// chain of dependent operations (a sqrt, three divisions) with little else to overlap it; lanes run
-// two or four chains in the instructions of one. Measured on the bench packing: 29 ns per contact
-// scalar, 20 ns with 2 lanes, 14 ns with 4.
+// once, one per SIMD lane: 2 lanes with SSE2, the x86-64 baseline, 4 with AVX, 8 with AVX-512F:
+// in functions compiled for AVX2 or AVX-512F (the engine's particle pass has such versions,
+// chosen at run time) or in a build for a CPU that has it (PENDULAR_DEM_NATIVE). A contact is a
+// long chain of dependent operations (a sqrt, three divisions) with little else to overlap it;
+// lanes run two, four or eight chains in the instructions of one. Measured on the bench packing:
+// 29 ns per contact scalar, 20 ns with 2 lanes, 14 ns with 4; 8 lanes save another 2-4 % of the
+// step (the gathers and the memory traffic stay).
 //
 // Each lane performs exactly the IEEE operations of the scalar kernels (model.hpp) in the same
 // order, and SIMD sqrt and division are correctly rounded like the scalar ones, so the results
@@ -29,14 +30,16 @@ namespace dem::lanes {
 
 using Lane2 = double __attribute__((vector_size(16)));
 using Lane4 = double __attribute__((vector_size(32)));  ///< only in AVX code (see below)
+using Lane8 = double __attribute__((vector_size(64)));  ///< only in AVX-512F code
 #if defined(__AVX__)
 using Wide = Lane4;  ///< the widest lane type of the whole build
 #else
 using Wide = Lane2;
 #endif
-// Lane4 kernels also run in AVX2-target functions of a baseline build (the engine's AVX2
-// pass). Every Lane4 operation is therefore always_inline, at every optimisation level: an
-// out-of-line copy would be baseline code, called with the AVX calling convention.
+// Lane4 and Lane8 kernels also run in AVX2- and AVX-512F-target functions of a baseline build
+// (the engine's wide passes). Every Lane4 and Lane8 operation is therefore always_inline, at
+// every optimisation level: an out-of-line copy would be baseline code, called with the AVX
+// calling convention.
 
 template <class L>
 inline constexpr int kWidth = sizeof(L) / sizeof(double);
@@ -59,6 +62,11 @@ inline constexpr int kWidth = sizeof(L) / sizeof(double);
   return Lane4{std::sqrt(a[0]), std::sqrt(a[1]), std::sqrt(a[2]), std::sqrt(a[3])};
 }
 #endif
+// Plain code for the same reason (one vsqrtpd on zmm in AVX-512F functions).
+[[gnu::always_inline]] inline Lane8 sqrt(Lane8 a) {
+  return Lane8{std::sqrt(a[0]), std::sqrt(a[1]), std::sqrt(a[2]), std::sqrt(a[3]),
+               std::sqrt(a[4]), std::sqrt(a[5]), std::sqrt(a[6]), std::sqrt(a[7])};
+}
 
 /// A 3-vector per lane.
 template <class L>
@@ -115,8 +123,10 @@ template <class L, class F>
 [[gnu::always_inline]] inline L gather(F value) {
   if constexpr (kWidth<L> == 2) {
     return L{value(0), value(1)};
-  } else {
+  } else if constexpr (kWidth<L> == 4) {
     return L{value(0), value(1), value(2), value(3)};
+  } else {
+    return L{value(0), value(1), value(2), value(3), value(4), value(5), value(6), value(7)};
   }
 }
 template <class L, class F>

@@ -104,13 +104,14 @@ class Simulation {
   /// Threads a step uses: numerics.threads, or for 0 the OpenMP default capped at one per
   /// 2,500 particles (fewer gain nothing). Results do not depend on it.
   int team_size() const;
-  /// The contact kernels take 4 pairs per instruction where the CPU has AVX2 (the default),
-  /// else 2 (SSE2). The same bits either way: a run-time choice, not saved (false only to
-  /// compare the two).
-  void set_wide_lanes(bool wide) { wide_lanes_ = wide; }
-  /// The particle pass runs 4 contacts per instruction: wide lanes allowed and AVX2 present,
-  /// or a build for an AVX CPU (PENDULAR_DEM_NATIVE), whose only pass is the wide one.
-  bool uses_wide_lanes() const;
+  /// The particle pass takes as many contacts per instruction as the CPU allows, at most
+  /// `lanes` (2, 4 or 8; the default 8): 8 with AVX-512F, 4 with AVX2, else 2 (SSE2; a build for
+  /// an AVX CPU, PENDULAR_DEM_NATIVE, has no 2-lane pass). The same bits at every width: a
+  /// run-time choice, not saved (lowered only to compare). Throws std::invalid_argument for
+  /// another value.
+  void set_lane_limit(int lanes);
+  /// Contacts per instruction of the particle pass now (2, 4 or 8).
+  int lane_width() const;
   const Interactions& interactions() const { return inter_; }
 
   // --- Capillary bridges (paper §3.1). The bridges themselves live in the pair states (and so
@@ -157,8 +158,8 @@ class Simulation {
     std::uint32_t p_begin, p_end;
     std::size_t n_cross, cross_begin, cross_end;
   };
-  // With L-wide contact kernels; entered through advance_range_baseline_ or advance_range_avx2_
-  // (the same code compiled for AVX2).
+  // With L-wide contact kernels; entered through advance_range_baseline_, advance_range_avx2_
+  // or advance_range_avx512_ (the same code compiled for AVX2 or AVX-512F).
   template <bool kWet, class L>
   void advance_range_(const PassRange& range, double& max_d2, CapillaryCounters& events);
   template <class L>
@@ -168,6 +169,8 @@ class Simulation {
                                CapillaryCounters& events);
   void advance_range_avx2_(bool wet, const PassRange& range, double& max_d2,
                            CapillaryCounters& events);
+  void advance_range_avx512_(bool wet, const PassRange& range, double& max_d2,
+                             CapillaryCounters& events);
   void advance_walls_();
   void servo_walls_();
   void invalidate_bridge_lookups_();
@@ -186,7 +189,7 @@ class Simulation {
   std::vector<Vec3> reference_position_;
   std::array<double, 6> reference_wall_{};
   bool need_rebuild_ = true;
-  bool wide_lanes_ = true;
+  int lane_limit_ = 8;
   bool list_margin_pairs_ = false;  // the next rebuild lists every pair within the margin
   double max_displacement_ = 0.0;   // m, largest particle displacement since the last rebuild
   // 1/m and 1/I per particle, remade when the particles may have changed.
