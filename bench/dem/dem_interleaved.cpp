@@ -1,0 +1,141 @@
+// Two variants of one packing's step, timed in alternating blocks in one process: on a shared
+// machine whose speed drifts by tens of percent within minutes, the ratio of the two is far
+// steadier than two benchmark runs one after the other. The packings and tables are dem_bench's
+// cache (run dem_bench once first).
+//
+//   dem_interleaved wet-dry N [BLOCKS] [THREADS]     dry against wet (u_c = 25 kPa)
+//   dem_interleaved lanes N A B [BLOCKS] [THREADS]   lane limits A against B (2, 4 or 8)
+//   dem_interleaved order N [BLOCKS] [THREADS]       cached order against locality_order
+//
+// Prints, per variant, the best and the median block in M particle-steps/s, and the median of
+// the blocks' time ratios (second / first; below 1: the second is faster).
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dem/generate.hpp"
+#include "dem/protocol.hpp"
+#include "dem/simulation.hpp"
+#include "dem/wet.hpp"
+
+namespace {
+
+using dem::Simulation;
+
+Simulation load_packing(std::size_t n) {
+  const std::filesystem::path file =
+      std::filesystem::path(DEM_BENCH_CACHE) / ("packing_" + std::to_string(n) + ".state");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::runtime_error(file.string() + " missing: run dem_bench first");
+  return Simulation::load(in);
+}
+
+void renumber(Simulation& sim) {
+  const auto& r = sim.particles().radius;
+  sim.reorder_particles(
+      dem::locality_order(sim.particles().position, 2.0 * *std::max_element(r.begin(), r.end())));
+}
+
+void make_wet(Simulation& sim) {
+  dem::CapillarySpec spec;
+  spec.enabled = true;
+  spec.suction = {{0.0, 25e3}};
+  spec.table = (std::filesystem::path(DEM_BENCH_CACHE) / "bridges_uc25kPa.h5").string();
+  const auto [r_min, r_max] = dem::radius_range(sim.particles());
+  const dem::CapillarySetup setup =
+      dem::setup_capillarity(spec, r_min, r_max, DEM_BENCH_CACHE, false);
+  dem::Numerics nu = sim.numerics();
+  nu.interaction_margin = 1.05 * setup.rupture_distance_max;  // as dem_bench and the scenes
+  sim.configure(sim.law(), nu);
+  sim.set_capillarity(setup.table, spec.surface_tension, 25e3);
+  sim.run(2000);  // the bridges form and the packing settles under them
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+int usage() {
+  std::fprintf(stderr,
+               "usage: dem_interleaved wet-dry N [BLOCKS] [THREADS]\n"
+               "       dem_interleaved lanes N A B [BLOCKS] [THREADS]\n"
+               "       dem_interleaved order N [BLOCKS] [THREADS]\n");
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) return usage();
+  const std::string mode = argv[1];
+  const auto n = static_cast<std::size_t>(std::atol(argv[2]));
+  int next = 3;
+  int lanes_a = 8, lanes_b = 8;
+  if (mode == "lanes") {
+    if (argc < 5) return usage();
+    lanes_a = std::atoi(argv[3]);
+    lanes_b = std::atoi(argv[4]);
+    next = 5;
+  } else if (mode != "wet-dry" && mode != "order") {
+    return usage();
+  }
+  const int blocks = argc > next ? std::atoi(argv[next]) : 30;
+  const int threads = argc > next + 1 ? std::atoi(argv[next + 1]) : 1;
+  if (n == 0 || blocks < 1 || threads < 1) return usage();
+  try {
+    Simulation first = load_packing(n);
+    first.set_threads(threads);
+    if (mode != "order") renumber(first);
+    Simulation second = first;
+    const char* names[2] = {"dry", "wet 25 kPa"};
+    if (mode == "wet-dry") {
+      make_wet(second);
+    } else if (mode == "lanes") {
+      first.set_lane_limit(lanes_a);
+      second.set_lane_limit(lanes_b);
+      names[0] = lanes_a == 2 ? "2 lanes" : lanes_a == 4 ? "4 lanes" : "8 lanes";
+      names[1] = lanes_b == 2 ? "2 lanes" : lanes_b == 4 ? "4 lanes" : "8 lanes";
+    } else {
+      renumber(second);
+      names[0] = "cached order";
+      names[1] = "locality_order";
+    }
+    // Blocks of ~2e6 particle-steps (a fraction of a second), warm-up first.
+    const int steps = std::max(10, static_cast<int>(2000000 / n));
+    first.run(steps);
+    second.run(steps);
+    std::vector<double> t[2], ratio;
+    for (int b = 0; b < blocks; ++b) {
+      double block[2];
+      for (int k = 0; k < 2; ++k) {
+        const int v = (b + k) % 2;  // alternate which goes first
+        Simulation& sim = v == 0 ? first : second;
+        const auto t0 = std::chrono::steady_clock::now();
+        sim.run(steps);
+        block[v] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      }
+      t[0].push_back(block[0]);
+      t[1].push_back(block[1]);
+      ratio.push_back(block[1] / block[0]);
+    }
+    const double work = static_cast<double>(n) * steps / 1e6;
+    std::printf("N %zu, %d thread(s), %d blocks of %d steps\n", n, threads, blocks, steps);
+    for (int v = 0; v < 2; ++v)
+      std::printf("  %-15s best %6.2f  median %6.2f M particle-steps/s\n", names[v],
+                  work / *std::min_element(t[v].begin(), t[v].end()), work / median(t[v]));
+    std::printf("  time %s / %s: median of the blocks' ratios %.3f\n", names[1], names[0],
+                median(ratio));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dem_interleaved: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
