@@ -863,7 +863,8 @@ int Simulation::lane_width() const {
 #if defined(__x86_64__)
     __builtin_cpu_init();
     if (__builtin_cpu_supports("avx2")) w = std::max(w, 4);
-    if (__builtin_cpu_supports("avx512f")) w = 8;
+    // The AVX-512F pass is compiled for AVX2 too: a (virtual) CPU must report both.
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx2")) w = 8;
 #endif
     return w;
   }();

@@ -1162,6 +1162,7 @@ TABLES_HOT void force_batch(const detail::LookupData& t, int n, const PairPoint*
                             LookupStatus* status) noexcept {
   constexpr int kBlock = 16;
   alignas(64) double x[kBlock];
+  [[maybe_unused]] const bool has_w_base = !t.w_base.empty();  // the lanes need it
   for (int k0 = 0; k0 < n; k0 += kBlock) {
     const int m = n - k0 < kBlock ? n - k0 : kBlock;
 #if TABLES_KERNELS_AVX2
@@ -1172,7 +1173,7 @@ TABLES_HOT void force_batch(const detail::LookupData& t, int n, const PairPoint*
 #endif
     for (int l = 0; l < m; ++l) {
 #if TABLES_KERNELS_AVX512
-      if (l >= narrow_end && l + 8 <= m && !t.w_base.empty()) {
+      if (l >= narrow_end && l + 8 <= m && has_w_base) {
         if (gap_half8(t, cells + k0 + l, d + k0 + l, x + l)) {
           for (int j = 0; j < 8; ++j) status[k0 + l + j] = LookupStatus::kOk;
           l += 7;
@@ -1182,7 +1183,7 @@ TABLES_HOT void force_batch(const detail::LookupData& t, int n, const PairPoint*
       }
 #endif
 #if TABLES_KERNELS_AVX2
-      if (l >= scalar_end && l + 4 <= m && !t.w_base.empty()) {
+      if (l >= scalar_end && l + 4 <= m && has_w_base) {
         if (gap_half4(t, cells + k0 + l, d + k0 + l, x + l)) {
           for (int j = 0; j < 4; ++j) status[k0 + l + j] = LookupStatus::kOk;
           l += 3;

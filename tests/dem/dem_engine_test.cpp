@@ -255,7 +255,7 @@ TEST(Engine, EveryLaneWidthGivesIdenticalResults) {
     for (int lanes = 2 * narrowest; lanes <= widest; lanes *= 2) {
       Simulation sim = compressed(lanes, threads);
       ASSERT_EQ(sim.lane_width(), lanes);
-      sim.run(1000);
+      for (int k = 0; k < 10; ++k) sim.run(100);  // the reference's call pattern
       EXPECT_EQ(test::state_bytes(sim), test::state_bytes(reference))
           << lanes << " lanes against " << narrowest << ", " << threads << " threads";
     }
@@ -267,7 +267,11 @@ TEST(Engine, LaneLimitIsTwoFourOrEight) {
   EXPECT_THROW(sim.set_lane_limit(3), std::invalid_argument);
   EXPECT_THROW(sim.set_lane_limit(16), std::invalid_argument);
   sim.set_lane_limit(2);
-  EXPECT_LE(sim.lane_width(), 4);  // 4 in a build for an AVX CPU (no 2-lane pass)
+#if defined(__AVX__)
+  EXPECT_EQ(sim.lane_width(), 4);  // a build for an AVX CPU has no 2-lane pass
+#else
+  EXPECT_EQ(sim.lane_width(), 2);
+#endif
 }
 
 // threads = 0 uses the OpenMP default, but one thread per 2,500 particles at most: a second

@@ -32,7 +32,7 @@ using Lane2 = double __attribute__((vector_size(16)));
 using Lane4 = double __attribute__((vector_size(32)));  ///< only in AVX code (see below)
 using Lane8 = double __attribute__((vector_size(64)));  ///< only in AVX-512F code
 #if defined(__AVX__)
-using Wide = Lane4;  ///< the widest lane type of the whole build
+using Wide = Lane4;  ///< the widest lane type the build's baseline code can use
 #else
 using Wide = Lane2;
 #endif

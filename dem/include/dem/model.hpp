@@ -114,7 +114,8 @@ struct PairForce {
 namespace detail {
 // rotate_between and twist are templates over the vector type so that the lane kernels
 // (contact_lanes.hpp, V = several contacts per instruction) share their exact expressions.
-// Always inlined: their 4-lane forms run in AVX2 code (see contact_lanes.hpp).
+// Always inlined: their 4- and 8-lane forms run in AVX2 and AVX-512F code (see
+// contact_lanes.hpp).
 
 /// Rotates v (assumed orthogonal to a) by the minimal rotation taking unit a onto unit b.
 template <class V>
