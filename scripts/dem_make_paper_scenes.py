@@ -59,7 +59,7 @@ wall_friction = 0.0
 NUMERICS = """[numerics]
 damping = 0.05
 time_step_factor = 0.3
-verlet_skin = 0.1
+verlet_skin = 0.05                    # fraction of D_min; results do not depend on it
 """
 
 

@@ -3,9 +3,11 @@
 // steadier than two benchmark runs one after the other. The packings and tables are dem_bench's
 // cache (run dem_bench once first).
 //
+// N is the size of a dem_bench packing, or a state file.
 //   dem_interleaved wet-dry N [BLOCKS] [THREADS]     dry against wet (u_c = 25 kPa)
 //   dem_interleaved lanes N A B [BLOCKS] [THREADS]   lane limits A against B (2, 4 or 8)
 //   dem_interleaved order N [BLOCKS] [THREADS]       cached order against locality_order
+//   dem_interleaved skin N A B [BLOCKS] [THREADS]    Verlet skins A against B (× D_min)
 //
 // Prints, per variant, the best and the median block in M particle-steps/s, and the median of
 // the blocks' time ratios (second / first; below 1: the second is faster).
@@ -29,9 +31,13 @@ namespace {
 
 using dem::Simulation;
 
-Simulation load_packing(std::size_t n) {
+// N: dem_bench's cached packing of N spheres; else a state file (e.g. a prepared paper packing).
+Simulation load_packing(const std::string& packing) {
+  const bool count =
+      !packing.empty() && packing.find_first_not_of("0123456789") == std::string::npos;
   const std::filesystem::path file =
-      std::filesystem::path(DEM_BENCH_CACHE) / ("packing_" + std::to_string(n) + ".state");
+      count ? std::filesystem::path(DEM_BENCH_CACHE) / ("packing_" + packing + ".state")
+            : std::filesystem::path(packing);
   std::ifstream in(file, std::ios::binary);
   if (!in) throw std::runtime_error(file.string() + " missing: run dem_bench first");
   return Simulation::load(in);
@@ -67,7 +73,8 @@ int usage() {
   std::fprintf(stderr,
                "usage: dem_interleaved wet-dry N [BLOCKS] [THREADS]\n"
                "       dem_interleaved lanes N A B [BLOCKS] [THREADS]\n"
-               "       dem_interleaved order N [BLOCKS] [THREADS]\n");
+               "       dem_interleaved order N [BLOCKS] [THREADS]\n"
+               "       dem_interleaved skin N A B [BLOCKS] [THREADS]\n");
   return 2;
 }
 
@@ -76,33 +83,51 @@ int usage() {
 int main(int argc, char** argv) {
   if (argc < 3) return usage();
   const std::string mode = argv[1];
-  const auto n = static_cast<std::size_t>(std::atol(argv[2]));
+  const std::string packing = argv[2];
   int next = 3;
   int lanes_a = 8, lanes_b = 8;
+  double skin_a = 0.0, skin_b = 0.0;  // × the smallest diameter
   if (mode == "lanes") {
     if (argc < 5) return usage();
     lanes_a = std::atoi(argv[3]);
     lanes_b = std::atoi(argv[4]);
+    next = 5;
+  } else if (mode == "skin") {
+    if (argc < 5) return usage();
+    skin_a = std::atof(argv[3]);
+    skin_b = std::atof(argv[4]);
+    if (!(skin_a > 0.0 && skin_b > 0.0)) return usage();
     next = 5;
   } else if (mode != "wet-dry" && mode != "order") {
     return usage();
   }
   const int blocks = argc > next ? std::atoi(argv[next]) : 30;
   const int threads = argc > next + 1 ? std::atoi(argv[next + 1]) : 1;
-  if (n == 0 || blocks < 1 || threads < 1) return usage();
+  if (blocks < 1 || threads < 1) return usage();
   try {
-    Simulation first = load_packing(n);
+    Simulation first = load_packing(packing);
+    const std::size_t n = first.particles().size();
     first.set_threads(threads);
     if (mode != "order") renumber(first);
     Simulation second = first;
-    const char* names[2] = {"dry", "wet 25 kPa"};
+    std::string names[2] = {"dry", "wet 25 kPa"};
     if (mode == "wet-dry") {
       make_wet(second);
     } else if (mode == "lanes") {
       first.set_lane_limit(lanes_a);
       second.set_lane_limit(lanes_b);
-      names[0] = lanes_a == 2 ? "2 lanes" : lanes_a == 4 ? "4 lanes" : "8 lanes";
-      names[1] = lanes_b == 2 ? "2 lanes" : lanes_b == 4 ? "4 lanes" : "8 lanes";
+      names[0] = std::to_string(first.lane_width()) + " lanes";
+      names[1] = std::to_string(second.lane_width()) + " lanes";
+    } else if (mode == "skin") {
+      const auto& r = first.particles().radius;
+      const double d_min = 2.0 * *std::min_element(r.begin(), r.end());
+      for (auto [sim, skin] : {std::pair{&first, skin_a}, std::pair{&second, skin_b}}) {
+        dem::Numerics nu = sim->numerics();
+        nu.verlet_skin = skin * d_min;
+        sim->configure(sim->law(), nu);
+      }
+      names[0] = "skin " + std::to_string(skin_a).substr(0, 5) + " D_min";
+      names[1] = "skin " + std::to_string(skin_b).substr(0, 5) + " D_min";
     } else {
       renumber(second);
       names[0] = "cached order";
@@ -129,10 +154,15 @@ int main(int argc, char** argv) {
     const double work = static_cast<double>(n) * steps / 1e6;
     std::printf("N %zu, %d thread(s), %d blocks of %d steps\n", n, threads, blocks, steps);
     for (int v = 0; v < 2; ++v)
-      std::printf("  %-15s best %6.2f  median %6.2f M particle-steps/s\n", names[v],
+      std::printf("  %-18s best %6.2f  median %6.2f M particle-steps/s\n", names[v].c_str(),
                   work / *std::min_element(t[v].begin(), t[v].end()), work / median(t[v]));
-    std::printf("  time %s / %s: median of the blocks' ratios %.3f\n", names[1], names[0],
-                median(ratio));
+    std::printf("  time %s / %s: median of the blocks' ratios %.3f\n", names[1].c_str(),
+                names[0].c_str(), median(ratio));
+    std::printf("  list pairs per sphere %.2f / %.2f, rebuilds in the blocks %lld / %lld\n",
+                static_cast<double>(first.interactions().first.size()) / n,
+                static_cast<double>(second.interactions().first.size()) / n,
+                static_cast<long long>(first.timings().rebuilds),
+                static_cast<long long>(second.timings().rebuilds));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dem_interleaved: %s\n", e.what());
     return 1;

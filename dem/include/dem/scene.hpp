@@ -99,7 +99,7 @@ struct Scene {
 
   double damping = 0.05;
   double time_step_factor = 0.3;    ///< dt / critical_time_step
-  double verlet_skin = 0.1;         ///< fraction of D_min
+  double verlet_skin = 0.05;        ///< fraction of D_min
   double interaction_margin = 0.0;  ///< fraction of D_min
   double servo_gain = 0.25;
   int threads = 0;
