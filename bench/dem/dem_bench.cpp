@@ -22,6 +22,7 @@
 #include "dem/generate.hpp"
 #include "dem/measure.hpp"
 #include "dem/protocol.hpp"
+#include "dem/scene.hpp"
 #include "dem/simulation.hpp"
 #include "dem/wet.hpp"
 
@@ -33,11 +34,16 @@ Simulation prepare_packing(std::size_t n) {
   const std::filesystem::path cache =
       std::filesystem::path(DEM_BENCH_CACHE) / ("packing_" + std::to_string(n) + ".state");
   // Every packing is timed in the locality order of its compressed positions (cells one
-  // maximum diameter wide), whether it was just prepared or cached, by this or an older build.
+  // maximum diameter wide), whether it was just prepared or cached, by this or an older build,
+  // and with the scenes' default Verlet skin (dem::Scene: 0.05 D_min; the results do not depend
+  // on it, the list size does).
   auto renumbered = [](Simulation sim) {
     const auto& r = sim.particles().radius;
     sim.reorder_particles(
         dem::locality_order(sim.particles().position, 2.0 * *std::max_element(r.begin(), r.end())));
+    dem::Numerics nu = sim.numerics();
+    nu.verlet_skin = dem::Scene{}.verlet_skin * 2.0 * *std::min_element(r.begin(), r.end());
+    sim.configure(sim.law(), nu);
     return sim;
   };
   if (std::filesystem::exists(cache)) {
