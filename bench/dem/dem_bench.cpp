@@ -18,6 +18,7 @@
 #include <memory>
 #include <string>
 
+#include "bench_packings.hpp"
 #include "dem/capillary_measure.hpp"
 #include "dem/generate.hpp"
 #include "dem/measure.hpp"
@@ -31,16 +32,14 @@ namespace {
 using dem::Simulation;
 
 Simulation prepare_packing(std::size_t n) {
-  const std::filesystem::path cache =
-      std::filesystem::path(DEM_BENCH_CACHE) / ("packing_" + std::to_string(n) + ".state");
+  const std::filesystem::path cache = dem_bench::packing_file(n);
   // Every packing is timed in the locality order of its compressed positions (cells one
   // maximum diameter wide), whether it was just prepared or cached, by this or an older build,
   // and with the scenes' default Verlet skin (dem::Scene: 0.05 D_min; the results do not depend
   // on it, the list size does).
   auto renumbered = [](Simulation sim) {
+    sim.reorder_particles(dem::locality_order(sim.particles()));
     const auto& r = sim.particles().radius;
-    sim.reorder_particles(
-        dem::locality_order(sim.particles().position, 2.0 * *std::max_element(r.begin(), r.end())));
     dem::Numerics nu = sim.numerics();
     nu.verlet_skin = dem::Scene{}.verlet_skin * 2.0 * *std::min_element(r.begin(), r.end());
     sim.configure(sim.law(), nu);
@@ -100,24 +99,10 @@ Simulation& packing(std::size_t n) {
 // interaction margin covers the largest rupture distance as in the scenes. range(2) = 0: the
 // dry reference; range(3) = 1: the dry reference with the wet run's margin (the list-size
 // effect; now nil, as only pairs with a bridge are listed beyond contact reach).
-struct WetSetup {
-  dem::CapillarySpec spec;
-  dem::CapillarySetup setup;
-};
-
-const WetSetup& wet_setup(const Simulation& sim, double suction_kpa) {
-  static std::map<double, std::unique_ptr<WetSetup>> cache;
+const dem_bench::WetSetup& wet_setup(const Simulation& sim, double suction_kpa) {
+  static std::map<double, std::unique_ptr<dem_bench::WetSetup>> cache;
   auto& slot = cache[suction_kpa];
-  if (!slot) {
-    slot = std::make_unique<WetSetup>();
-    slot->spec.enabled = true;
-    slot->spec.suction = {{0.0, suction_kpa * 1e3}};
-    slot->spec.table = (std::filesystem::path(DEM_BENCH_CACHE) /
-                        ("bridges_uc" + std::to_string(static_cast<int>(suction_kpa)) + "kPa.h5"))
-                           .string();
-    const auto [r_min, r_max] = dem::radius_range(sim.particles());
-    slot->setup = dem::setup_capillarity(slot->spec, r_min, r_max, DEM_BENCH_CACHE, false);
-  }
+  if (!slot) slot = std::make_unique<dem_bench::WetSetup>(dem_bench::wet_setup(sim, suction_kpa));
   return *slot;
 }
 
@@ -131,17 +116,9 @@ void BM_DenseStep(benchmark::State& state) {
   // DEM_BENCH_LANES=2|4|8 caps the contacts per instruction of the particle pass (to compare).
   if (const char* lanes = std::getenv("DEM_BENCH_LANES")) sim.set_lane_limit(std::atoi(lanes));
   state.counters["lanes"] = sim.lane_width();
-  const WetSetup* wet = nullptr;
-  if (suction_kpa > 0.0 || wet_margin) {
-    wet = &wet_setup(sim, suction_kpa > 0.0 ? suction_kpa : 25.0);
-    dem::Numerics nu = sim.numerics();
-    nu.interaction_margin = 1.05 * wet->setup.rupture_distance_max;
-    sim.configure(sim.law(), nu);
-    if (suction_kpa > 0.0)
-      sim.set_capillarity(wet->setup.table, wet->spec.surface_tension, suction_kpa * 1e3);
-    // Let the bridges form and the packing settle under them before timing.
-    sim.run(2000);
-  }
+  if (suction_kpa > 0.0 || wet_margin)
+    dem_bench::apply_wet(sim, wet_setup(sim, suction_kpa > 0.0 ? suction_kpa : 25.0),
+                         suction_kpa > 0.0);
   sim.run(50);  // warm-up (first neighbour build, caches)
   sim.reset_timings();
   constexpr int kStepsPerIteration = 100;

@@ -22,10 +22,9 @@
 #include <string>
 #include <vector>
 
+#include "bench_packings.hpp"
 #include "dem/generate.hpp"
-#include "dem/protocol.hpp"
 #include "dem/simulation.hpp"
-#include "dem/wet.hpp"
 
 namespace {
 
@@ -36,32 +35,10 @@ Simulation load_packing(const std::string& packing) {
   const bool count =
       !packing.empty() && packing.find_first_not_of("0123456789") == std::string::npos;
   const std::filesystem::path file =
-      count ? std::filesystem::path(DEM_BENCH_CACHE) / ("packing_" + packing + ".state")
-            : std::filesystem::path(packing);
+      count ? dem_bench::packing_file(std::stoul(packing)) : std::filesystem::path(packing);
   std::ifstream in(file, std::ios::binary);
   if (!in) throw std::runtime_error(file.string() + " missing: run dem_bench first");
   return Simulation::load(in);
-}
-
-void renumber(Simulation& sim) {
-  const auto& r = sim.particles().radius;
-  sim.reorder_particles(
-      dem::locality_order(sim.particles().position, 2.0 * *std::max_element(r.begin(), r.end())));
-}
-
-void make_wet(Simulation& sim) {
-  dem::CapillarySpec spec;
-  spec.enabled = true;
-  spec.suction = {{0.0, 25e3}};
-  spec.table = (std::filesystem::path(DEM_BENCH_CACHE) / "bridges_uc25kPa.h5").string();
-  const auto [r_min, r_max] = dem::radius_range(sim.particles());
-  const dem::CapillarySetup setup =
-      dem::setup_capillarity(spec, r_min, r_max, DEM_BENCH_CACHE, false);
-  dem::Numerics nu = sim.numerics();
-  nu.interaction_margin = 1.05 * setup.rupture_distance_max;  // as dem_bench and the scenes
-  sim.configure(sim.law(), nu);
-  sim.set_capillarity(setup.table, spec.surface_tension, 25e3);
-  sim.run(2000);  // the bridges form and the packing settles under them
 }
 
 double median(std::vector<double> v) {
@@ -108,11 +85,11 @@ int main(int argc, char** argv) {
     Simulation first = load_packing(packing);
     const std::size_t n = first.particles().size();
     first.set_threads(threads);
-    if (mode != "order") renumber(first);
+    if (mode != "order") first.reorder_particles(dem::locality_order(first.particles()));
     Simulation second = first;
     std::string names[2] = {"dry", "wet 25 kPa"};
     if (mode == "wet-dry") {
-      make_wet(second);
+      dem_bench::apply_wet(second, dem_bench::wet_setup(second, 25.0), true);
     } else if (mode == "lanes") {
       first.set_lane_limit(lanes_a);
       second.set_lane_limit(lanes_b);
@@ -129,7 +106,7 @@ int main(int argc, char** argv) {
       names[0] = "skin " + std::to_string(skin_a).substr(0, 5) + " D_min";
       names[1] = "skin " + std::to_string(skin_b).substr(0, 5) + " D_min";
     } else {
-      renumber(second);
+      second.reorder_particles(dem::locality_order(second.particles()));
       names[0] = "cached order";
       names[1] = "locality_order";
     }

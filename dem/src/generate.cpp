@@ -115,4 +115,10 @@ std::vector<std::uint32_t> locality_order(const std::vector<Vec3>& position, dou
   return order;
 }
 
+std::vector<std::uint32_t> locality_order(const Particles& particles) {
+  const auto& r = particles.radius;
+  if (r.empty()) return {};
+  return locality_order(particles.position, 2.0 * *std::max_element(r.begin(), r.end()));
+}
+
 }  // namespace dem

@@ -326,68 +326,62 @@ void Simulation::reorder_particles(const std::vector<std::uint32_t>& order) {
   if (p.velocity.size() != n || p.angular_velocity.size() != n || p.force.size() != n ||
       p.torque.size() != n || p.radius.size() != n || p.mass.size() != n || p.inertia.size() != n)
     throw std::invalid_argument("reorder_particles: particle arrays differ in length");
-  auto permute = [&](auto& v) {
-    auto old = v;
-    for (std::size_t k = 0; k < n; ++k) v[k] = old[order[k]];
+  // v[k] = old v[from[k]], for every array indexed like the permutation.
+  auto gather = [](auto& v, const std::vector<std::uint32_t>& from) {
+    const auto old = v;
+    for (std::size_t k = 0; k < from.size(); ++k) v[k] = old[from[k]];
   };
-  permute(p.position);
-  permute(p.velocity);
-  permute(p.angular_velocity);
-  permute(p.force);
-  permute(p.torque);
-  permute(p.radius);
-  permute(p.mass);
-  permute(p.inertia);
+  gather(p.position, order);
+  gather(p.velocity, order);
+  gather(p.angular_velocity, order);
+  gather(p.force, order);
+  gather(p.torque, order);
+  gather(p.radius, order);
+  gather(p.mass, order);
+  gather(p.inertia, order);
   // Derived arrays, once made (before the first step they are empty).
-  if (reference_position_.size() == n) permute(reference_position_);
-  if (inv_mass_.size() == n) permute(inv_mass_);
-  if (inv_inertia_.size() == n) permute(inv_inertia_);
+  if (reference_position_.size() == n) gather(reference_position_, order);
+  if (inv_mass_.size() == n) gather(inv_mass_, order);
+  if (inv_inertia_.size() == n) gather(inv_inertia_, order);
 
   // Pairs keep first < second: a pair whose spheres swap ranks is seen from the other side, its
   // shear force (on the first body) and normal (first -> second) negated, exactly. Then the
   // lists are sorted again, as the force loop and the rebuild merge require.
+  auto sorted_by = [](const std::vector<std::uint64_t>& key) {
+    std::vector<std::uint32_t> by(key.size());
+    for (std::size_t k = 0; k < by.size(); ++k) by[k] = static_cast<std::uint32_t>(k);
+    std::sort(by.begin(), by.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+    return by;
+  };
   Interactions& in = inter_;
-  const std::size_t np = in.first.size();
-  std::vector<std::uint64_t> key(np);
-  for (std::size_t k = 0; k < np; ++k) {
+  std::vector<std::uint64_t> key(in.first.size());
+  for (std::size_t k = 0; k < key.size(); ++k) {
     std::uint32_t a = rank[in.first[k]], b = rank[in.second[k]];
     if (a > b) {
       std::swap(a, b);
       in.state[k].shear_force = -in.state[k].shear_force;
       in.state[k].normal = -in.state[k].normal;
     }
+    in.first[k] = a;
+    in.second[k] = b;
     key[k] = std::uint64_t{a} << 32 | b;
   }
-  std::vector<std::uint32_t> by_key(np);
-  for (std::size_t k = 0; k < np; ++k) by_key[k] = static_cast<std::uint32_t>(k);
-  std::sort(by_key.begin(), by_key.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
-  const std::vector<PairState> old_state = in.state;
-  for (std::size_t k = 0; k < np; ++k) {
-    in.first[k] = static_cast<std::uint32_t>(key[by_key[k]] >> 32);
-    in.second[k] = static_cast<std::uint32_t>(key[by_key[k]]);
-    in.state[k] = old_state[by_key[k]];
-  }
+  const std::vector<std::uint32_t> by_pair = sorted_by(key);
+  gather(in.first, by_pair);
+  gather(in.second, by_pair);
+  gather(in.state, by_pair);
   // Wall entries, sorted by (particle, wall) again.
-  const std::size_t nwall = in.wall_particle.size();
-  std::vector<std::uint32_t> by_wall(nwall);
-  for (std::size_t e = 0; e < nwall; ++e) by_wall[e] = static_cast<std::uint32_t>(e);
-  auto wall_key = [&](std::uint32_t e) {
-    return std::uint64_t{rank[in.wall_particle[e]]} << 3 | in.wall_index[e];
-  };
-  std::sort(by_wall.begin(), by_wall.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return wall_key(a) < wall_key(b); });
-  const std::vector<std::uint32_t> old_particle = in.wall_particle;
-  const std::vector<std::uint8_t> old_index = in.wall_index;
-  const std::vector<PairState> old_wall_state = in.wall_state;
-  const std::vector<PairForce> old_out = in.wall_out;
-  for (std::size_t e = 0; e < nwall; ++e) {
-    const std::uint32_t o = by_wall[e];
-    in.wall_particle[e] = rank[old_particle[o]];
-    in.wall_index[e] = old_index[o];
-    in.wall_state[e] = old_wall_state[o];
-    in.wall_out[e] = old_out[o];
+  key.resize(in.wall_particle.size());
+  for (std::size_t e = 0; e < key.size(); ++e) {
+    in.wall_particle[e] = rank[in.wall_particle[e]];
+    key[e] = std::uint64_t{in.wall_particle[e]} << 3 | in.wall_index[e];
   }
+  const std::vector<std::uint32_t> by_wall = sorted_by(key);
+  gather(in.wall_particle, by_wall);
+  gather(in.wall_index, by_wall);
+  gather(in.wall_state, by_wall);
+  gather(in.wall_out, by_wall);
   // The cached bridge lookups are derived data: prepared again at the next step.
   in.bridge_point.clear();
   in.bridge_cell.clear();
@@ -488,11 +482,12 @@ void Simulation::advance_particles_() {
   const std::size_t n_cross = cross_pair_.size();
   const bool wet = cap_.on();
   if (wet && inter_.bridge_cell.size() != inter_.first.size()) invalidate_bridge_lookups_();
+  // (In a build for an AVX CPU the 4-lane pass is the baseline one: advance_range_avx2_
+  // forwards to it.)
   const int width = lane_width();
-  const auto pass = width == 8 ? &Simulation::advance_range_avx512_
-                    : width == 4 && lanes::kWidth<lanes::Wide> == 2
-                        ? &Simulation::advance_range_avx2_
-                        : &Simulation::advance_range_baseline_;
+  const auto pass = width == 8   ? &Simulation::advance_range_avx512_
+                    : width == 4 ? &Simulation::advance_range_avx2_
+                                 : &Simulation::advance_range_baseline_;
   double max_d2 = 0.0;
   std::int64_t created = 0, ruptured = 0, errors = 0, deep = 0;
 #pragma omp parallel num_threads(nt) reduction(max : max_d2) \

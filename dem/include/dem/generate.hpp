@@ -35,5 +35,8 @@ inline constexpr int kLocalityTileCells = 16;
 /// whole layer of the box in between, within a slab only the slab's part of it (dem/README.md,
 /// Status, session 6). Throws std::invalid_argument for a bad cell width or position.
 std::vector<std::uint32_t> locality_order(const std::vector<Vec3>& position, double cell);
+/// locality_order of the spheres' positions with cells one maximum diameter wide (the order a
+/// packing renumbered with Simulation::reorder_particles gets).
+std::vector<std::uint32_t> locality_order(const Particles& particles);
 
 }  // namespace dem
