@@ -574,7 +574,8 @@ template <bool kWet, class L>
   std::uint32_t bridged[kChunk];    // slots of the pairs with a bridge, and per bridge:
   std::uint32_t separated[kChunk];  // the bridges whose spheres do not touch, and their
   Vec3 separated_n[kChunk];         // unit normals i -> j
-  double bridge_d[kChunk];          // gap D/R1
+  double bridge_d[kChunk];          // gap D/R1 (first the squared centre distance, m²)
+  double bridge_rsum[kChunk];       // radius sum, m
   double bridge_r1[kChunk];         // R1, m
   double bridge_f[kChunk];          // table force F/(γ R1)
   tables::LookupStatus bridge_status[kChunk];
@@ -648,7 +649,11 @@ template <bool kWet, class L>
     v[p] = vp;
     w[p] = Vec3{b[1], c[0], c[1]};
     const Vec3 xp = x[p] + dt * vp;
-    x[p] = xp;
+    // Component by component: a whole-Vec3 store was built on the stack from three scalar
+    // stores and one 16-byte load in the wet pass, a store-forwarding stall per sphere.
+    x[p].x = xp.x;
+    x[p].y = xp.y;
+    x[p].z = xp.z;
     max_d2 = std::max(max_d2, norm2(xp - ref[p]));
   };
 
@@ -657,16 +662,19 @@ template <bool kWet, class L>
   const std::uint32_t k_end = pair_offset[p_end];
   // Pair states beyond the L2 cache come from memory: the hardware prefetcher loses their
   // stream among the many others of this loop (measured: 3-9 % at 20k spheres; a small cost
-  // where they fit in cache).
+  // where they fit in cache). They are fetched two chunks ahead, and the bridges' GapCells one
+  // chunk ahead, chosen by states that have arrived (reading the flags of states just
+  // requested stalled the wet pass: 17 % of its time at 20k spheres).
   const bool prefetch_states = inter_.state.size() * sizeof(PairState) > kPrefetchStatesAbove;
   for (std::uint32_t k0 = pair_offset[p_begin]; k0 < k_end; k0 += kChunk) {
     const std::uint32_t k1 = std::min(k0 + kChunk, k_end);
     if (prefetch_states) {
-      const char* next = reinterpret_cast<const char*>(st + k1);
-      const char* next_end = reinterpret_cast<const char*>(st + std::min(k1 + kChunk, k_end));
+      const std::uint32_t k2 = std::min(k1 + kChunk, k_end);
+      const char* next = reinterpret_cast<const char*>(st + k2);
+      const char* next_end = reinterpret_cast<const char*>(st + std::min(k2 + kChunk, k_end));
       for (; next < next_end; next += 64) __builtin_prefetch(next, 1);
       if constexpr (kWet)
-        for (std::uint32_t k = k1; k < std::min(k1 + kChunk, k_end); ++k)
+        for (std::uint32_t k = k1; k < k2; ++k)
           if (st[k].has_bridge()) __builtin_prefetch(cells + k, 1);
     }
 
@@ -694,12 +702,13 @@ template <bool kWet, class L>
           ++created;
         }
         if (bridge) {
-          const double dist = std::sqrt(dist2);
-          bridge_d[n_bridged] =
-              detail::bridge_gap(dist, rsum, rad[i], rad[j], bridge_r1[n_bridged]);
+          // The gap (a sqrt and a division) follows for all the chunk's bridges in SIMD lanes.
+          bridge_d[n_bridged] = dist2;
+          bridge_rsum[n_bridged] = rsum;
+          bridge_r1[n_bridged] = std::min(rad[i], rad[j]);
           if (!touch) {  // the normal of sphere_sphere_wet, for the bridge's force alone
             separated[n_separated] = n_bridged;
-            separated_n[n_separated++] = (1.0 / dist) * d;
+            separated_n[n_separated++] = d;  // normalised below
           }
           bridge_pair[n_bridged] = points + k;
           bridge_cell[n_bridged] = cells + k;
@@ -723,6 +732,11 @@ template <bool kWet, class L>
     // SIMD lanes), then their states and forces (detail::bridge_update in parts).
     if constexpr (kWet) {
       if (n_bridged > 0) {
+        // detail::bridge_gap() and the normal of sphere_sphere_wet (the same operations).
+        for (std::uint32_t b = 0; b < n_bridged; ++b)
+          bridge_d[b] = (std::sqrt(bridge_d[b]) - bridge_rsum[b]) / bridge_r1[b];
+        for (std::uint32_t q = 0; q < n_separated; ++q)
+          separated_n[q] = (1.0 / std::sqrt(norm2(separated_n[q]))) * separated_n[q];
         table->force(static_cast<int>(n_bridged), bridge_pair, bridge_cell, bridge_d, bridge_f,
                      bridge_status);
         for (std::uint32_t b = 0; b < n_bridged; ++b) {
