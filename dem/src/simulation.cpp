@@ -534,7 +534,7 @@ template <bool kWet, class L>
                                                               CapillaryCounters& events) {
   const auto [p_begin, p_end, n_cross, cross_begin, cross_end] = range;
   constexpr int kW = lanes::kWidth<L>;
-  constexpr std::uint32_t kChunk = 32;  // pairs; the chunk's buffers stay in L1
+  constexpr std::uint32_t kChunk = 64;  // pairs; the chunk's buffers stay in L1
 
   Vec3* x = particles_.position.data();
   Vec3* v = particles_.velocity.data();
