@@ -866,15 +866,7 @@ TEST_F(Wet, ATableThatDoesNotCoverTheSceneIsASceneError) {
   }
 }
 
-struct BadWetScene {
-  std::string text;
-  std::string expected;  // substring of the message
-};
-void PrintTo(const BadWetScene& c, std::ostream* os) {
-  *os << c.text;
-}
-
-class WetSceneValidation : public ::testing::TestWithParam<BadWetScene> {};
+class WetSceneValidation : public ::testing::TestWithParam<test::BadScene> {};
 
 TEST_P(WetSceneValidation, NamesTheKeyAndTheAllowedValues) {
   const auto& c = GetParam();
@@ -890,37 +882,37 @@ const std::string kSave = "\n[[stage]]\ntype = \"save\"\nfile = \"x\"\n";
 INSTANTIATE_TEST_SUITE_P(
     Errors, WetSceneValidation,
     ::testing::Values(
-        BadWetScene{"[capillary]\nsuction = 1e3\nsurface_tensoin = 0.07" + kSave,
+        test::BadScene{"[capillary]\nsuction = 1e3\nsurface_tensoin = 0.07" + kSave,
                     "unknown key capillary.surface_tensoin"},
-        BadWetScene{"[capillary]\ntable = \"t.h5\"" + kSave,
+        test::BadScene{"[capillary]\ntable = \"t.h5\"" + kSave,
                     "missing required key capillary.suction"},
-        BadWetScene{"[capillary]\nsuction = -5.0" + kSave,
+        test::BadScene{"[capillary]\nsuction = -5.0" + kSave,
                     "capillary.suction = -5 is out of range; allowed [0, 1e+08] Pa"},
-        BadWetScene{"[capillary]\nsuction = 1e3\ncontact_angle = 90" + kSave,
+        test::BadScene{"[capillary]\nsuction = 1e3\ncontact_angle = 90" + kSave,
                     "capillary.contact_angle = 90 is out of range; allowed [0, 80]"},
-        BadWetScene{"[capillary]\nsuction = 1e3\nsurface_tension = 0" + kSave,
+        test::BadScene{"[capillary]\nsuction = 1e3\nsurface_tension = 0" + kSave,
                     "capillary.surface_tension = 0 is out of range"},
-        BadWetScene{"[capillary]\nsuction = [[0.0, 1e3], [0.0, 2e3]]" + kSave,
+        test::BadScene{"[capillary]\nsuction = [[0.0, 1e3], [0.0, 2e3]]" + kSave,
                     "capillary.suction times must increase strictly"},
-        BadWetScene{"[capillary]\nsuction = [[0.0, 1e3, 5.0]]" + kSave,
+        test::BadScene{"[capillary]\nsuction = [[0.0, 1e3, 5.0]]" + kSave,
                     "capillary.suction[0] must be a [time, suction] pair"},
-        BadWetScene{"[capillary]\nsuction = \"high\"" + kSave,
+        test::BadScene{"[capillary]\nsuction = \"high\"" + kSave,
                     "capillary.suction must be a number"},
-        BadWetScene{"[capillary]\nsuction = 1e3\n[capillary.generate]\ngap_nodes = 2" + kSave,
+        test::BadScene{"[capillary]\nsuction = 1e3\n[capillary.generate]\ngap_nodes = 2" + kSave,
                     "capillary.generate.gap_nodes = 2 is out of range"},
-        BadWetScene{"[capillary]\nsuction = 1e3\n[capillary.generate]\nnodes = 2" + kSave,
+        test::BadScene{"[capillary]\nsuction = 1e3\n[capillary.generate]\nnodes = 2" + kSave,
                     "unknown key capillary.generate.nodes"},
-        BadWetScene{"[[stage]]\ntype = \"compress\"\npressure = 1e3\ncapillary = true",
+        test::BadScene{"[[stage]]\ntype = \"compress\"\npressure = 1e3\ncapillary = true",
                     "stage[0].capillary needs a [capillary] section"},
-        BadWetScene{"[capillary]\nsuction = 1e3\n[[stage]]\ntype = \"compress\"\npressure = 1e3\n"
+        test::BadScene{"[capillary]\nsuction = 1e3\n[[stage]]\ntype = \"compress\"\npressure = 1e3\n"
                     "capillary = false\nbridges = \"within_rupture\"",
                     "stage[0].bridges = \"within_rupture\" needs capillarity on"},
-        BadWetScene{"[capillary]\nsuction = 1e3\n[[stage]]\ntype = \"compress\"\npressure = 1e3\n"
+        test::BadScene{"[capillary]\nsuction = 1e3\n[[stage]]\ntype = \"compress\"\npressure = 1e3\n"
                     "bridges = \"all\"",
                     "stage[0].bridges = \"all\" is not allowed; allowed: contact, within_rupture"},
-        BadWetScene{"[[stage]]\ntype = \"compress\"\npressure = 1e3\nstress = \"walls\"",
+        test::BadScene{"[[stage]]\ntype = \"compress\"\npressure = 1e3\nstress = \"walls\"",
                     "stage[0].stress = \"walls\" is not allowed; allowed: total, contact"},
-        BadWetScene{"[[stage]]\ntype = \"load\"\nR = 1\nstrain_rate = 1\ntarget_strain = 0.01\n"
+        test::BadScene{"[[stage]]\ntype = \"load\"\nR = 1\nstrain_rate = 1\ntarget_strain = 0.01\n"
                     "stress = \"contact\"",
                     "unknown key stage[0].stress"}),
     [](const auto& param_info) { return "case" + std::to_string(param_info.index); });

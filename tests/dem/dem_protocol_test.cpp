@@ -27,14 +27,7 @@ fs::path temp_dir(const std::string& name) {
   return test::temp_dir("dem_test_", name);
 }
 
-struct BadScene {
-  std::string text;
-  std::string expected;  // substring of the message
-};
-
-void PrintTo(const BadScene& c, std::ostream* os) {
-  *os << c.text;
-}
+using test::BadScene;
 
 class SceneValidation : public ::testing::TestWithParam<BadScene> {};
 

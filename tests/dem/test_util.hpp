@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <random>
 #include <sstream>
 #include <string>
@@ -17,6 +18,15 @@
 #include "dem/simulation.hpp"
 
 namespace dem::test {
+
+/// A scene text that parse_scene must reject, and a substring of the message it must give.
+struct BadScene {
+  std::string text;
+  std::string expected;
+};
+inline void PrintTo(const BadScene& c, std::ostream* os) {
+  *os << c.text;
+}
 
 /// Whole file as bytes.
 inline std::string read_file(const std::filesystem::path& p) {
