@@ -883,38 +883,40 @@ INSTANTIATE_TEST_SUITE_P(
     Errors, WetSceneValidation,
     ::testing::Values(
         test::BadScene{"[capillary]\nsuction = 1e3\nsurface_tensoin = 0.07" + kSave,
-                    "unknown key capillary.surface_tensoin"},
+                       "unknown key capillary.surface_tensoin"},
         test::BadScene{"[capillary]\ntable = \"t.h5\"" + kSave,
-                    "missing required key capillary.suction"},
+                       "missing required key capillary.suction"},
         test::BadScene{"[capillary]\nsuction = -5.0" + kSave,
-                    "capillary.suction = -5 is out of range; allowed [0, 1e+08] Pa"},
+                       "capillary.suction = -5 is out of range; allowed [0, 1e+08] Pa"},
         test::BadScene{"[capillary]\nsuction = 1e3\ncontact_angle = 90" + kSave,
-                    "capillary.contact_angle = 90 is out of range; allowed [0, 80]"},
+                       "capillary.contact_angle = 90 is out of range; allowed [0, 80]"},
         test::BadScene{"[capillary]\nsuction = 1e3\nsurface_tension = 0" + kSave,
-                    "capillary.surface_tension = 0 is out of range"},
+                       "capillary.surface_tension = 0 is out of range"},
         test::BadScene{"[capillary]\nsuction = [[0.0, 1e3], [0.0, 2e3]]" + kSave,
-                    "capillary.suction times must increase strictly"},
+                       "capillary.suction times must increase strictly"},
         test::BadScene{"[capillary]\nsuction = [[0.0, 1e3, 5.0]]" + kSave,
-                    "capillary.suction[0] must be a [time, suction] pair"},
+                       "capillary.suction[0] must be a [time, suction] pair"},
         test::BadScene{"[capillary]\nsuction = \"high\"" + kSave,
-                    "capillary.suction must be a number"},
+                       "capillary.suction must be a number"},
         test::BadScene{"[capillary]\nsuction = 1e3\n[capillary.generate]\ngap_nodes = 2" + kSave,
-                    "capillary.generate.gap_nodes = 2 is out of range"},
+                       "capillary.generate.gap_nodes = 2 is out of range"},
         test::BadScene{"[capillary]\nsuction = 1e3\n[capillary.generate]\nnodes = 2" + kSave,
-                    "unknown key capillary.generate.nodes"},
+                       "unknown key capillary.generate.nodes"},
         test::BadScene{"[[stage]]\ntype = \"compress\"\npressure = 1e3\ncapillary = true",
-                    "stage[0].capillary needs a [capillary] section"},
-        test::BadScene{"[capillary]\nsuction = 1e3\n[[stage]]\ntype = \"compress\"\npressure = 1e3\n"
-                    "capillary = false\nbridges = \"within_rupture\"",
-                    "stage[0].bridges = \"within_rupture\" needs capillarity on"},
-        test::BadScene{"[capillary]\nsuction = 1e3\n[[stage]]\ntype = \"compress\"\npressure = 1e3\n"
-                    "bridges = \"all\"",
-                    "stage[0].bridges = \"all\" is not allowed; allowed: contact, within_rupture"},
+                       "stage[0].capillary needs a [capillary] section"},
+        test::BadScene{
+            "[capillary]\nsuction = 1e3\n[[stage]]\ntype = \"compress\"\npressure = 1e3\n"
+            "capillary = false\nbridges = \"within_rupture\"",
+            "stage[0].bridges = \"within_rupture\" needs capillarity on"},
+        test::BadScene{
+            "[capillary]\nsuction = 1e3\n[[stage]]\ntype = \"compress\"\npressure = 1e3\n"
+            "bridges = \"all\"",
+            "stage[0].bridges = \"all\" is not allowed; allowed: contact, within_rupture"},
         test::BadScene{"[[stage]]\ntype = \"compress\"\npressure = 1e3\nstress = \"walls\"",
-                    "stage[0].stress = \"walls\" is not allowed; allowed: total, contact"},
+                       "stage[0].stress = \"walls\" is not allowed; allowed: total, contact"},
         test::BadScene{"[[stage]]\ntype = \"load\"\nR = 1\nstrain_rate = 1\ntarget_strain = 0.01\n"
-                    "stress = \"contact\"",
-                    "unknown key stage[0].stress"}),
+                       "stress = \"contact\"",
+                       "unknown key stage[0].stress"}),
     [](const auto& param_info) { return "case" + std::to_string(param_info.index); });
 
 TEST(WetScene, SuctionScheduleIsPiecewiseLinearAndHeldAtItsEnds) {
