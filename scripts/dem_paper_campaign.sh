@@ -2,8 +2,15 @@
 # Runs the paper's campaign: four 20k-sphere dry preparations and their 16 dry loading tests,
 # then (WET=1, the default) each packing made wet (u_c = 25 kPa for A, 125 kPa for B) and its
 # 4 wet loading tests; TABLE4=1 adds the dry packing of Table 4 and its tests R = 1, 5.
-# Long (hours to days on two cores).
-# Usage: [WET=0|1] [TABLE4=0|1] scripts/dem_paper_campaign.sh [BUILD_DIR] [dense_A ...]
+# Long: a test takes 15-35 min on one core of this project's 2-core VM.
+#
+# JOBS runs at once (default: the number of cores), one thread each: independent one-thread
+# runs use the cores better than one run on all of them (the 2-thread speed-up is 1.7), and the
+# results are those of the measured tables (a run's bits depend on its thread count). A run
+# whose output holds final.state (or prepared.state) is skipped; one that holds a checkpoint
+# resumes from it; so the script can be stopped and started again. Logs: runs/paper/logs/.
+#
+# Usage: [JOBS=N] [WET=0|1] [TABLE4=0|1] scripts/dem_paper_campaign.sh [BUILD_DIR] [dense_A ...]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build}
@@ -11,28 +18,55 @@ shift || true
 packings=("$@")
 ((${#packings[@]})) || packings=(dense_A dense_B loose_A loose_B)
 wet=${WET:-1}
+jobs=${JOBS:-$(nproc)}
+dem=$(cd "$build" && pwd)/dem/dem
+[ -x "$dem" ] || { echo "no dem executable at $dem (build first)" >&2; exit 1; }
 cd "$root"
-for p in "${packings[@]}"; do
-  if [ ! -f "runs/paper/$p/prepared.state" ]; then
-    "$build/dem/dem" run "dem/scenes/paper/prepare_$p.toml" --output "runs/paper/$p"
+mkdir -p runs/paper/logs
+
+# run_scene NAME[=OUT]: dem/scenes/paper/NAME.toml into runs/paper/OUT (default NAME), skipped
+# when finished, resumed from its checkpoint when interrupted.
+run_scene() {
+  local name=${1%%=*} out=runs/paper/${1#*=} log=runs/paper/logs/${1%%=*}.log
+  if [ -f "$out/final.state" ] || [ -f "$out/prepared.state" ]; then
+    echo "[campaign] $name: done before"
+    return 0
   fi
-  for r in R0 R0.2 R1 R5; do
-    "$build/dem/dem" run "dem/scenes/paper/${p}_$r.toml" --output "runs/paper/${p}_$r"
-  done
+  local restart=()
+  [ -f "$out/checkpoint.state" ] && restart=(--restart "$out/checkpoint.state")
+  echo "[campaign] $name: ${restart:+resumed, }started $(date +%H:%M)"
+  if "$dem" run "dem/scenes/paper/$name.toml" --output "$out" --threads 1 "${restart[@]}" \
+      >> "$log" 2>&1; then
+    echo "[campaign] $name: finished $(date +%H:%M)"
+  else
+    echo "[campaign] $name: FAILED, see $log" >&2
+    return 1
+  fi
+}
+export -f run_scene
+export dem
+
+# run_level RUN...: the runs of one dependency level, JOBS at a time.
+run_level() {
+  (($#)) || return 0
+  printf '%s\n' "$@" | xargs -P "$jobs" -I{} bash -c 'run_scene "$1"' _ {}
+}
+
+# Level 1: the dry preparations (output runs/paper/PACKING, where the tests' scenes look).
+# Level 2: the dry tests and the wet preparations (from the dry packings). Level 3: the wet tests.
+level1=() level2=() level3=()
+for p in "${packings[@]}"; do
+  level1+=("prepare_$p=$p")
+  for r in R0 R0.2 R1 R5; do level2+=("${p}_$r"); done
   if [ "$wet" = 1 ]; then
-    if [ ! -f "runs/paper/${p}_wet/prepared.state" ]; then
-      "$build/dem/dem" run "dem/scenes/paper/prepare_${p}_wet.toml" --output "runs/paper/${p}_wet"
-    fi
-    for r in R0 R0.2 R1 R5; do
-      "$build/dem/dem" run "dem/scenes/paper/${p}_wet_$r.toml" --output "runs/paper/${p}_wet_$r"
-    done
+    level2+=("prepare_${p}_wet=${p}_wet")
+    for r in R0 R0.2 R1 R5; do level3+=("${p}_wet_$r"); done
   fi
 done
 if [ "${TABLE4:-0}" = 1 ]; then
-  if [ ! -f "runs/paper/dense_T4/prepared.state" ]; then
-    "$build/dem/dem" run dem/scenes/paper/prepare_dense_T4.toml --output runs/paper/dense_T4
-  fi
-  for r in R1 R5; do
-    "$build/dem/dem" run "dem/scenes/paper/dense_T4_$r.toml" --output "runs/paper/dense_T4_$r"
-  done
+  level1+=(prepare_dense_T4=dense_T4)
+  level2+=(dense_T4_R1 dense_T4_R5)
 fi
+run_level "${level1[@]}"
+run_level "${level2[@]}"
+run_level "${level3[@]}"
