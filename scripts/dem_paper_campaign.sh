@@ -8,7 +8,9 @@
 # runs use the cores better than one run on all of them (the 2-thread speed-up is 1.7), and the
 # results are those of the measured tables (a run's bits depend on its thread count). A run
 # whose output holds final.state (or prepared.state) is skipped; one that holds a checkpoint
-# resumes from it; so the script can be stopped and started again. Logs: runs/paper/logs/.
+# resumes from it (with one thread: a checkpoint of a run on more threads continues validly,
+# but not with the bits of an uninterrupted one-thread run); so the script can be stopped and
+# started again. Logs: runs/paper/logs/.
 #
 # Usage: [JOBS=N] [WET=0|1] [TABLE4=0|1] scripts/dem_paper_campaign.sh [BUILD_DIR] [dense_A ...]
 set -euo pipefail
@@ -19,8 +21,10 @@ packings=("$@")
 ((${#packings[@]})) || packings=(dense_A dense_B loose_A loose_B)
 wet=${WET:-1}
 jobs=${JOBS:-$(nproc)}
-dem=$(cd "$build" && pwd)/dem/dem
+[[ $jobs =~ ^[1-9][0-9]*$ ]] || { echo "JOBS must be a positive integer (got '$jobs')" >&2; exit 2; }
+dem=$build/dem/dem
 [ -x "$dem" ] || { echo "no dem executable at $dem (build first)" >&2; exit 1; }
+dem=$(cd "$(dirname "$dem")" && pwd)/dem
 cd "$root"
 mkdir -p runs/paper/logs
 
@@ -35,21 +39,29 @@ run_scene() {
   local restart=()
   [ -f "$out/checkpoint.state" ] && restart=(--restart "$out/checkpoint.state")
   echo "[campaign] $name: ${restart:+resumed, }started $(date +%H:%M)"
-  if "$dem" run "dem/scenes/paper/$name.toml" --output "$out" --threads 1 "${restart[@]}" \
-      >> "$log" 2>&1; then
-    echo "[campaign] $name: finished $(date +%H:%M)"
-  else
-    echo "[campaign] $name: FAILED, see $log" >&2
-    return 1
-  fi
+  local rc=0
+  "$dem" run "dem/scenes/paper/$name.toml" --output "$out" --threads 1 "${restart[@]}" \
+    >> "$log" 2>&1 || rc=$?
+  case $rc in
+    0) echo "[campaign] $name: finished $(date +%H:%M)" ;;
+    # dem's 3: a stage stopped at max_steps before its criterion; the run is complete.
+    3) echo "[campaign] $name: finished $(date +%H:%M), a stage stopped at max_steps (see $log)" ;;
+    *) echo "[campaign] $name: FAILED (exit $rc), see $log" >&2; return 1 ;;
+  esac
 }
 export -f run_scene
 export dem
 
-# run_level RUN...: the runs of one dependency level, JOBS at a time.
+# run_level LEVEL RUN...: the runs of one dependency level, JOBS at a time. All of them run;
+# if one fails, the campaign stops after the level (later levels need its outputs).
 run_level() {
+  local level=$1
+  shift
   (($#)) || return 0
-  printf '%s\n' "$@" | xargs -P "$jobs" -I{} bash -c 'run_scene "$1"' _ {}
+  if ! printf '%s\0' "$@" | xargs -0 -n 1 -P "$jobs" bash -c 'run_scene "$1"' _; then
+    echo "[campaign] level $level: a run failed; later levels not started" >&2
+    exit 1
+  fi
 }
 
 # Level 1: the dry preparations (output runs/paper/PACKING, where the tests' scenes look).
@@ -67,6 +79,6 @@ if [ "${TABLE4:-0}" = 1 ]; then
   level1+=(prepare_dense_T4=dense_T4)
   level2+=(dense_T4_R1 dense_T4_R5)
 fi
-run_level "${level1[@]}"
-run_level "${level2[@]}"
-run_level "${level3[@]}"
+run_level 1 "${level1[@]}"
+run_level 2 "${level2[@]}"
+run_level 3 "${level3[@]}"

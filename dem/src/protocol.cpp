@@ -50,6 +50,20 @@ Numerics scene_numerics(const Scene& sc, const Particles& pa, const ContactLaw& 
   return nu;
 }
 
+// Writes the state of `sim` to path.tmp, then renames it into place: a run killed while it
+// writes leaves no truncated state behind (campaign scripts take the file as "done").
+void write_state_file(const std::filesystem::path& path, const Simulation& sim) {
+  const auto tmp = path.string() + ".tmp";
+  {
+    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
+    if (!os) throw std::runtime_error("cannot write " + tmp);
+    sim.save(os);
+    os.flush();
+    if (!os) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
 // Unit strain-rate direction of Eq. 14 (||d|| = 1 with ||.|| of Eq. 16).
 std::array<double, 3> load_direction(double r) {
   if (r == 0.0) return {0.0, std::sqrt(0.5), std::sqrt(0.5)};
@@ -419,9 +433,7 @@ bool Runner::run() {
       if (s.type == StageType::kSave) {
         const auto path = opt_.output_dir / s.file;
         if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-        std::ofstream os(path, std::ios::binary | std::ios::trunc);
-        if (!os) throw std::runtime_error("cannot write " + path.string());
-        sim_.save(os);
+        write_state_file(path, sim_);
         fmt::print("[dem] stage {} save: wrote {}\n", proto_.stage, path.string());
         done = met = true;
       } else {
@@ -483,8 +495,7 @@ bool Runner::run() {
   }
   if (opt_.write_files) {
     series_.flush();
-    std::ofstream os(opt_.output_dir / "final.state", std::ios::binary | std::ios::trunc);
-    sim_.save(os);
+    write_state_file(opt_.output_dir / "final.state", sim_);
   }
   return all_met;
 }

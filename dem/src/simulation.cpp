@@ -705,7 +705,7 @@ template <bool kWet, class L>
           // The gap (a sqrt and a division) follows for all the chunk's bridges in SIMD lanes.
           bridge_d[n_bridged] = dist2;
           bridge_rsum[n_bridged] = rsum;
-          bridge_r1[n_bridged] = std::min(rad[i], rad[j]);
+          bridge_r1[n_bridged] = rad[i] < rad[j] ? rad[i] : rad[j];  // as detail::bridge_gap
           if (!touch) {  // the normal of sphere_sphere_wet, for the bridge's force alone
             separated[n_separated] = n_bridged;
             separated_n[n_separated++] = d;  // normalised below
@@ -728,7 +728,7 @@ template <bool kWet, class L>
         if (bridge) out[slot] = PairForce{};
       }
     }
-    // Bridges (gaps from the classification): the chunk's lookups in one call (overlapped, in
+    // Bridges (distances from the classification): the chunk's lookups in one call (overlapped, in
     // SIMD lanes), then their states and forces (detail::bridge_update in parts).
     if constexpr (kWet) {
       if (n_bridged > 0) {

@@ -225,6 +225,9 @@ TEST_F(PreparedPacking, CheckpointRestartReproducesTheUninterruptedRun) {
     ASSERT_TRUE(r.run());
   }
   EXPECT_EQ(read_file(whole / "final.state"), read_file(split / "final.state"));
+  // State files are written to a temporary and renamed into place: none is left behind.
+  for (const auto& e : fs::directory_iterator(whole))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
   const std::string series = read_file(whole / "series.csv");
   EXPECT_GT(std::count(series.begin(), series.end(), '\n'), 10);
   EXPECT_EQ(series, read_file(split / "series.csv"));
