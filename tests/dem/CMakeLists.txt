@@ -51,3 +51,9 @@ if(TARGET bridgegen_core)
     COMMAND sh -c "printf '[capillary]\\nsuction = 1e3\\ncontact_angel = 10\\n[[stage]]\\ntype=\"save\"\\nfile=\"x\"\\n' > bad_wet.toml; $<TARGET_FILE:dem> check bad_wet.toml 2> err_wet.txt; rc=$?; cat err_wet.txt; grep -q 'capillary.contact_angel' err_wet.txt && test $rc -eq 2"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
+
+# scripts/dem_paper_campaign.sh with a stand-in dem: levels, skip, resume, exit 3, failures.
+add_test(NAME dem.campaign_script
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.sh
+    ${PROJECT_SOURCE_DIR}/scripts/dem_paper_campaign.sh
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# scripts/dem_paper_campaign.sh with a stand-in dem executable (CTest dem.campaign_script):
+#   campaign_test.sh CAMPAIGN_SCRIPT
+# 1. Every scene runs once, one thread each, a level's runs before the next level's; a run with
+#    final.state is skipped, one with a checkpoint resumes from it; dem's exit 3 (max_steps)
+#    counts as finished. 2. A second start runs nothing. 3. A failed run stops the campaign
+#    after its level, with a message and a non-zero exit. 4. JOBS=0 is refused.
+set -u
+script=$1
+fail() {
+  echo "FAIL: $*"
+  exit 1
+}
+
+# make_tree DIR: a repository stand-in with the script and a fake dem that logs its calls.
+make_tree() {
+  local t=$1
+  rm -rf "$t" && mkdir -p "$t/scripts" "$t/build/dem" || fail "cannot make $t"
+  cp "$script" "$t/scripts/dem_paper_campaign.sh" || fail "cannot copy $script"
+  cat > "$t/build/dem/dem" <<'EOF'
+#!/usr/bin/env bash
+# dem run dem/scenes/paper/NAME.toml --output OUT --threads 1 [--restart FILE]
+name=$(basename "$2" .toml)
+out=$4
+log=$(dirname "$0")
+echo "$name $*" >> "$log/calls.log"
+echo "start $name" >> "$log/events.log"
+mkdir -p "$out"
+# One long preparation: a level that did not wait for it would start beside it.
+if [ "$name" = prepare_dense_T4 ]; then sleep 0.6; else sleep 0.1; fi
+echo "end $name" >> "$log/events.log"
+[ -n "${FAIL_SCENE:-}" ] && [ "$name" = "$FAIL_SCENE" ] && exit 1
+case $name in prepare_*) touch "$out/prepared.state" ;; esac
+touch "$out/final.state"
+[ "$name" = loose_A_R5 ] && exit 3
+exit 0
+EOF
+  chmod +x "$t/build/dem/dem"
+}
+
+# 1. A campaign with one finished preparation and one interrupted test.
+make_tree t1
+mkdir -p t1/runs/paper/dense_B t1/runs/paper/loose_A_R0
+touch t1/runs/paper/dense_B/prepared.state t1/runs/paper/dense_B/final.state
+touch t1/runs/paper/loose_A_R0/checkpoint.state
+JOBS=2 TABLE4=1 bash t1/scripts/dem_paper_campaign.sh t1/build > t1/out.txt 2>&1 ||
+  fail "the campaign failed: $(cat t1/out.txt)"
+calls=t1/build/dem/calls.log
+# 4 packings: 3 preparations (dense_B done) + T4, 16 + 2 dry tests, 4 wet preparations, 16 wet
+# tests.
+[ "$(wc -l < "$calls")" -eq 42 ] || fail "expected 42 runs, got $(wc -l < "$calls")"
+[ "$(cut -d' ' -f1 "$calls" | sort | uniq -d | wc -l)" -eq 0 ] || fail "a scene ran twice"
+grep -q "^prepare_dense_B " "$calls" && fail "the finished preparation ran again"
+grep -q "^prepare_dense_A .*--output runs/paper/dense_A --threads 1$" "$calls" ||
+  fail "a preparation's output is not runs/paper/PACKING"
+grep -q "^loose_A_R0 .*--restart runs/paper/loose_A_R0/checkpoint.state" "$calls" ||
+  fail "the interrupted test did not resume from its checkpoint"
+grep -q "loose_A_R5: finished.*max_steps" t1/out.txt || fail "exit 3 not reported as finished"
+# Levels: 1 dry preparations, 2 dry tests and wet preparations, 3 wet tests. No run starts
+# before every run of the levels below it has ended.
+awk -v n1=4 -v n2=22 'BEGIN { total[1] = n1; total[2] = n2 }
+     { l = 2; if ($2 ~ /^prepare_/ && $2 !~ /_wet$/) l = 1; if ($2 ~ /_wet_R/) l = 3;
+       if ($1 == "start") { for (k = 1; k < l; ++k) if (open[k] > 0 || ended[k] < total[k]) bad = 1;
+                            ++open[l] }
+       else { --open[l]; ++ended[l] } }
+     END { exit bad }' t1/build/dem/events.log ||
+  fail "a run started before the level it needs had ended"
+
+# 2. Started again: everything is done.
+: > "$calls"
+JOBS=2 TABLE4=1 bash t1/scripts/dem_paper_campaign.sh t1/build > t1/out2.txt 2>&1 ||
+  fail "the second start failed"
+[ ! -s "$calls" ] || fail "the second start ran $(wc -l < "$calls") scenes"
+
+# 3. A failure in level 2 stops the campaign after that level.
+make_tree t3
+FAIL_SCENE=dense_A_R1 JOBS=2 bash t3/scripts/dem_paper_campaign.sh t3/build dense_A \
+  > t3/out.txt 2>&1 && fail "a failed run went unreported"
+grep -q "dense_A_R1: FAILED (exit 1)" t3/out.txt || fail "no message for the failed run"
+grep -q "level 2: a run failed" t3/out.txt || fail "no message for the stopped campaign"
+grep -q "_wet_R" t3/build/dem/calls.log && fail "a wet test ran after the failure"
+[ "$(grep -c "^dense_A_R" t3/build/dem/calls.log)" -eq 4 ] || fail "level 2 did not finish"
+
+# 4. Bad JOBS.
+JOBS=0 bash t1/scripts/dem_paper_campaign.sh t1/build > /dev/null 2>&1
+[ $? -eq 2 ] || fail "JOBS=0 accepted"
+echo "campaign script: ok"
