@@ -671,8 +671,8 @@ template <bool kWet, class L>
     if (prefetch_states) {
       const std::uint32_t k2 = std::min(k1 + kChunk, k_end);
       const char* next = reinterpret_cast<const char*>(st + k2);
-      const char* next_end = reinterpret_cast<const char*>(st + std::min(k2 + kChunk, k_end));
-      for (; next < next_end; next += 64) __builtin_prefetch(next, 1);
+      const std::size_t bytes = (std::min(k2 + kChunk, k_end) - k2) * sizeof(PairState);
+      for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(next + b, 1);
       if constexpr (kWet)
         for (std::uint32_t k = k1; k < k2; ++k)
           if (st[k].has_bridge()) __builtin_prefetch(cells + k, 1);
