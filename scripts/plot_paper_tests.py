@@ -94,7 +94,7 @@ def main():
             print(f"| {label} | {100 * strain:g} % | {d[0] / 1e3:.1f} / {w[0] / 1e3:.1f} "
                   f"| {d[1] / 1e3:.1f} / {w[1] / 1e3:.1f} | {ratio} |")
     fig.tight_layout()
-    fig.savefig(sys.argv[1], dpi=120)
+    fig.savefig(arguments[0], dpi=120)
 
 
 if __name__ == "__main__":
