@@ -50,18 +50,24 @@ Numerics scene_numerics(const Scene& sc, const Particles& pa, const ContactLaw& 
   return nu;
 }
 
-// Writes the state of `sim` to path.tmp, then renames it into place: a run killed while it
-// writes leaves no truncated state behind (campaign scripts take the file as "done").
-void write_state_file(const std::filesystem::path& path, const Simulation& sim) {
+// Writes a binary file through `write(os)` to path.tmp, then renames it into place: a run
+// killed while it writes leaves no truncated file behind (campaign scripts take a state file
+// as "done", a restart trusts its checkpoint).
+template <class Write>
+void write_file_atomically(const std::filesystem::path& path, Write write) {
   const auto tmp = path.string() + ".tmp";
   {
     std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
     if (!os) throw std::runtime_error("cannot write " + tmp);
-    sim.save(os);
+    write(os);
     os.flush();
     if (!os) throw std::runtime_error("cannot write " + tmp);
   }
   std::filesystem::rename(tmp, path);
+}
+
+void write_state_file(const std::filesystem::path& path, const Simulation& sim) {
+  write_file_atomically(path, [&](std::ostream& os) { sim.save(os); });
 }
 
 // Unit strain-rate direction of Eq. 14 (||d|| = 1 with ||.|| of Eq. 16).
@@ -186,10 +192,7 @@ Runner::Runner(Scene scene, RunOptions options)
 }
 
 void Runner::save_checkpoint(const std::filesystem::path& path) const {
-  const auto tmp = path.string() + ".tmp";
-  {
-    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
-    if (!os) throw std::runtime_error("cannot write " + tmp);
+  write_file_atomically(path, [&](std::ostream& os) {
     os.write(kCheckpointMagic, 8);
     put(os, scene_hash_);
     put(os, proto_.stage);
@@ -207,9 +210,7 @@ void Runner::save_checkpoint(const std::filesystem::path& path) const {
     put<std::uint8_t>(os, proto_.capillary_on ? 1 : 0);
     put(os, proto_.capillary_origin);
     sim_.save(os);
-    if (!os) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
+  });
 }
 
 std::array<double, 3> Runner::strain_() const {
