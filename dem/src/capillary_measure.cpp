@@ -100,7 +100,8 @@ std::size_t evaluate_with_table(const tables::Interpolator& table,
       st = table.lookup(point, b.evaluated_gap, mask, b.q);
     }
     b.ok = st == tables::LookupStatus::kOk;
-    failed += !b.ok;
+    b.beyond_rupture = st == tables::LookupStatus::kNoBridge;
+    failed += !b.ok && !b.beyond_rupture;
   }
   return failed;
 }
@@ -139,9 +140,10 @@ CapillaryMeasurement measure_capillary(const Simulation& sim, const Measurement&
     ++c.bridges;
     c.separated_bridges += b.gap > 0.0;
     if (!b.ok) {
-      ++c.failed_bridges;
+      c.failed_bridges += !b.beyond_rupture;
       continue;
     }
+    c.deep_bridges += b.evaluated_gap != b.gap;
     const double r1 = b.r1, r1_2 = r1 * r1, r1_3 = r1_2 * r1;
     const tables::BridgeQuantities& q = b.q;
     c.water_volume += q.volume * r1_3;

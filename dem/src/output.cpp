@@ -90,6 +90,9 @@ std::vector<SeriesColumn> capillary_series_columns() {
       [](M m) { return static_cast<double>(m.separated_bridges); });
   add("n_bridges_failed", "-", "bridges whose quantities could not be evaluated",
       [](M m) { return static_cast<double>(m.failed_bridges); });
+  add("n_bridges_deep", "-",
+      "bridges deeper in overlap than the table covers, held at its deepest gap",
+      [](M m) { return static_cast<double>(m.deep_bridges); });
   add("water_volume", "m^3", "V_w, sum of the bridge volumes", [](M m) { return m.water_volume; });
   add("saturation", "-", "S_w = V_w / (V_w + V_n) (Eq. 6)", [](M m) { return m.saturation; });
   const char* comp[6] = {"11", "22", "33", "12", "13", "23"};

@@ -476,6 +476,13 @@ bool Runner::run() {
                        "[dem] warning: {} bridges lost on list rebuilds, {} bridge lookups "
                        "failed: the table or the interaction margin does not fit the scene\n",
                        k.lost_on_rebuild, k.lookup_errors);
+          if (k.deep_overlaps > 0)
+            fmt::print(stderr,
+                       "[dem] warning: {} bridge-steps overlapped deeper than the table covers "
+                       "(gap_min = {:.3g} of R1); their force was held at the deepest "
+                       "tabulated gap (series column n_bridges_deep). A table generated with "
+                       "a deeper [capillary.generate] gap_min (>= -0.1) covers them\n",
+                       k.deep_overlaps, wet_.table ? wet_.table->gap_min() : 0.0);
         }
         all_met = all_met && met;
         ++proto_.stage;

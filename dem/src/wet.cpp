@@ -210,6 +210,7 @@ std::size_t evaluate_exact(double theta, std::vector<BridgeSample>& samples, int
     for (long k = 0; k < n; ++k) {
       BridgeSample& b = samples[static_cast<std::size_t>(k)];
       b.ok = false;
+      b.beyond_rupture = false;
       try {
         const bridge::BridgeParams p{b.ratio, theta, b.suction};
         b.evaluated_gap = std::max(b.gap, bridge::kGapMin);
@@ -218,10 +219,11 @@ std::size_t evaluate_exact(double theta, std::vector<BridgeSample>& samples, int
           b.q = res.quantities;
           b.ok = true;
         }
+        b.beyond_rupture = res.status == bridge::Status::kNoBridge;
       } catch (const std::exception&) {
         // left not ok: counted below
       }
-      failed += !b.ok;
+      failed += !b.ok && !b.beyond_rupture;
     }
   }
   return failed;

@@ -293,6 +293,37 @@ TEST_F(Wet, AnOverlapDeeperThanTabulatedHoldsTheDeepestValue) {
   EXPECT_EQ(b[0].evaluated_gap, deepest);
   const CapillaryMeasurement c = measure_capillary(sim, measure(sim), b);
   EXPECT_LT(c.identity_residual, 3.0 * accuracy_.identity_max);
+  EXPECT_EQ(c.deep_bridges, 1);  // the series' n_bridges_deep
+  EXPECT_EQ(c.failed_bridges, 0);
+  // Within the table again: not deep.
+  place(sim, 0.5 * deepest * ra);
+  b = collect_bridges(sim);
+  ASSERT_EQ(evaluate_with_table(*setup_.table, b), 0u);
+  EXPECT_EQ(measure_capillary(sim, measure(sim), b).deep_bridges, 0);
+}
+
+TEST_F(Wet, ABridgeJustBeyondRuptureAtAnOutputStepIsNotAFailure) {
+  // Output steps measure at the positions after the step's integration, which may put a
+  // bridge beyond rupture before the next force evaluation deletes it.
+  const double ra = 11.0e-6, rb = 12.0e-6;
+  double d_rupt = 0.0;
+  ASSERT_EQ(setup_.table->rupture_gap(rb / ra, spec_.suction_at(0.0) / spec_.surface_tension * ra,
+                                      d_rupt),
+            tables::LookupStatus::kOk);
+  Simulation sim = two_spheres(ra, rb, -1e-3 * ra);
+  sim.step();
+  ASSERT_TRUE(pair(sim)->has_bridge());
+  place(sim, d_rupt * (1.0 + 1e-6) * ra);  // moved, not yet stepped: still a bridge
+  ASSERT_TRUE(pair(sim)->has_bridge());
+  std::vector<BridgeSample> b = collect_bridges(sim);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(evaluate_with_table(*setup_.table, b), 0u);
+  EXPECT_FALSE(b[0].ok);
+  EXPECT_TRUE(b[0].beyond_rupture);
+  const CapillaryMeasurement c = measure_capillary(sim, measure(sim), b);
+  EXPECT_EQ(c.bridges, 1);
+  EXPECT_EQ(c.failed_bridges, 0);
+  EXPECT_EQ(c.water_volume, 0.0);
 }
 
 TEST_F(Wet, LensVolumeEqualsBridgegens) {
@@ -507,6 +538,7 @@ TEST_F(Wet, CapillaryStressFromTensorsEqualsLoveWeberWithExactSolves) {
   ASSERT_EQ(evaluate_with_table(*setup_.table, table), 0u);
   const CapillaryMeasurement ct = measure_capillary(sim, m, table);
   EXPECT_LT(ct.identity_residual, 3.0 * accuracy_.identity_max);
+  EXPECT_LT(ct.identity_residual, 1e-6);  // issue 5's target, whatever the table's accuracy
   EXPECT_LT(max_abs_diff(ct.cap_stress, ce.cap_stress) / max_abs(ce.cap_stress),
             3.0 * accuracy_.tensor_max);
   RecordProperty("identity_table", fmt_sci(ct.identity_residual));

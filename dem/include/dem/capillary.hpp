@@ -112,8 +112,9 @@ template <class Ratio>
     s.bridge_force = 0.0;
     return bridge_event::kRuptured;
   }
-  // Deeper overlap than tabulated (several % of R1: never in a sane packing): hold the force
-  // of the deepest tabulated gap rather than drop the bridge.
+  // Deeper overlap than tabulated (the table's gap_min, a few % of R1, is too shallow for
+  // the scene's stress): hold the force of the deepest tabulated gap rather than drop the
+  // bridge; counted, and warned about at the end of the stage.
   if (st == tables::LookupStatus::kGapBelowRange) [[unlikely]] {
     st = table.force(point, cell, deepest_gap(point), f);
     event |= bridge_event::kDeepOverlap;

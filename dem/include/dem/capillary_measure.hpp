@@ -28,6 +28,9 @@ struct BridgeSample {
   Vec3 direction;              ///< unit branch vector e1, first -> second sphere
   tables::BridgeQuantities q;  ///< dimensionless quantities at (r, s, d), valid if ok
   bool ok = false;
+  /// Not ok because the output positions put the gap just beyond rupture: the bridge is
+  /// deleted at the next step's force evaluation. Not a failure.
+  bool beyond_rupture = false;
 };
 
 /// Every bridge of the simulation at its current positions (q not filled). Empty when dry.
@@ -35,7 +38,7 @@ std::vector<BridgeSample> collect_bridges(const Simulation& sim);
 
 /// Fills q of every sample by interpolation in `table` (all fields it holds; a gap below the
 /// deepest tabulated one is held there, as in the force loop). Returns the number of samples
-/// left not ok (lookup failures).
+/// left not ok for another reason than a gap beyond rupture (lookup failures).
 std::size_t evaluate_with_table(const tables::Interpolator& table,
                                 std::vector<BridgeSample>& bridges);
 
@@ -44,6 +47,9 @@ struct CapillaryMeasurement {
   long long bridges = 0;            ///< bridges
   long long separated_bridges = 0;  ///< bridges whose spheres do not touch (D > 0)
   long long failed_bridges = 0;     ///< bridges whose quantities could not be evaluated
+  /// Bridges deeper in overlap than the table (or the solver) covers, evaluated at its
+  /// deepest gap, as their force is held there: 0 unless the table's gap_min is too shallow.
+  long long deep_bridges = 0;
   double water_volume = 0.0;        ///< V_w, m^3: sum of the bridge liquid volumes
   double void_volume = 0.0;         ///< V_v = V - V_s, m^3
   double saturation = 0.0;          ///< S_w = V_w / (V_w + V_n), V_n = V_v - V_w (Eq. 6)
