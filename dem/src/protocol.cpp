@@ -93,12 +93,23 @@ std::pair<double, double> radius_range(const Particles& particles) {
   return {*lo, *hi};
 }
 
+namespace {
+/// Simulation::load with the file's name in its error.
+Simulation load_named(std::istream& in, const std::string& path) {
+  try {
+    return Simulation::load(in);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("cannot read state file '" + path + "': " + e.what());
+  }
+}
+}  // namespace
+
 Simulation make_simulation(const Scene& scene, const std::string& state_override) {
   const std::string state = state_override.empty() ? scene.state_file : state_override;
   if (!state.empty()) {
     std::ifstream in(state, std::ios::binary);
     if (!in) throw std::runtime_error("cannot open state file " + state);
-    Simulation sim = Simulation::load(in);
+    Simulation sim = load_named(in, state);
     // The scene's material applies to the saved packing (masses follow the scene density).
     Particles& pa = sim.mutable_particles();
     for (std::size_t p = 0; p < pa.size(); ++p) {
@@ -152,7 +163,7 @@ Runner::Runner(Scene scene, RunOptions options)
       proto_.capillary_on = on != 0;
       get(in, proto_.capillary_origin);
     }
-    sim_ = Simulation::load(in);
+    sim_ = load_named(in, opt_.restart_file);
   } else {
     sim_ = make_simulation(scene_, opt_.from_state);
     for (int a = 0; a < 3; ++a) proto_.reference_length[a] = sim_.box().length(a);

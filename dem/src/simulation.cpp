@@ -1178,6 +1178,8 @@ Simulation Simulation::load(std::istream& is) {
   std::uint8_t rebuild = 0;
   get(is, rebuild);
   s.need_rebuild_ = rebuild != 0;
+  if (is.peek() != std::char_traits<char>::eof())
+    throw std::runtime_error("state file corrupt (data after the end of the state)");
   const std::size_t n = p.position.size();
   // A state saved before its first step has no lists yet (they are built on the first step).
   const Interactions& in = s.inter_;
@@ -1206,8 +1208,66 @@ Simulation Simulation::load(std::istream& is) {
     if (!ordered || in.wall_particle[e] >= n || in.wall_index[e] >= 6)
       throw std::runtime_error("state file corrupt (wall list)");
   }
+  s.validate_loaded_values_();
   s.index_interactions_();
   return s;
+}
+
+namespace {
+bool finite(const Vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+}  // namespace
+
+void Simulation::validate_loaded_values_() const {
+  // A flipped bit or a file from a broken run must not reach the force loop (NaN positions
+  // or non-positive radii break the cell grid and the time step).
+  auto corrupt = [](const std::string& what) {
+    throw std::runtime_error("state file corrupt (" + what + ")");
+  };
+  const Particles& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::string sphere = "sphere " + std::to_string(i);
+    if (!finite(p.position[i]) || !finite(p.velocity[i]) || !finite(p.angular_velocity[i]) ||
+        !finite(p.force[i]) || !finite(p.torque[i]))
+      corrupt(sphere + ": a non-finite position, velocity, force or torque");
+    if (!(p.radius[i] > 0.0) || !std::isfinite(p.radius[i])) corrupt(sphere + ": radius not > 0");
+    if (!(p.mass[i] > 0.0) || !std::isfinite(p.mass[i]) || !(p.inertia[i] > 0.0) ||
+        !std::isfinite(p.inertia[i]))
+      corrupt(sphere + ": mass or inertia not > 0");
+  }
+  double solid = 0.0;
+  for (double r : p.radius) solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  for (int a = 0; a < 3; ++a) {
+    const Wall& lo = box_.walls[2 * static_cast<std::size_t>(a)];
+    const Wall& hi = box_.walls[2 * static_cast<std::size_t>(a) + 1];
+    for (const Wall* w : {&lo, &hi})
+      if (!std::isfinite(w->position) || !std::isfinite(w->velocity) ||
+          !std::isfinite(w->target_stress) || !std::isfinite(w->max_speed) ||
+          !std::isfinite(w->force) || !std::isfinite(w->stiffness))
+        corrupt("a non-finite wall value");
+    if (!(hi.position > lo.position)) corrupt("walls of axis " + std::to_string(a) + " crossed");
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double x = a == 0 ? p.position[i].x : a == 1 ? p.position[i].y : p.position[i].z;
+      if (x < lo.position || x > hi.position)
+        corrupt("sphere " + std::to_string(i) + " outside the box");
+    }
+  }
+  if (!(solid < box_.volume())) corrupt("the spheres' volume exceeds the box volume");
+  if (!(numerics_.time_step > 0.0) || !std::isfinite(numerics_.time_step))
+    corrupt("time step not > 0");
+  if (!(law_.normal_stiffness_per_diameter > 0.0) ||
+      !std::isfinite(law_.normal_stiffness_per_diameter) || !(law_.stiffness_ratio >= 0.0) ||
+      !std::isfinite(law_.stiffness_ratio) || !(law_.friction >= 0.0) ||
+      !std::isfinite(law_.friction) || !(law_.wall_friction >= 0.0) ||
+      !std::isfinite(law_.wall_friction))
+    corrupt("contact law");
+  if (!std::isfinite(time_) || step_ < 0) corrupt("step or time");
+  for (const auto* states : {&inter_.state, &inter_.wall_state})
+    for (const PairState& st : *states)
+      if (!finite(st.shear_force) || !finite(st.normal) || !std::isfinite(st.normal_force) ||
+          !std::isfinite(st.bridge_force))
+        corrupt("a non-finite contact force");
 }
 
 }  // namespace dem

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <numeric>
 #include <random>
@@ -388,6 +389,59 @@ TEST(Engine, LoadRejectsForeignData) {
   std::stringstream truncated(bytes.substr(0, bytes.size() / 2));
   EXPECT_THROW(Simulation::load(truncated), std::runtime_error);
 }
+
+// Structurally valid state files whose values would break a run: each must be refused on load
+// with a message naming what is wrong.
+struct BadStateCase {
+  const char* name;
+  const char* message;                // expected in the error
+  void (*corrupt)(Particles&, Box&);  // applied before saving
+  bool trailing_junk = false;
+};
+
+class BadState : public ::testing::TestWithParam<BadStateCase> {};
+
+TEST_P(BadState, IsRefusedOnLoad) {
+  const BadStateCase& c = GetParam();
+  Simulation sim = test::random_gas(20, 0.2, 0.5, 0.05, 0.3, 0.1);
+  c.corrupt(sim.mutable_particles(), sim.mutable_box());
+  std::string bytes = test::state_bytes(sim);
+  if (c.trailing_junk) bytes += "junk";
+  std::stringstream in(bytes);
+  try {
+    (void)Simulation::load(in);
+    FAIL() << "loaded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
+  }
+}
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+INSTANTIATE_TEST_SUITE_P(
+    Engine, BadState,
+    ::testing::Values(
+        BadStateCase{"NanPosition", "sphere 3: a non-finite position",
+                     [](Particles& p, Box&) { p.position[3].y = kNan; }},
+        BadStateCase{
+            "InfiniteVelocity", "sphere 0: a non-finite position",
+            [](Particles& p, Box&) { p.velocity[0].x = std::numeric_limits<double>::infinity(); }},
+        BadStateCase{"ZeroRadius", "sphere 5: radius not > 0",
+                     [](Particles& p, Box&) { p.radius[5] = 0.0; }},
+        BadStateCase{"NegativeRadius", "sphere 5: radius not > 0",
+                     [](Particles& p, Box&) { p.radius[5] = -1e-3; }},
+        BadStateCase{"NanRadius", "sphere 2: radius not > 0",
+                     [](Particles& p, Box&) { p.radius[2] = kNan; }},
+        BadStateCase{"ZeroMass", "sphere 1: mass or inertia",
+                     [](Particles& p, Box&) { p.mass[1] = 0.0; }},
+        BadStateCase{"SphereOutsideTheBox", "sphere 4 outside the box",
+                     [](Particles& p, Box& b) { p.position[4].z = b.walls[5].position + 1.0; }},
+        BadStateCase{
+            "CrossedWalls", "walls of axis 1 crossed",
+            [](Particles&, Box& b) { std::swap(b.walls[2].position, b.walls[3].position); }},
+        BadStateCase{"SpheresLargerThanTheBox", "exceeds the box volume",
+                     [](Particles& p, Box&) { p.radius[0] = 100.0; }},
+        BadStateCase{"TrailingData", "data after the end", [](Particles&, Box&) {}, true}),
+    [](const ::testing::TestParamInfo<BadStateCase>& info) { return info.param.name; });
 
 }  // namespace
 }  // namespace dem

@@ -149,6 +149,8 @@ class Simulation {
 
  private:
   void rebuild_neighbours_();
+  /// Load-time check of the values (finite, radii and masses > 0, spheres in the box).
+  void validate_loaded_values_() const;
   void index_interactions_();
   void plan_threads_(int threads);
   void advance_particles_();
