@@ -245,6 +245,25 @@ INSTANTIATE_TEST_SUITE_P(UnequalAndEqual, TwoSpheres,
                            return "case" + std::to_string(param_info.index);
                          });
 
+TEST_F(Wet, ASliceGeneratedWithoutMarginCoversTheScene) {
+  // capillary.generate.margin = 0 is allowed: the generated file must still cover the range
+  // that setup_capillarity() then asks of it (it used to reject its own file).
+  CapillarySpec spec = spec_;
+  spec.range_margin = 0.0;
+  spec.ratio_nodes = 4;
+  spec.suction_nodes = 4;
+  spec.gap_nodes = 8;
+  const fs::path dir = temp_dir("margin0");
+  spec.table = (dir / "slice.h5").string();
+  CapillarySetup s;
+  ASSERT_NO_THROW(s = setup_capillarity(spec, r_min_, r_max_, dir, false));
+  EXPECT_TRUE(s.generated);
+  EXPECT_TRUE(s.table->covers(s.range));
+  ASSERT_NO_THROW(s = setup_capillarity(spec, r_min_, r_max_, dir, false));  // read back
+  EXPECT_FALSE(s.generated);
+  fs::remove_all(dir);
+}
+
 TEST_F(Wet, ThePairsAtTheCornersOfTheScenesRangeGetTheirForce) {
   // The engine forms s = (u_c/γ) R1, the scene range u_c R_min/γ: one ulp apart for some radii.
   // A scene whose smallest sphere has such a radius must still find its bridges in the slice.
