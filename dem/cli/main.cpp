@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <pendular/version.hpp>
 
 #include "dem/protocol.hpp"
@@ -159,6 +160,11 @@ int main(int argc, char** argv) {
   } catch (const dem::SceneError& e) {
     fmt::print(stderr, "dem: {}: {}\n", scene_path, e.what());
     return 2;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr,
+               "dem: error: out of memory: the scene needs more memory than is available "
+               "(sample.count, or the table's node counts)\n");
+    return 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "dem: error: {}\n", e.what());
     return 1;

@@ -43,6 +43,14 @@ Numerics scene_numerics(const Scene& sc, const Particles& pa, const ContactLaw& 
   Numerics nu;
   nu.damping = sc.damping;
   nu.time_step = sc.time_step_factor * critical_time_step(pa, law);
+  // The keys' ranges keep this finite for generated samples; a saved packing brings its own
+  // radii.
+  if (!(nu.time_step > 0.0) || !std::isfinite(nu.time_step))
+    throw SceneError(fmt::format(
+        "the time step {} s (numerics.time_step_factor times sqrt(m_min / k_n,max)) is not a "
+        "positive number: check material.density, material.normal_stiffness_per_diameter and "
+        "the sample's radii",
+        nu.time_step));
   nu.verlet_skin = sc.verlet_skin * d_min;
   nu.interaction_margin = sc.interaction_margin * d_min;
   nu.servo_gain = sc.servo_gain;
@@ -265,6 +273,18 @@ void Runner::write_row_() {
   proto_.last_elastic_energy = m.elastic_energy;
   proto_.last_row_step = sim_.step_count();
   output_seconds_ += wall_seconds() - t0;
+  // A failed lookup leaves a bridge without force, a lost one drops it: the run would go on as
+  // a partly dry one under a wet label. Stop at the row that shows it (it is in the series).
+  if (scene_.capillary.enabled) {
+    const CapillaryCounters& k = sim_.capillary_counters();
+    if (k.lookup_errors > 0 || k.lost_on_rebuild > 0 || cm.failed_bridges > 0)
+      throw std::runtime_error(fmt::format(
+          "by step {}: {} bridge force lookups failed, {} bridges were lost on list rebuilds "
+          "and {} bridges could not be evaluated for the output: the table (failed nodes in "
+          "the scene's range, `dem tables SCENE` counts them) or the interaction margin does "
+          "not fit the scene, and the results would be wrong",
+          sim_.step_count(), k.lookup_errors, k.lost_on_rebuild, cm.failed_bridges));
+  }
 }
 
 void Runner::write_snapshot_() {
@@ -482,11 +502,6 @@ bool Runner::run() {
               m.p_cont, c.p_cont_eq5, c.closure, c.closure_forces, c.identity_residual,
               k.created + k.created_at_start, k.ruptured, k.lost_on_rebuild, k.lookup_errors,
               k.deep_overlaps);
-          if (k.lost_on_rebuild > 0 || k.lookup_errors > 0)
-            fmt::print(stderr,
-                       "[dem] warning: {} bridges lost on list rebuilds, {} bridge lookups "
-                       "failed: the table or the interaction margin does not fit the scene\n",
-                       k.lost_on_rebuild, k.lookup_errors);
           if (k.deep_overlaps > 0)
             fmt::print(stderr,
                        "[dem] warning: {} bridge-steps overlapped deeper than the table covers "

@@ -329,9 +329,11 @@ Scene parse_scene(const std::string& text, const std::string& source) {
 
   {
     TableReader r(subtable(root, "material"), "material");
-    sc.density = r.number("density", sc.density, {0.0, 1e9, true});
+    // Lower bounds keep the time step and the energies representable (a density of 1e-300
+    // or a stiffness of 1e-30 gave NaN stresses).
+    sc.density = r.number("density", sc.density, {1e-3, 1e9});
     sc.law.normal_stiffness_per_diameter = r.number(
-        "normal_stiffness_per_diameter", sc.law.normal_stiffness_per_diameter, {0.0, 1e15, true});
+        "normal_stiffness_per_diameter", sc.law.normal_stiffness_per_diameter, {1.0, 1e15});
     sc.law.stiffness_ratio = r.number("stiffness_ratio", sc.law.stiffness_ratio, {0.0, 100.0});
     sc.law.friction = r.number("friction", sc.law.friction, {0.0, kInf});
     sc.law.wall_friction = r.number("wall_friction", sc.law.wall_friction, {0.0, kInf});
@@ -347,7 +349,7 @@ Scene parse_scene(const std::string& text, const std::string& source) {
           throw SceneError(fmt::format("sample.{} cannot be combined with sample.state", k));
     } else {
       sc.cloud.count = static_cast<std::size_t>(r.integer("count", 1000, 1, 100000000));
-      sc.cloud.diameter_min = r.number("diameter_min", sc.cloud.diameter_min, {0.0, 1.0, true});
+      sc.cloud.diameter_min = r.number("diameter_min", sc.cloud.diameter_min, {1e-9, 1.0});
       sc.cloud.diameter_max =
           r.number("diameter_max", sc.cloud.diameter_max, {sc.cloud.diameter_min, 1.0});
       sc.cloud.seed = static_cast<std::uint64_t>(

@@ -899,6 +899,36 @@ TEST_F(Wet, DryScenesOpenNoTableAndWetScenesDo) {
   EXPECT_EQ(table_files_opened(), before + 1);
 }
 
+TEST_F(Wet, ARunWhoseBridgeLookupsFailStops) {
+  // A table whose nodes all failed covers the scene's range but gives no force: the run must
+  // stop with an error rather than finish as a dry run under a wet label.
+  tables::TableSet set = tables::read_table_file(spec_.table);
+  for (tables::BridgeTable& t : set.tables())
+    for (int i = 0; i < t.ratio_size(); ++i)
+      for (int j = 0; j < t.suction_size(); ++j)
+        for (int k = 0; k < t.w_size(); ++k)
+          t.set_node_status(i, j, k, tables::NodeStatus::kSolverFailure);
+  const fs::path dir = temp_dir("failed_table");
+  const fs::path table = dir / "failed.h5";
+  tables::write_table_file(table, set);
+  RunOptions opt;
+  opt.write_files = false;
+  opt.progress = false;
+  opt.threads = 1;
+  const std::string text =
+      wet_scene_text(wet_state_.string(), table.string(), 0.1,
+                     "[[stage]]\ntype = \"load\"\nR = 1\nstrain_rate = 1\ntarget_strain = 0.01\n");
+  try {
+    Runner r(parse_scene(text, "failed"), opt);
+    r.run();
+    FAIL() << "the run finished";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("bridge force lookups failed"), std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
+}
+
 TEST_F(Wet, ATableThatDoesNotCoverTheSceneIsASceneError) {
   RunOptions opt;
   opt.write_files = false;
