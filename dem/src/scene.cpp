@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -190,6 +191,26 @@ StageSpec parse_stage(const toml::table& t, std::size_t index) {
     case StageType::kSave:
       s.file = r.string("file", "", true);
       if (s.file.empty()) throw SceneError(fmt::format("stage[{}].file must not be empty", index));
+      {
+        // Inside the output directory, and not one of the files the run writes itself (a save
+        // to "series.csv" replaced the time series with a binary state).
+        const std::filesystem::path p(s.file);
+        const std::string first = p.begin() == p.end() ? "" : p.begin()->string();
+        bool escapes = p.is_absolute() || p.has_root_name();
+        for (const auto& part : p) escapes = escapes || part == "..";
+        if (escapes || !p.has_filename() || p.filename() == "." || p.filename() == "..")
+          throw SceneError(fmt::format(
+              "stage[{}].file = \"{}\" must be a file name (or a relative path) inside the output "
+              "directory, without '..'",
+              index, s.file));
+        for (const char* reserved :
+             {"series.csv", "snapshots", "snapshots.pvd", "checkpoint.state", "final.state"})
+          if (first == reserved)
+            throw SceneError(fmt::format(
+                "stage[{}].file = \"{}\" would overwrite the run's own output {}; choose another "
+                "name",
+                index, s.file, reserved));
+      }
       break;
   }
   r.finish();

@@ -65,7 +65,19 @@ INSTANTIATE_TEST_SUITE_P(
                  "unknown key stage[0].pressure"},
         BadScene{"[[stage]]\ntype = \"load\"\nR = -1\nstrain_rate = 1\ntarget_strain = 0.01",
                  "stage[0].R = -1 is out of range"},
-        BadScene{"[material\n", "TOML syntax error"}),
+        BadScene{"[material\n", "TOML syntax error"},
+        BadScene{"[material]\ndensity = 1e-300", "material.density = 1e-300 is out of range"},
+        BadScene{"[material]\nnormal_stiffness_per_diameter = 1e-30",
+                 "material.normal_stiffness_per_diameter = 1e-30 is out of range"},
+        BadScene{"[sample]\ndiameter_min = 1e-100\ndiameter_max = 1e-100",
+                 "sample.diameter_min = 1e-100 is out of range"},
+        BadScene{"[[stage]]\ntype = \"save\"\nfile = \"/tmp/x.state\"", "inside the output"},
+        BadScene{"[[stage]]\ntype = \"save\"\nfile = \"../x.state\"", "without '..'"},
+        BadScene{"[[stage]]\ntype = \"save\"\nfile = \".\"", "inside the output"},
+        BadScene{"[[stage]]\ntype = \"save\"\nfile = \"series.csv\"",
+                 "would overwrite the run's own output series.csv"},
+        BadScene{"[[stage]]\ntype = \"save\"\nfile = \"snapshots/a.state\"",
+                 "would overwrite the run's own output snapshots"}),
     [](const auto& param_info) { return "case" + std::to_string(param_info.index); });
 
 // A restart keeps the series rows up to its step in the current columns, matched by name: a
