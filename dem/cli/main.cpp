@@ -28,14 +28,21 @@ int main(int argc, char** argv) {
   bool quiet = false;
   auto* run = app.add_subcommand("run", "run a scene (sample preparation and protocol stages)");
   run->add_option("SCENE", scene_path, "scene file (TOML)")->required();
-  run->add_option("-o,--output", output, "output directory (created)");
-  run->add_option("--restart", opt.restart_file, "continue from a checkpoint of the same scene");
-  run->add_option("--from", opt.from_state, "start from a saved state instead of sample.*");
+  const auto not_empty = CLI::Validator(
+      [](const std::string& v) { return v.empty() ? std::string("must not be empty") : ""; },
+      "NONEMPTY");
+  run->add_option("-o,--output", output, "output directory (created)")->check(not_empty);
+  auto* restart =
+      run->add_option("--restart", opt.restart_file, "continue from a checkpoint of the same scene")
+          ->check(not_empty);
+  run->add_option("--from", opt.from_state, "start from a saved state instead of sample.*")
+      ->check(not_empty)
+      ->excludes(restart);
   run->add_option("-j,--threads", opt.threads, "OpenMP threads (default: numerics.threads)")
       ->check(CLI::Range(0, 1024));
   run->add_option("--stop-after", opt.stop_after_steps,
                   "stop after this many steps of this run, writing a checkpoint")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000000000}));
   run->add_flag("-q,--quiet", quiet, "no progress lines");
 
   auto* check = app.add_subcommand("check", "validate a scene file and print its stages");
@@ -48,19 +55,24 @@ int main(int argc, char** argv) {
       "largest rupture distance; --check N compares it with N exact solves");
   tables_cmd->add_option("SCENE", scene_path, "scene file (TOML) with a [capillary] section")
       ->required();
-  tables_cmd->add_option("-o,--output", output,
-                         "directory of a generated table when "
-                         "capillary.table is not set");
   tables_cmd
-      ->add_option("--check", accuracy_samples,
-                   "random bridges of the scene's range compared with exact solves")
-      ->check(CLI::NonNegativeNumber);
+      ->add_option("-o,--output", output,
+                   "directory of a generated table when "
+                   "capillary.table is not set")
+      ->check(not_empty);
+  auto* check_samples =
+      tables_cmd
+          ->add_option("--check", accuracy_samples,
+                       "random bridges of the scene's range compared with exact solves")
+          ->check(CLI::Range(0, 100000000));
   tables_cmd->add_option("-j,--threads", opt.threads, "threads (generation and --check)")
       ->check(CLI::Range(0, 1024));
   std::string accuracy_report;
-  tables_cmd->add_option("--report", accuracy_report,
-                         "with --check: also write the accuracy as 'name value' lines to this "
-                         "file (read by the wet tests)");
+  tables_cmd
+      ->add_option("--report", accuracy_report,
+                   "with --check: also write the accuracy as 'name value' lines to this "
+                   "file (read by the wet tests)")
+      ->needs(check_samples);
 
   try {
     app.parse(argc, argv);

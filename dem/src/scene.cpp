@@ -10,6 +10,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <vector>
 
 namespace dem {
 
@@ -30,6 +31,22 @@ struct Range {
     return fmt::format("{}{}, {}{}", lo_open ? "(" : "[", num(lo), num(hi), hi_open ? ")" : "]");
   }
 };
+
+// Edit distance (insertions, deletions, substitutions) between two short keys.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
 
 // Reads one table, remembering which keys were used so that leftovers are reported.
 class TableReader {
@@ -114,7 +131,15 @@ class TableReader {
     known_.insert(key);
     used_.insert(key);
     const toml::node* node = table_ ? table_->get(key) : nullptr;
-    if (!node && required) throw SceneError(fmt::format("missing required key {}", name_(key)));
+    if (!node && required) {
+      // A misspelt key is both missing and unknown: say so rather than only "missing".
+      std::string hint;
+      if (table_)
+        for (const auto& [k, v] : *table_)
+          if (const std::string other(k.str()); edit_distance(other, key) <= 2)
+            hint = fmt::format(" (the table has {}: misspelt?)", name_(other));
+      throw SceneError(fmt::format("missing required key {}{}", name_(key), hint));
+    }
     return node;
   }
   std::string name_(const std::string& key) const {

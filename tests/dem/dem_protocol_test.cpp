@@ -60,6 +60,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"[output]\nseries_every = 0", "output.series_every = 0"},
         BadScene{"[[stage]]\ntype = \"shear\"", "stage[0].type = \"shear\" is not allowed"},
         BadScene{"[[stage]]\ntype = \"compress\"", "missing required key stage[0].pressure"},
+        BadScene{"[[stage]]\ntype = \"compress\"\npressur = 1e4",
+                 "missing required key stage[0].pressure (the table has stage[0].pressur: "
+                 "misspelt?)"},
         BadScene{"[[stage]]\ntype = \"load\"\nR = 1\nstrain_rate = 1\ntarget_strain = 0.01\n"
                  "pressure = 3",
                  "unknown key stage[0].pressure"},
