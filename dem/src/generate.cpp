@@ -68,7 +68,7 @@ Particles generate_cloud(const CloudSpec& spec, Box& box) {
     if (!placed)
       throw std::runtime_error("could not place sphere " + std::to_string(p) + " of " +
                                std::to_string(spec.count) +
-                               " in the cloud: lower the cloud solid fraction");
+                               " in the cloud: lower sample.cloud_solid_fraction");
   }
   Particles particles;
   for (const std::uint32_t p : locality_order(pos, cell))

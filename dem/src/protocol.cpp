@@ -129,7 +129,13 @@ Simulation make_simulation(const Scene& scene, const std::string& state_override
     return sim;
   }
   Box box;
-  Particles pa = generate_cloud(scene.cloud, box);
+  Particles pa;
+  try {
+    pa = generate_cloud(scene.cloud, box);
+  } catch (const std::runtime_error& e) {
+    // The scene's keys (sample.count, sample.cloud_solid_fraction) made it impossible.
+    throw SceneError(fmt::format("sample: {}", e.what()));
+  }
   const Numerics nu = scene_numerics(scene, pa, scene.law);
   return Simulation(std::move(pa), box, scene.law, nu);
 }
