@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdlib>
 #include <new>
 #include <numbers>
@@ -67,6 +68,29 @@ void fail_pair(PairPoint& p, LookupStatus status) noexcept {
 }
 
 #define TABLES_HOT [[gnu::always_inline]] inline
+
+// GapCell fits (interpolator_kernels.inc, fit_interval): the 5 Chebyshev nodes of a unit
+// u-interval [k, k + 1], as offsets c_j = 1/2 + cos((2j + 1)π/10)/2 from k, rounded to
+// multiples of 2⁻⁵⁰ (and symmetric, c_j + c_{4-j} = 1) so that the Lagrange coordinate
+// (k - base) + c_j, base <= k <= base + 2, is exact: the fit interpolates the interpolant at
+// exactly these points.
+constexpr int kFitNodes = 5;
+constexpr double kFitNode[kFitNodes] = {0x1.f378709a22a80p-1, 0x1.96791823aad30p-1, 0.5,
+                                        0x1.a61b9f7154b40p-3, 0x1.90f1ecbbab000p-6};
+// The monomial coefficients in τ = u - (k + 1/2) of the degree-4 polynomial through values F_j
+// at τ_j = c_j - 1/2: coef = kFitMatrix · F, kFitMatrix the inverse of the Vandermonde matrix
+// V_ji = τ_j^i (computed in 60-digit arithmetic, rounded; |kFitMatrix · V - I| <= 2.3e-15). Row 0
+// is e_2 (τ_2 = 0) and the other rows sum to 0, so the kernels apply it to F_j - F_2, the small
+// differences, and coef[0] = F_2 exactly.
+constexpr double kFitMatrix[kFitNodes][kFitNodes] = {
+    {0.0, 0.0, 1.0, 0.0, 0.0},
+    {-0.6498393924658132, 2.752763840942347, 0.0, -2.752763840942347, 0.6498393924658132},
+    {-1.3665631459994965, 9.366563145999491, -15.999999999999991, 9.366563145999491,
+     -1.3665631459994965},
+    {7.523651229343657, -12.173523408577964, 0.0, 12.173523408577964, -7.523651229343657},
+    {15.82167011199731, -41.42167011199729, 51.19999999999995, -41.42167011199729,
+     15.82167011199731},
+};
 
 // The lookup kernels, once per instruction set (interpolator_kernels.inc).
 namespace kernels_sse2 {
@@ -209,6 +233,7 @@ void Interpolator::build(const BridgeTable& table, const SceneRange& range, Fiel
   t_.map_s = make_axis_map(suction, range.suction_min, range.suction_max, first_s, t_.m_s);
   t_.n_w = table.w_size();
   t_.inv_h_w = table.w_axis().inv_spacing();
+  t_.cell_u_max = (t_.n_w - 1) * (1.0 - 0x1p-44);
   t_.w_base.clear();
   if (t_.n_w <= 64) {
     const int last = t_.n_w - 1;

@@ -20,6 +20,14 @@
 // slice the same bits as its table. SSE2 does two lanes per instruction; AVX2
 // four, with a*b + c fused. The exps (fast_math.hpp) are lane for lane the
 // scalar ones, so the same argument gives the same bits on every path.
+//
+// The GapCell lookups are the exception: they evaluate a degree-4 fit of the
+// interpolated force on the gap's unit u-interval (fit_interval, cell_force), so
+// they match force(pair, d) to the fit's error (~2e-11 relative on the paper
+// tables, see GapCell), not bit for bit. Their own contract is bit-exact still: the fit
+// depends on (pair, interval) alone and the evaluation on (cell, d), with the same
+// operations in the scalar and lane forms, so a cell's force is a function of
+// (pair, d), the same single or batched, on AVX2 and AVX-512.
 
 #if TABLES_KERNELS_AVX2
 constexpr bool kFma = true;
@@ -1052,149 +1060,224 @@ TABLES_HOT void force_rsd_batch(const detail::LookupData& t, int n, const double
   }
 }
 
-/// force_argument() through a GapCell: the (r, s) contraction is redone only
-/// when the gap's w stencil differs from the cell's; the gap half is the same
-/// operations. x = the interpolated (mapped) force, 0 unless kOk.
-TABLES_HOT LookupStatus cell_argument(const detail::LookupData& t, const PairPoint& pair,
-                                      GapCell& cell, double d, double& x) noexcept {
-  x = 0.0;
-  if (cell.base < 0) [[unlikely]] {
+// --- GapCells: the force on the gap's unit u-interval as a polynomial (see GapCell). ---
+
+/// Σ_i c[i] τ^i by Horner's rule: 4 FMAs (with FMA; else a product and a sum each), the same
+/// operations as the lane forms below.
+TABLES_HOT double cell_polynomial(const double* c, double tau) noexcept {
+  if constexpr (kFma) {
+    return std::fma(std::fma(std::fma(std::fma(c[4], tau, c[3]), tau, c[2]), tau, c[1]), tau, c[0]);
+  } else {
+    return (((c[4] * tau + c[3]) * tau + c[2]) * tau + c[1]) * tau + c[0];
+  }
+}
+
+/// Fills cell.coef and cell.interval for interval k of `pair` (its stencil checked ok): the
+/// (r, s) contraction at the 4 w nodes of the stencil the interpolant uses on [k, k + 1), the
+/// interpolant there at the 5 Chebyshev nodes (lagrange4, combine_column and the exp of
+/// force_at: force(pair, d)'s operations at those u), then kFitMatrix. Depends on (pair, k)
+/// alone and runs as scalar code (the AVX2 forms of the contraction and the weights in both
+/// AVX2 and AVX-512 kernels), so a refit gives the same bits on every path.
+[[gnu::noinline]] void fit_interval(const detail::LookupData& t, const PairPoint& pair, int k,
+                                    GapCell& cell) noexcept {
+  const int base = std::clamp(k - 1, 0, t.n_w - 4);
+  const auto n_w = static_cast<std::size_t>(t.n_w);
+  alignas(32) double column[4];
+  contract_column(
+      t.force.data() + static_cast<std::size_t>(pair.row) * n_w + static_cast<std::size_t>(base),
+      static_cast<std::size_t>(t.m_s) * n_w, n_w, pair.weight_r, pair.weight_s, column);
+  const double offset = k - base;  // 0, 1 or 2: offset + kFitNode[j] is exact
+  alignas(64) double x[8] = {};    // padded to the exp lanes
+  for (int j = 0; j < kFitNodes; ++j) {
+    alignas(32) double w[4];
+    lagrange4(offset + kFitNode[j], w);
+    x[j] = combine_column(w, column);
+  }
+  double f[kFitNodes];
+  if (t.force_log != 0) {
+    alignas(64) double e[8];
+    exp_lanes(x, e, 8);
+    for (int j = 0; j < kFitNodes; ++j)
+      f[j] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(e[j]) ^ t.force_sign);
+  } else {
+    for (int j = 0; j < kFitNodes; ++j) f[j] = x[j];
+  }
+  // coef = kFitMatrix · f, as kFitMatrix · (f - f_2) + f_2 e_0 (the same in exact arithmetic:
+  // row 0 is e_2, the others sum to 0): the differences are small and exact where close.
+  const double mid = f[2];
+  double diff[kFitNodes];
+  for (int j = 0; j < kFitNodes; ++j) diff[j] = f[j] - mid;
+  for (int i = 0; i < kFitNodes; ++i) {
+    double c = kFitMatrix[i][0] * diff[0];
+    for (int j = 1; j < kFitNodes; ++j) c = c + kFitMatrix[i][j] * diff[j];
+    cell.coef[i] = c;
+  }
+  cell.coef[0] = cell.coef[0] + mid;
+  cell.interval = k;
+}
+
+/// cell_force() when its fast test fails: an empty cell, a gap outside the cell's interval,
+/// near the deepest node, beyond rupture or NaN. The statuses of force_at(pair, d) (locate_gap
+/// with the pair's span), then the interval k = floor(u) (the last one for u >= n_w - 1),
+/// refitted if it is not the cell's, and its polynomial at u.
+[[gnu::noinline]] LookupStatus cell_force_slow(const detail::LookupData& t, const PairPoint& pair,
+                                               GapCell& cell, double d, double& force) noexcept {
+  force = 0.0;
+  if (cell.interval < 0) {
     if (t.force_slot < 0) return LookupStatus::kFieldNotStored;
     if (pair.status != LookupStatus::kOk) return pair.status;
     cell.rupture_gap = pair.rupture_gap;
-    cell.span = pair.span;
     cell.gap_scale = pair.gap_scale;
   }
-  GapStencil g;
-  const LookupStatus status = locate_gap(t, cell.rupture_gap, cell.span, cell.gap_scale, d, g);
-  if (status != LookupStatus::kOk) return status;
-  if (g.base != cell.base) [[unlikely]] {
-    if (stencil_failed(t, pair, g.base)) return LookupStatus::kFailedNode;
-    const auto n_w = static_cast<std::size_t>(t.n_w);
-    contract_column(t.force.data() + static_cast<std::size_t>(pair.row) * n_w +
-                        static_cast<std::size_t>(g.base),
-                    static_cast<std::size_t>(t.m_s) * n_w, n_w, pair.weight_r, pair.weight_s,
-                    cell.column);
-    cell.base = g.base;
+  if (d > cell.rupture_gap) return LookupStatus::kNoBridge;
+  const double num = cell.rupture_gap - d;
+  if (!(num <= pair.span)) return LookupStatus::kGapBelowRange;  // NaN too
+  // u as locate_gap() has it: exactly the last node at the deepest gap.
+  const double q = num == pair.span ? t.inv_h_w * t.inv_h_w : num * cell.gap_scale;
+  const double u = std::sqrt(q);
+  const int k = std::min(static_cast<int>(u), t.n_w - 2);  // u >= 0: truncation is floor
+  if (k != cell.interval) {
+    if (stencil_failed(t, pair, std::clamp(k - 1, 0, t.n_w - 4))) return LookupStatus::kFailedNode;
+    fit_interval(t, pair, k, cell);
   }
-  x = combine_column(g.weight, cell.column);
+  force = cell_polynomial(cell.coef, u - (static_cast<double>(k) + 0.5));
   return LookupStatus::kOk;
+}
+
+/// force(pair, cell, d). The fast path needs the cell alone: d <= rupture_gap and
+/// interval <= u < min(interval + 1, cell_u_max). Then floor(u) is the interval (so
+/// cell_force_slow would pick it too), and the gap is inside the table (below cell_u_max,
+/// num <= span however the gap scale rounded; an empty cell, interval -1, never passes, since
+/// u >= 0 or NaN): the force is the cell's polynomial at u, the slow path's bits.
+TABLES_HOT LookupStatus cell_force(const detail::LookupData& t, const PairPoint& pair,
+                                   GapCell& cell, double d, double& force) noexcept {
+  const double u = std::sqrt((cell.rupture_gap - d) * cell.gap_scale);
+  const double lo = static_cast<double>(cell.interval);
+  const double hi = lo + 1.0 < t.cell_u_max ? lo + 1.0 : t.cell_u_max;
+  if (d <= cell.rupture_gap && u >= lo && u < hi) [[likely]] {
+    force = cell_polynomial(cell.coef, u - (lo + 0.5));
+    return LookupStatus::kOk;
+  }
+  return cell_force_slow(t, pair, cell, d, force);
 }
 
 TABLES_HOT LookupStatus force_at(const detail::LookupData& t, const PairPoint& pair, GapCell& cell,
                                  double d, double& force) noexcept {
-  double x;
-  const LookupStatus status = cell_argument(t, pair, cell, d, x);
-  force = status != LookupStatus::kOk ? 0.0 : t.force_log != 0 ? signed_exp(x, t.force_sign) : x;
-  return status;
+  return cell_force(t, pair, cell, d, force);
 }
 
 #if TABLES_KERNELS_AVX2
-/// The gap half of force_batch for 4 lanes at once (lane = pair) when all four are the
-/// common case (a filled cell, a gap inside the table and in the cell's w stencil): per lane
-/// exactly the operations of locate_gap, lagrange4 and combine_column (AVX2 forms), so the
-/// same bits. Writes x[0..3] and returns true, or writes nothing and returns false.
-TABLES_HOT bool gap_half4(const detail::LookupData& t, GapCell* const* cells, const double* d,
-                          double* x) noexcept {
-  const GapCell &c0 = *cells[0], &c1 = *cells[1], &c2 = *cells[2], &c3 = *cells[3];
-  if ((c0.base | c1.base | c2.base | c3.base) < 0) return false;
-  const __m256d rg = _mm256_setr_pd(c0.rupture_gap, c1.rupture_gap, c2.rupture_gap, c3.rupture_gap);
-  const __m256d span = _mm256_setr_pd(c0.span, c1.span, c2.span, c3.span);
-  const __m256d gs = _mm256_setr_pd(c0.gap_scale, c1.gap_scale, c2.gap_scale, c3.gap_scale);
-  int base[4];
-  __m256d tv;
-  if (!locate_gap4(t, rg, span, gs, d, base, tv)) return false;
-  if (base[0] != c0.base || base[1] != c1.base || base[2] != c2.base || base[3] != c3.base)
-    return false;
-  __m256d w[4];
-  lagrange4_lanes(tv, w);
-  // The cells' columns, transposed: h[j] = column[j] of every lane.
-  const __m256d columns[4] = {_mm256_loadu_pd(c0.column), _mm256_loadu_pd(c1.column),
-                              _mm256_loadu_pd(c2.column), _mm256_loadu_pd(c3.column)};
-  __m256d h[4];
-  transpose4(columns, h);
-  // combine_column (fused_dot4): fma(w1, h1, w0 h0) + fma(w3, h3, w2 h2).
-  _mm256_storeu_pd(x, _mm256_add_pd(_mm256_fmadd_pd(w[1], h[1], _mm256_mul_pd(w[0], h[0])),
-                                    _mm256_fmadd_pd(w[3], h[3], _mm256_mul_pd(w[2], h[2]))));
+static_assert(offsetof(GapCell, gap_scale) == 8 && offsetof(GapCell, coef) == 16 &&
+                  offsetof(GapCell, interval) == 56,
+              "the lane loads read a GapCell as (rupture_gap, gap_scale, coef 0-1), (coef 2-4, "
+              "interval)");
+
+/// The interval of 4 cells' last 8 bytes (interval, padding) as doubles.
+TABLES_HOT __m256d interval_lanes(__m256d bits) noexcept {
+  const __m256i low = _mm256_permutevar8x32_epi32(_mm256_castpd_si256(bits),
+                                                  _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6));
+  return _mm256_cvtepi32_pd(_mm256_castsi256_si128(low));
+}
+
+/// cell_force's fast path for 4 cells in lanes (lane = cell) when all four pass its test: per
+/// lane its operations, so its bits. Writes force[0..3] and returns true, or writes nothing
+/// and returns false.
+TABLES_HOT bool cell_forces4(const detail::LookupData& t, GapCell* const* cells, const double* d,
+                             double* force) noexcept {
+  // Each cell as two halves, transposed: m[i] = member i of every cell (0 rupture_gap,
+  // 1 gap_scale, 2-6 coef, 7 interval).
+  __m256d lo[4], hi[4], m[8];
+  for (int l = 0; l < 4; ++l) {
+    lo[l] = _mm256_load_pd(&cells[l]->rupture_gap);
+    hi[l] = _mm256_load_pd(&cells[l]->coef[2]);
+  }
+  transpose4(lo, m);
+  transpose4(hi, m + 4);
+  const __m256d dv = _mm256_loadu_pd(d);
+  const __m256d u = _mm256_sqrt_pd(_mm256_mul_pd(_mm256_sub_pd(m[0], dv), m[1]));
+  const __m256d k = interval_lanes(m[7]);
+  const __m256d u_hi =
+      _mm256_min_pd(_mm256_add_pd(k, _mm256_set1_pd(1.0)), _mm256_set1_pd(t.cell_u_max));
+  const __m256d ok = _mm256_and_pd(
+      _mm256_cmp_pd(dv, m[0], _CMP_LE_OQ),
+      _mm256_and_pd(_mm256_cmp_pd(u, k, _CMP_GE_OQ), _mm256_cmp_pd(u, u_hi, _CMP_LT_OQ)));
+  if (_mm256_movemask_pd(ok) != 0xF) return false;
+  const __m256d tau = _mm256_sub_pd(u, _mm256_add_pd(k, _mm256_set1_pd(0.5)));
+  __m256d f = _mm256_fmadd_pd(m[6], tau, m[5]);
+  f = _mm256_fmadd_pd(f, tau, m[4]);
+  f = _mm256_fmadd_pd(f, tau, m[3]);
+  _mm256_storeu_pd(force, _mm256_fmadd_pd(f, tau, m[2]));
   return true;
 }
 #endif
 
 #if TABLES_KERNELS_AVX512
-/// gap_half4 on 8 lanes (zmm): per lane the same operations, so the same bits. Writes x[0..7]
-/// and returns true, or writes nothing and returns false.
-TABLES_HOT bool gap_half8(const detail::LookupData& t, GapCell* const* cells, const double* d,
-                          double* x) noexcept {
-  int any_empty = 0;
-  for (int l = 0; l < 8; ++l) any_empty |= cells[l]->base;
-  if (any_empty < 0) return false;
-  auto lanes = [&](double GapCell::*member) {
-    return _mm512_setr_pd(cells[0]->*member, cells[1]->*member, cells[2]->*member,
-                          cells[3]->*member, cells[4]->*member, cells[5]->*member,
-                          cells[6]->*member, cells[7]->*member);
-  };
-  int base[8];
-  __m512d tv;
-  if (!locate_gap8(t, lanes(&GapCell::rupture_gap), lanes(&GapCell::span),
-                   lanes(&GapCell::gap_scale), d, base, tv))
-    return false;
-  for (int l = 0; l < 8; ++l)
-    if (base[l] != cells[l]->base) return false;
-  __m512d w[4];
-  lagrange4_lanes(tv, w);
-  // Columns of cells l and l + 4 side by side, then lanes = cells: h[j] = column[j] of each.
-  __m512d columns[4], h[4];
-  for (int l = 0; l < 4; ++l)
-    columns[l] = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(cells[l]->column)),
-                                    _mm256_loadu_pd(cells[l + 4]->column), 1);
-  transpose4_halves(columns, h);
-  _mm512_storeu_pd(x, fused_pair_sum(w[0], h[0], w[1], h[1], w[2], h[2], w[3], h[3]));
+/// cell_forces4 for 8 cells in zmm lanes: per lane the same operations, so the same bits.
+TABLES_HOT bool cell_forces8(const detail::LookupData& t, GapCell* const* cells, const double* d,
+                             double* force) noexcept {
+  // Halves of cells l and l + 4 side by side, then m[i] = member i of cells 0-7.
+  __m512d lo[4], hi[4], m[8];
+  for (int l = 0; l < 4; ++l) {
+    lo[l] = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_load_pd(&cells[l]->rupture_gap)),
+                               _mm256_load_pd(&cells[l + 4]->rupture_gap), 1);
+    hi[l] = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_load_pd(&cells[l]->coef[2])),
+                               _mm256_load_pd(&cells[l + 4]->coef[2]), 1);
+  }
+  transpose4_halves(lo, m);
+  transpose4_halves(hi, m + 4);
+  const __m512d dv = _mm512_loadu_pd(d);
+  const __m512d u = _mm512_sqrt_pd(_mm512_mul_pd(_mm512_sub_pd(m[0], dv), m[1]));
+  // The low 32 bits of each lane: the interval.
+  const __m512d k = _mm512_cvtepi32_pd(_mm512_cvtepi64_epi32(_mm512_castpd_si512(m[7])));
+  const __m512d u_hi =
+      _mm512_min_pd(_mm512_add_pd(k, _mm512_set1_pd(1.0)), _mm512_set1_pd(t.cell_u_max));
+  __mmask8 ok = _mm512_cmp_pd_mask(dv, m[0], _CMP_LE_OQ);
+  ok = _mm512_mask_cmp_pd_mask(ok, u, k, _CMP_GE_OQ);
+  ok = _mm512_mask_cmp_pd_mask(ok, u, u_hi, _CMP_LT_OQ);
+  if (ok != 0xFF) return false;
+  const __m512d tau = _mm512_sub_pd(u, _mm512_add_pd(k, _mm512_set1_pd(0.5)));
+  __m512d f = _mm512_fmadd_pd(m[6], tau, m[5]);
+  f = _mm512_fmadd_pd(f, tau, m[4]);
+  f = _mm512_fmadd_pd(f, tau, m[3]);
+  _mm512_storeu_pd(force, _mm512_fmadd_pd(f, tau, m[2]));
   return true;
 }
 #endif
 
-/// force_at(pair, cell) for n pairs: the gap halves of groups of 8 (AVX-512) or 4 (AVX2) cells
-/// that are all the common case in lanes, the others one after the other (independent: they
-/// overlap in the core), then their exps in SIMD lanes (exp_lanes: the scalar exp's bits). Same
+/// force_at(pair, cell) for n pairs: groups of 8 (AVX-512) or 4 (AVX2) cells that all take the
+/// fast path in lanes, the others one by one (a group of 8 that does not goes by 4). Same
 /// results as n single lookups.
 TABLES_HOT void force_batch(const detail::LookupData& t, int n, const PairPoint* const* pairs,
                             GapCell* const* cells, const double* d, double* force,
                             LookupStatus* status) noexcept {
-  constexpr int kBlock = 16;
-  alignas(64) double x[kBlock];
-  [[maybe_unused]] const bool has_w_base = !t.w_base.empty();  // the lanes need it
-  for (int k0 = 0; k0 < n; k0 += kBlock) {
-    const int m = n - k0 < kBlock ? n - k0 : kBlock;
 #if TABLES_KERNELS_AVX2
-    int scalar_end = 0;  // lanes below it go one by one (their group of 4 was not common)
+  int scalar_end = 0;  // lanes below it go one by one (their group of 4 was not common)
 #endif
 #if TABLES_KERNELS_AVX512
-    int narrow_end = 0;  // lanes below it go by 4 (their group of 8 was not common)
+  int narrow_end = 0;  // lanes below it go by 4 (their group of 8 was not common)
 #endif
-    for (int l = 0; l < m; ++l) {
+  for (int l = 0; l < n; ++l) {
 #if TABLES_KERNELS_AVX512
-      if (l >= narrow_end && l + 8 <= m && has_w_base) {
-        if (gap_half8(t, cells + k0 + l, d + k0 + l, x + l)) {
-          for (int j = 0; j < 8; ++j) status[k0 + l + j] = LookupStatus::kOk;
-          l += 7;
-          continue;
-        }
-        narrow_end = l + 8;
+    if (l >= narrow_end && l + 8 <= n) {
+      if (cell_forces8(t, cells + l, d + l, force + l)) {
+        for (int j = 0; j < 8; ++j) status[l + j] = LookupStatus::kOk;
+        l += 7;
+        continue;
       }
-#endif
-#if TABLES_KERNELS_AVX2
-      if (l >= scalar_end && l + 4 <= m && has_w_base) {
-        if (gap_half4(t, cells + k0 + l, d + k0 + l, x + l)) {
-          for (int j = 0; j < 4; ++j) status[k0 + l + j] = LookupStatus::kOk;
-          l += 3;
-          continue;
-        }
-        scalar_end = l + 4;
-      }
-#endif
-      status[k0 + l] = cell_argument(t, *pairs[k0 + l], *cells[k0 + l], d[k0 + l], x[l]);
+      narrow_end = l + 8;
     }
-    forces_from_arguments<kBlock>(t, m, x, status + k0, force + k0);
+#endif
+#if TABLES_KERNELS_AVX2
+    if (l >= scalar_end && l + 4 <= n) {
+      if (cell_forces4(t, cells + l, d + l, force + l)) {
+        for (int j = 0; j < 4; ++j) status[l + j] = LookupStatus::kOk;
+        l += 3;
+        continue;
+      }
+      scalar_end = l + 4;
+    }
+#endif
+    status[l] = cell_force(t, *pairs[l], *cells[l], d[l], force[l]);
   }
 }
 

@@ -297,8 +297,13 @@ TEST_F(Wet, AnOverlapDeeperThanTabulatedHoldsTheDeepestValue) {
       setup_.table->prepare(rb / ra, spec_.suction_at(0.0) / spec_.surface_tension * ra);
   ASSERT_EQ(point.status, tables::LookupStatus::kOk);
   const double deepest = deepest_gap(point);
-  double f_deepest = 0.0;
-  ASSERT_EQ(setup_.table->force(point, deepest, f_deepest), tables::LookupStatus::kOk);
+  // The engine's force is the GapCell's, a function of (pair, gap): bit for bit that of a
+  // fresh cell at the deepest gap, and force(point, deepest) to the cell's fit error.
+  double f_deepest = 0.0, f_exact = 0.0;
+  tables::GapCell cell;
+  ASSERT_EQ(setup_.table->force(point, cell, deepest, f_deepest), tables::LookupStatus::kOk);
+  ASSERT_EQ(setup_.table->force(point, deepest, f_exact), tables::LookupStatus::kOk);
+  EXPECT_NEAR(f_deepest, f_exact, 1e-9 * f_exact);  // measured 1.1e-12
   Simulation sim = two_spheres(ra, rb, 1.5 * deepest * ra);
   sim.step();
   ASSERT_TRUE(pair(sim)->has_bridge());

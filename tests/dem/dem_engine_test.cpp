@@ -441,7 +441,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadStateCase{"SpheresLargerThanTheBox", "exceeds the box volume",
                      [](Particles& p, Box&) { p.radius[0] = 100.0; }},
         BadStateCase{"TrailingData", "data after the end", [](Particles&, Box&) {}, true}),
-    [](const ::testing::TestParamInfo<BadStateCase>& info) { return info.param.name; });
+    [](const ::testing::TestParamInfo<BadStateCase>& param_info) { return param_info.param.name; });
 
 }  // namespace
 }  // namespace dem

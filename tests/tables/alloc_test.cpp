@@ -56,14 +56,23 @@ TEST(Interpolator, LookupsNeverAllocate) {
     statuses += static_cast<int>(interp.force(pair, p.d, f));
     GapCell cell;
     statuses += static_cast<int>(interp.force(pair, cell, p.d, f));
-    const PairPoint* pairs[5] = {&pair, &pair, &pair, &pair, &pair};
-    GapCell cells[5];
-    GapCell* cell_ptr[5] = {cells, cells + 1, cells + 2, cells + 3, cells + 4};
-    const double gaps[5] = {p.d, p.d, p.d, p.d, p.d};
-    double forces[5];
-    LookupStatus batch[5];
-    interp.force(5, pairs, cell_ptr, gaps, forces, batch);
-    statuses += static_cast<int>(batch[4]);
+    // 9 cells: empty ones refitted one by one, then, filled, a group of 8 (AVX-512) or two of
+    // 4 (AVX2) in lanes, and a tail.
+    constexpr int kCells = 9;
+    const PairPoint* pairs[kCells];
+    GapCell cells[kCells];
+    GapCell* cell_ptr[kCells];
+    double gaps[kCells];
+    for (int k = 0; k < kCells; ++k) {
+      pairs[k] = &pair;
+      cell_ptr[k] = cells + k;
+      gaps[k] = p.d;
+    }
+    double forces[kCells];
+    LookupStatus batch[kCells];
+    interp.force(kCells, pairs, cell_ptr, gaps, forces, batch);
+    interp.force(kCells, pairs, cell_ptr, gaps, forces, batch);
+    statuses += static_cast<int>(batch[kCells - 1]);
     const double rs[1] = {p.r}, ss[1] = {p.s}, ds[1] = {p.d};
     interp.force(1, rs, ss, ds, forces, batch);
     statuses += static_cast<int>(batch[0]);

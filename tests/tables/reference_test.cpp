@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "tables/interpolator.hpp"
 #include "tables/synthetic.hpp"
@@ -323,6 +324,64 @@ TEST(Interpolator, KernelSetsAgree) {
       EXPECT_NEAR(c.*q.member, b.*q.member, 1e-12 * (std::abs(b.*q.member) + 1e-3)) << q.name;
     }
   }
+}
+
+// GapCell lookups, single and batched (groups of 8 and 4 in lanes, refits one by one) along
+// drifting gaps: AVX-512 and AVX2 give the same bits (the DEM's results must not depend on
+// the CPU's kernel set), SSE2 (no FMA) the same to rounding.
+TEST(Interpolator, GapCellKernelSetsAgree) {
+  const TableGrid grid = test::small_grid(9, 17, 11);
+  const BridgeTable table = synthetic::make_table(grid);
+  const Interpolator fastest(table);
+  const Interpolator avx2 = built_with("PENDULAR_TABLES_NO_AVX512", table);
+  const Interpolator sse2 = built_with("PENDULAR_TABLES_NO_AVX2", table);
+  const Interpolator* sets[3] = {&fastest, &avx2, &sse2};
+  const auto samples = test::random_samples(grid, 61, 0.05);
+  const int n = static_cast<int>(samples.size());
+  std::vector<PairPoint> pairs[3];
+  std::vector<GapCell> batched[3], single[3];
+  std::vector<const PairPoint*> pair_ptr[3];
+  std::vector<GapCell*> cell_ptr[3];
+  for (int k = 0; k < 3; ++k) {
+    for (const auto& p : samples) pairs[k].push_back(sets[k]->prepare(p.r, p.s));
+    batched[k].resize(n);
+    single[k].resize(n);
+    for (int j = 0; j < n; ++j) {
+      pair_ptr[k].push_back(&pairs[k][j]);
+      cell_ptr[k].push_back(&batched[k][j]);
+    }
+  }
+  std::vector<double> d(n), f[3];
+  std::vector<LookupStatus> st[3];
+  for (int k = 0; k < 3; ++k) {
+    f[k].resize(n);
+    st[k].resize(n);
+  }
+  int compared = 0;
+  for (int step = 0; step < 400; ++step) {
+    for (int j = 0; j < n; ++j) {
+      const PairPoint& p = pairs[0][j];
+      const double swing = j % 3 == 0 ? 0.6 : 0.01;  // some cross rupture and the deepest gap
+      d[j] = p.rupture_gap - 0.5 * p.span + swing * p.span * std::sin(0.03 * step + j);
+    }
+    for (int k = 0; k < 3; ++k)
+      sets[k]->force(n, pair_ptr[k].data(), cell_ptr[k].data(), d.data(), f[k].data(),
+                     st[k].data());
+    for (int j = 0; j < n; ++j) {
+      ASSERT_EQ(st[1][j], st[0][j]);
+      ASSERT_EQ(st[2][j], st[0][j]);
+      ASSERT_EQ(f[1][j], f[0][j]) << "pair " << j << " d " << d[j];
+      ASSERT_NEAR(f[2][j], f[0][j], 1e-13 * std::abs(f[0][j])) << "pair " << j << " d " << d[j];
+      double one[3];
+      for (int k = 0; k < 3; ++k)
+        ASSERT_EQ(sets[k]->force(pairs[k][j], single[k][j], d[j], one[k]), st[0][j]);
+      ASSERT_EQ(one[0], f[0][j]);
+      ASSERT_EQ(one[1], f[0][j]);
+      ASSERT_EQ(one[2], f[2][j]);
+      compared += st[0][j] == LookupStatus::kOk;
+    }
+  }
+  EXPECT_GT(compared, 10000);
 }
 
 }  // namespace

@@ -92,8 +92,8 @@ template <class Ratio>
     const tables::Interpolator& table, double suction_per_radius, double surface_tension,
     PairState& s, tables::PairPoint& point, tables::GapCell& cell, double& fc) {
   // A filled cell implies a prepared point: the point's line is read only when it is empty.
-  if (st != tables::LookupStatus::kOk && cell.base < 0 && point.status != tables::LookupStatus::kOk)
-      [[unlikely]] {
+  if (st != tables::LookupStatus::kOk && cell.interval < 0 &&
+      point.status != tables::LookupStatus::kOk) [[unlikely]] {
     point = table.prepare(ratio(), suction_per_radius * r1);
     cell = tables::GapCell{};
     st = table.force(point, cell, gap, f);

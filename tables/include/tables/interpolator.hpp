@@ -88,21 +88,39 @@ struct PairPoint {
   double weight_s[4];  ///< Lagrange weights of the 4 suction nodes
 };
 
-/// The gap half of the force lookups of one pair at fixed (r, s): its rupture
-/// gap, span and gap scale (copied from the PairPoint), and the force's (r, s)
-/// contraction at the four w nodes of the last stencil. A gap that moves
-/// slowly (a DEM bridge crosses a w cell every 10²-10⁴ steps) reuses it, and
-/// the lookup is then one sqrt, the four w weights, a dot product and an exp,
-/// instead of 64 nodes. One cache line. Default-built empty; valid only with
-/// the Interpolator and the PairPoint it was filled from: reset it (GapCell{})
-/// whenever the PairPoint is prepared again.
+/// The gap half of the force lookups of one pair at fixed (r, s), for gaps that drift: the
+/// pair's rupture gap and gap scale (copied from the PairPoint) and the interpolated force on
+/// one unit interval [k, k + 1) of the w-node coordinate u = sqrt((d_rupt - d) gap_scale)
+/// (k = floor(u) in [0, n_w - 2]; the last interval includes u = n_w - 1) as a degree-4
+/// polynomial in τ = u - (k + 1/2): F/(γ R1) = Σ_i coef[i] τ^i. On one interval the
+/// interpolant is a fixed function of u (its w stencil does not change there: the exp of a
+/// cubic, or the cubic itself with ValueMapping::kLinear); the polynomial interpolates it at
+/// the 5 Chebyshev nodes of [k, k + 1]. While the gap stays in the interval (a DEM bridge
+/// crosses one every 10²-10⁴ steps) a lookup is one sqrt and 4 FMAs: no weights, no exp, no
+/// table read; otherwise the cell is refitted from the pair (the (r, s) contraction at the
+/// interval's 4 w nodes, 16 rows, then 5 exps).
+///
+/// Accuracy contract: the force through a cell is a function of (pair, d) alone, the same bits
+/// whatever the cell held before (fresh or reused cell, any trajectory), batched or not, with
+/// AVX2 or AVX-512 (SSE2: rounding apart). It is not force(pair, d)'s bits but differs from it
+/// by the fit's error, at most max|F⁽⁵⁾| / (5! 2⁹) on the interval (the Chebyshev bound on a
+/// unit interval). For F = ±exp(g), g the cubic in u, that is a relative
+/// |g'⁵ + 10 g'³ g'' + 15 g' g''² + 10 g'² g''' + 10 g'' g'''| / 61440 (times the interval's
+/// max/min of F) plus ~1e-15 of rounding. Measured (2·10⁶ random points): 2.5e-11 and
+/// 1.7e-11 on the paper scenes' 40-w-node tables (|d ln F/du| ≤ 0.11, |g''| ≤ 0.003); but
+/// 7e-7 on the tests' 8-w-node synthetic table (|g'| ≤ 0.39, |g''| ≤ 0.2) and 6.5e-9 on the
+/// benchmarks' 25-w-node one (|g'| ≤ 0.15, |g''| ≤ 0.03): coarse or strongly curved columns
+/// need more w nodes. Statuses are force(pair, d)'s: kNoBridge for d > rupture_gap exactly,
+/// kGapBelowRange below the deepest gap or for a NaN d, kFailedNode when the interval's stencil
+/// touches a failed node (checked at refit). One cache line. Default-built empty; valid only
+/// with the Interpolator and the PairPoint it was filled from: reset it (GapCell{}) whenever
+/// the PairPoint is prepared again.
 struct alignas(64) GapCell {
-  double rupture_gap;      ///< PairPoint::rupture_gap
-  double span;             ///< PairPoint::span
-  double gap_scale;        ///< PairPoint::gap_scale
-  double column[4];        ///< Σ_rs weights × nodes at w nodes base..base+3, as interpolated
-                           ///< (ln|F| for ln-mapped forces, F with ValueMapping::kLinear)
-  std::int32_t base = -1;  ///< first w node of `column`; -1: empty, filled at the next lookup
+  double rupture_gap;          ///< PairPoint::rupture_gap (D_rupt/R1)
+  double gap_scale;            ///< PairPoint::gap_scale: u² = (rupture_gap - d) gap_scale
+  double coef[5];              ///< F/(γ R1) = Σ_i coef[i] τ^i on it, τ = u - (interval + 1/2)
+  std::int32_t interval = -1;  ///< k of the fitted interval [k, k + 1); -1: empty (filled at
+                               ///< the next lookup)
 };
 static_assert(sizeof(GapCell) == 64, "GapCell is one cache line");
 
@@ -144,6 +162,9 @@ struct LookupData {
   AxisMap map_r, map_s;
   int m_r = 0, m_s = 0, n_w = 0;  // held nodes per axis
   double inv_h_w = 0;             // n_w - 1 (w is uniform on [0, 1])
+  // GapCell lookups take their fast path below this u, (n_w - 1)(1 - 2⁻⁴⁴): a gap whose u is
+  // within rounding of the deepest node goes through the exact test against the pair's span.
+  double cell_u_max = 0;
   double gap_min = 0;
   double overlap_factor = 0;
   int packed_count = 0;   // fields interpolated from packed (all held but rupture_gap)
@@ -252,13 +273,15 @@ class Interpolator {
   PairPoint prepare(double r, double s) const noexcept;
   /// Same results as the (r, s, d) overloads, bit for bit.
   LookupStatus force(const PairPoint& pair, double d, double& force) const noexcept;
-  /// The same force and status, bit for bit, reusing and updating `cell` (see GapCell; a
-  /// filled cell does not consult pair.status, so it must come from this `pair`).
+  /// force(pair, d)'s status and, within the fit's error (see GapCell: ~2e-11 relative on the
+  /// paper tables), its force, from the polynomial in `cell`, refitted when d leaves its interval.
+  /// The result depends on (pair, d) alone, never on what the cell held before (a filled cell
+  /// does not consult pair.status, so it must come from this `pair`).
   LookupStatus force(const PairPoint& pair, GapCell& cell, double d, double& force) const noexcept;
   /// n >= 0 of those at once (lookup k: *pairs[k] with the cell *cells[k] filled from it, d[k],
   /// into force[k] and status[k]; force 0 where the status is not kOk; distinct cells): the
-  /// same bits and statuses, with the lookups overlapped and their exps in SIMD lanes. For a
-  /// DEM's bridges, a chunk at a time.
+  /// single calls' bits and statuses, the cells that stay in their intervals 8 (AVX-512) or 4
+  /// (AVX2) at a time in SIMD lanes. For a DEM's bridges, a chunk at a time.
   void force(int n, const PairPoint* const* pairs, GapCell* const* cells, const double* d,
              double* force, LookupStatus* status) const noexcept;
   LookupStatus lookup(const PairPoint& pair, double d, FieldMask mask,
