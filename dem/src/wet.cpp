@@ -46,9 +46,10 @@ tables::TableSet generate_slice(const CapillarySpec& spec, const tables::SceneRa
                                 bool verbose) {
   bridge::TableOptions o;
   o.theta_deg = {spec.contact_angle};
-  // At least 1e-8: setup_capillarity() asks the slice for the scene's range widened by 1e-9
-  // (and the axes' log mapping rounds), so margin = 0 must still give a file that covers it.
-  const double m = std::max(spec.range_margin, 1e-8);
+  // At least 1e-5: setup_capillarity() asks the slice for the scene's range widened by 1e-9
+  // (and the axes' log mapping rounds), and bridgegen refuses axes narrower than 1e-6: margin = 0
+  // (or one sphere size at one suction) must still give a file that covers the scene.
+  const double m = std::max(spec.range_margin, 1e-5);
   // ln r axis from 1; widened so that the scene's r sits inside, never on the last node.
   o.ratio_max = std::max(need.ratio_max * (1.0 + m), 1.0 + std::max(m, 0.02));
   o.ratio_nodes = spec.ratio_nodes;
