@@ -12,6 +12,7 @@
 #include "bridgegen/batch.hpp"
 #include "bridgegen/bridge_geometry.hpp"
 #include "commands.hpp"
+#include "io.hpp"
 
 namespace bridge::cli {
 
@@ -269,15 +270,26 @@ void register_bench_command(CLI::App& app) {
       "bench", "Benchmark: us per profile and per solve, error against tolerance, stress sweep");
   command
       ->add_option("--accuracy-points", args->accuracy_points,
-                   "random bridges in the error-vs-tolerance table (0 skips it)")
+                   "random bridges in the error-vs-tolerance table, [0, 1e5] (0 skips it)")
       ->capture_default_str();
-  command->add_option("--stress", args->stress_points, "points of the stress sweep (0 skips it)")
+  command
+      ->add_option("--stress", args->stress_points,
+                   "points of the stress sweep, [0, 1e7] (0 skips it)")
       ->capture_default_str();
-  command->add_option("--min-seconds", args->min_seconds, "time per timing measurement")
+  command
+      ->add_option("--min-seconds", args->min_seconds,
+                   "time per timing measurement [s], [0, 3600] (0 skips the timing table)")
       ->capture_default_str();
   command->add_option("--seed", args->seed, "random seed")->capture_default_str();
   add_solver_options(*command, args->stress_options);
   command->callback([args] {
+    // Up front, before any table runs: negative or NaN values used to skip their table
+    // silently, and inf seconds never returns. The upper bounds keep a typo from running for
+    // days.
+    check_range("--min-seconds", args->min_seconds, 0, 3600, "[0, 3600] seconds");
+    check_range("--accuracy-points", args->accuracy_points, 0, 1e5, "[0, 1e5]");
+    check_range("--stress", static_cast<double>(args->stress_points), 0, 1e7, "[0, 1e7]");
+    args->stress_options.validate();
     if (args->min_seconds > 0) timing_table(*args);
     if (args->accuracy_points > 0) accuracy_table(*args);
     if (args->stress_points > 0) stress_sweep(*args);

@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
+#include <cctype>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -18,6 +21,113 @@ std::string format_double(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
   return fmt::format("{}", value);
+}
+
+namespace {
+
+// parse_number's grammar; `integer` also refuses a fraction and an exponent.
+bool is_decimal(const std::string& text, bool integer) {
+  std::size_t i = 0;
+  const std::size_t n = text.size();
+  auto digits = [&] {
+    const std::size_t start = i;
+    while (i < n && text[i] >= '0' && text[i] <= '9') ++i;
+    return i - start;
+  };
+  if (i < n && (text[i] == '+' || text[i] == '-')) ++i;
+  std::size_t mantissa = digits();
+  if (!integer && i < n && text[i] == '.') {
+    ++i;
+    mantissa += digits();
+  }
+  if (mantissa == 0) return false;
+  if (!integer && i < n && (text[i] == 'e' || text[i] == 'E')) {
+    ++i;
+    if (i < n && (text[i] == '+' || text[i] == '-')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == n;
+}
+
+// inf, infinity and nan (any case, signed): let through so that the range check of the option
+// reports them with its allowed range, which says more than "not a decimal number".
+bool is_special(const std::string& text) {
+  std::string word = text.substr(!text.empty() && (text[0] == '+' || text[0] == '-') ? 1 : 0);
+  for (char& c : word) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return word == "inf" || word == "infinity" || word == "nan";
+}
+
+}  // namespace
+
+double parse_number(const std::string& text, const std::string& option) {
+  if (!is_decimal(text, false) && !is_special(text)) {
+    throw UsageError(option + ": '" + text + "' is not a decimal number");
+  }
+  // from_chars takes no leading '+'; the grammar is already checked.
+  const char* first = text.data() + (text.front() == '+' ? 1 : 0);
+  double value = 0;
+  const auto [end, error] = std::from_chars(first, text.data() + text.size(), value);
+  if (error == std::errc::result_out_of_range) {
+    throw UsageError(option + ": '" + text + "' is beyond the range of a double");
+  }
+  if (error != std::errc() || end != text.data() + text.size()) {
+    throw UsageError(option + ": '" + text + "' is not a decimal number");
+  }
+  return value;
+}
+
+std::vector<double> parse_number_list(const std::string& text, const std::string& option) {
+  std::vector<double> values;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
+    if (item.empty()) {
+      throw UsageError(option + ": item " + std::to_string(values.size() + 1) + " of '" + text +
+                       "' is empty (expected comma-separated numbers, e.g. 1,10,100)");
+    }
+    values.push_back(parse_number(item, option));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return values;
+}
+
+void check_range(const std::string& option, double value, double lo, double hi,
+                 const std::string& range) {
+  if (!(value >= lo && value <= hi)) {
+    throw UsageError(option + " = " + format_double(value) + " is outside the allowed range " +
+                     range);
+  }
+}
+
+void require_decimal_numbers(CLI::App& app) {
+  for (CLI::App* command : app.get_subcommands({})) {
+    for (CLI::Option* option : command->get_options({})) {
+      const std::string type = option->get_type_name();
+      const bool integer = type == "INT" || type == "UINT";
+      const bool non_negative = type == "UINT";
+      if (!integer && type != "FLOAT") continue;
+      // transform, not check: it runs before the other validators and may rewrite the text
+      // (check hands its validators a copy).
+      option->transform(CLI::Validator(
+          [integer, non_negative](std::string& text) -> std::string {
+            if (!is_decimal(text, integer) && (integer || !is_special(text))) {
+              return "'" + text + "' is not a decimal " + (integer ? "integer" : "number");
+            }
+            if (non_negative && text.front() == '-') return "'" + text + "' is negative";
+            if (integer) {
+              // CLI11 reads integers with strtoll base 0: drop the leading zeros (and '+') that
+              // would make it octal.
+              const bool negative = text.front() == '-';
+              const std::size_t first = text.find_first_not_of("+-0");
+              text = first == std::string::npos ? "0" : (negative ? "-" : "") + text.substr(first);
+            }
+            return std::string();
+          },
+          ""));
+    }
+  }
 }
 
 OutputFile::OutputFile(const std::string& path, const char* option) {
@@ -169,15 +279,8 @@ std::vector<InputRow> read_points_csv(const std::string& path) {
       const std::string where = "--input: " + path + ":" + std::to_string(line_number) +
                                 ": column '" + names[k] + "'";
       if (column[k] >= cells.size()) throw UsageError(where + " is missing");
-      std::size_t used = 0;
-      try {
-        values[k] = std::stod(cells[column[k]], &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != cells[column[k]].size()) {
-        throw UsageError(where + ": '" + cells[column[k]] + "' is not a number");
-      }
+      // The command line's rules: stod alone would read "0x10" as 16.
+      values[k] = parse_number(cells[column[k]], where);
     }
     InputRow row{values[0], values[1], values[2], values[3]};
     try {

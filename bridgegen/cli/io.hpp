@@ -11,6 +11,10 @@
 
 #include "bridgegen/batch.hpp"
 
+namespace CLI {
+class App;
+}
+
 namespace bridge::cli {
 
 /// Thrown for bad user input; main() turns it into exit code 2.
@@ -62,5 +66,24 @@ class OutputFile {
 
 /// Shortest round-trip representation of a double.
 std::string format_double(double value);
+
+/// A number as a user types it in decimal: an optional sign, digits with an optional fraction
+/// and exponent; inf and nan are read too, for the option's range check to report. Throws
+/// UsageError naming `option` and the text for anything else (empty, hex, blanks, trailing
+/// characters) and for values beyond the range of a double.
+double parse_number(const std::string& text, const std::string& option);
+/// Comma-separated parse_number items, at least one; an empty item is an error naming its
+/// position, so "10," and ",10" are both refused.
+std::vector<double> parse_number_list(const std::string& text, const std::string& option);
+
+/// Throws UsageError "<option> = <value> is outside the allowed range <range>" unless
+/// lo <= value <= hi (NaN is outside every range). `range` spells the bounds for the message.
+void check_range(const std::string& option, double value, double lo, double hi,
+                 const std::string& range);
+
+/// Makes every number option of the subcommands of `app` decimal-only (parse_number's rules;
+/// integers without fraction, exponent, inf or nan): CLI11 alone reads "" as 0, "0x10" as 16 and
+/// "010" as the octal 8. Call after the subcommands are registered.
+void require_decimal_numbers(CLI::App& app);
 
 }  // namespace bridge::cli

@@ -1,12 +1,53 @@
 // bridgegen: exact liquid bridges between two spheres, and the tables built from them.
 #include <fmt/core.h>
 
+#include <cctype>
 #include <exception>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "io.hpp"
 #include "pendular/version.hpp"
+
+namespace {
+
+// The libraries name a bad value by its member ("ratio_max = 1e+300 is outside ..."); the user
+// gave it as an option of the same name in kebab case (--ratio-max). Renames every "name = "
+// that is an option of the subcommand that ran, so the error names what was typed.
+std::string with_option_names(const CLI::App& app, const std::string& message) {
+  const std::vector<CLI::App*> invoked = app.get_subcommands();
+  if (invoked.empty()) return message;
+  const CLI::App& command = *invoked.front();
+  std::string out;
+  std::size_t i = 0;
+  while (i < message.size()) {
+    const bool word_start = std::islower(static_cast<unsigned char>(message[i])) &&
+                            (i == 0 || !(std::isalnum(static_cast<unsigned char>(message[i - 1])) ||
+                                         message[i - 1] == '_' || message[i - 1] == '-'));
+    if (!word_start) {
+      out += message[i++];
+      continue;
+    }
+    std::size_t end = i;
+    while (end < message.size() &&
+           (std::isalnum(static_cast<unsigned char>(message[end])) || message[end] == '_')) {
+      ++end;
+    }
+    std::string name = message.substr(i, end - i);
+    if (message.compare(end, 3, " = ") == 0) {
+      std::string option = "--" + name;
+      for (char& c : option) c = c == '_' ? '-' : c;
+      if (command.get_option_no_throw(option) != nullptr) name = option;
+    }
+    out += name;
+    i = end;
+  }
+  return out;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"bridgegen: axisymmetric Laplace-Young liquid bridges between two spheres\n"
@@ -20,6 +61,7 @@ int main(int argc, char** argv) {
   bridge::cli::register_references_command(app);
   bridge::cli::register_bench_command(app);
   bridge::cli::register_table_bench_command(app);
+  bridge::cli::require_decimal_numbers(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -29,7 +71,7 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "bridgegen: error: {}\n", e.what());
     return 2;
   } catch (const std::invalid_argument& e) {
-    fmt::print(stderr, "bridgegen: error: {}\n", e.what());
+    fmt::print(stderr, "bridgegen: error: {}\n", with_option_names(app, e.what()));
     return 2;
   } catch (const std::exception& e) {
     fmt::print(stderr, "bridgegen: failure: {}\n", e.what());

@@ -2,11 +2,12 @@
 // approximations along the gap, as CSV (scripts/compare_references.py plots it).
 #include <fmt/core.h>
 
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <numbers>
-#include <sstream>
+#include <vector>
 
 #include "bridgegen/analytic.hpp"
 #include "commands.hpp"
@@ -24,31 +25,48 @@ struct ReferencesArgs {
   std::string output;
 };
 
+// A CSV cell: empty where there is no finite value (an approximation outside its domain
+// overflows; the script reading the file takes an empty cell as "not computed").
+std::string cell(double value) {
+  return std::isfinite(value) ? format_double(value) : "";
+}
+
 void run_references(const ReferencesArgs& args) {
   if (args.points < 2 || args.points > 100000) {
     throw UsageError("--points = " + std::to_string(args.points) +
                      " is outside the allowed range [2, 1e5]");
+  }
+  // Every suction is checked before the first row is written.
+  std::vector<BridgeParams> families;
+  for (double suction : parse_number_list(args.suctions, "--suction")) {
+    families.push_back({args.ratio, args.theta_deg * std::numbers::pi / 180.0, suction});
+    families.back().validate();
   }
   OutputFile output(args.output, "--output");
   std::ostream& out = output.stream();
   out << "ratio,theta,suction,gap,gap_fraction,rupture_gap,force,volume,force_toroidal,"
          "force_willett,force_willett_fit,willett_valid,rupture_gap_lian_at_volume\n";
   BridgeSolver solver;
-  std::stringstream list(args.suctions);
-  std::string item;
-  while (std::getline(list, item, ',')) {
-    const BridgeParams params{args.ratio, args.theta_deg * std::numbers::pi / 180.0,
-                              std::stod(item)};
-    params.validate();
+  long written = 0;
+  for (const BridgeParams& params : families) {
     const Rupture fold = solver.rupture(params);
     if (fold.status != Status::kOk) throw std::runtime_error("rupture search: " + fold.reason);
+    long dropped = 0;
+    std::string first_reason;
     for (int i = 0; i < args.points; ++i) {
       // Gaps from contact to just below rupture, denser near rupture.
       const double t = static_cast<double>(i) / (args.points - 1);
       const double fraction = 1.0 - (1.0 - t) * (1.0 - t) * 0.999 - 0.001;
       const double gap = fraction * fold.gap;
       const BridgeResult exact = solver.solve(params, gap, fold);
-      if (exact.status != Status::kOk) continue;
+      if (exact.status != Status::kOk) {
+        // No exact bridge, nothing to compare with: the row is left out, and said so below.
+        if (dropped++ == 0) {
+          first_reason = fmt::format("{} at gap {}: {}", to_string(exact.status),
+                                     format_double(gap), exact.reason);
+        }
+        continue;
+      }
       const auto& q = exact.quantities;
       const analytic::ToroidalBridge torus =
           analytic::toroidal_at_suction(params.ratio, params.theta, params.suction, gap);
@@ -58,27 +76,37 @@ void run_references(const ReferencesArgs& args) {
           analytic::willett_numeric(params.ratio, params.theta, gap, q.volume);
       out << format_double(params.ratio) << ',' << format_double(args.theta_deg) << ','
           << format_double(params.suction) << ',' << format_double(gap) << ','
-          << format_double(fraction) << ',' << format_double(fold.gap) << ','
-          << format_double(q.force) << ',' << format_double(q.volume) << ','
-          << (torus.ok ? format_double(torus.force_gorge) : "") << ','
-          << format_double(simple.force) << ',' << format_double(fit.force) << ','
+          << format_double(fraction) << ',' << format_double(fold.gap) << ',' << cell(q.force)
+          << ',' << cell(q.volume) << ',' << (torus.ok ? cell(torus.force_gorge) : "") << ','
+          << cell(simple.force) << ',' << cell(fit.force) << ','
           << (simple.in_validity_range ? 1 : 0) << ','
-          << format_double(analytic::lian_rupture_gap(params.theta, q.volume)) << '\n';
+          << cell(analytic::lian_rupture_gap(params.theta, q.volume)) << '\n';
+      ++written;
+    }
+    if (dropped > 0) {
+      fmt::print(stderr,
+                 "bridgegen references: suction {}: {} of {} gaps left out, without an exact "
+                 "bridge to compare with (first: {})\n",
+                 format_double(params.suction), dropped, args.points, first_reason);
     }
   }
+  if (written == 0) throw std::runtime_error("no gap of any suction has an exact bridge");
 }
 
 }  // namespace
 
 void register_references_command(CLI::App& app) {
   auto args = std::make_shared<ReferencesArgs>();
-  CLI::App* command = app.add_subcommand(
-      "references", "Exact bridges vs the toroidal approximation and Willett's closed forms "
-                    "along the gap, as CSV (plot: scripts/compare_references.py)");
-  command->add_option("--ratio", args->ratio, "r = R2/R1")->capture_default_str();
-  command->add_option("--theta", args->theta_deg, "contact angle [degrees]")
+  CLI::App* command =
+      app.add_subcommand("references",
+                         "Exact bridges vs the toroidal approximation and Willett's closed forms "
+                         "along the gap, as CSV (plot: scripts/compare_references.py)");
+  command->add_option("--ratio", args->ratio, "r = R2/R1, [1, 1000]")->capture_default_str();
+  command->add_option("--theta", args->theta_deg, "contact angle [degrees], [0, 80]")
       ->capture_default_str();
-  command->add_option("--suction", args->suctions, "comma-separated list of s = u_c R1/gamma")
+  command
+      ->add_option("--suction", args->suctions,
+                   "comma-separated list of s = u_c R1/gamma, each in [-10, 1e5]")
       ->capture_default_str();
   command->add_option("--points", args->points, "gaps per suction, [2, 1e5]")
       ->capture_default_str();

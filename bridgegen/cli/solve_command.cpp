@@ -1,9 +1,6 @@
 // `bridgegen solve`: one bridge (JSON or CSV) or a CSV batch, in parallel.
-#include <fmt/core.h>
 #include <omp.h>
 
-#include <fstream>
-#include <iostream>
 #include <memory>
 
 #include "commands.hpp"
@@ -12,8 +9,17 @@
 namespace bridge::cli {
 
 void add_solver_options(CLI::App& command, SolverOptions& options) {
-  command.add_option("--rel-tol", options.rel_tol, "Local relative tolerance per step")
-      ->capture_default_str();
+  // Below 1e-15 a relative tolerance is below the rounding of doubles: the integrators give the
+  // same digits at 1e-16, 1e-20 or 1e-300, so such a value would be silently ignored.
+  command
+      .add_option_function<double>(
+          "--rel-tol",
+          [&options](double value) {
+            check_range("--rel-tol", value, 1e-15, 1e-3, "[1e-15, 1e-3]");
+            options.rel_tol = value;
+          },
+          "Local relative tolerance per step, [1e-15, 1e-3]")
+      ->default_str(format_double(options.rel_tol));
   command.add_option("--abs-tol", options.abs_tol, "Local absolute tolerance (lengths /R1)")
       ->capture_default_str();
   command
@@ -25,8 +31,20 @@ void add_solver_options(CLI::App& command, SolverOptions& options) {
 }
 
 int resolve_threads(int requested) {
-  if (requested < 0) throw UsageError("--threads must be >= 0 (0 = all cores)");
+  // dem's bound: libgomp crashes or runs out of memory creating many more threads than cores.
+  check_range("--threads", requested, 0, 1024, "[0, 1024] (0 = all cores)");
   return requested == 0 ? omp_get_max_threads() : requested;
+}
+
+void check_point_options(const CLI::App& command, bool batch) {
+  for (const char* single : {"--ratio", "--theta", "--suction", "--gap"}) {
+    if (batch && command.count(single) > 0) {
+      throw UsageError(std::string(single) + " cannot be combined with --input");
+    }
+    if (!batch && command.count(single) == 0) {
+      throw UsageError(std::string(single) + " is required (or give --input points.csv)");
+    }
+  }
 }
 
 namespace {
@@ -41,38 +59,33 @@ struct SolveArgs {
 };
 
 void run_solve(const SolveArgs& args, const CLI::App& command) {
-  if (!args.input.empty()) {
-    for (const char* single : {"--ratio", "--theta", "--suction", "--gap"}) {
-      if (command.count(single) > 0) {
-        throw UsageError(std::string(single) + " cannot be combined with --input");
-      }
-    }
+  // Checked in both modes: a bad value is an error even where it would not be used.
+  const int threads = resolve_threads(args.threads);
+  const bool batch = !args.input.empty();
+  check_point_options(command, batch);
+  if (batch) {
     const std::vector<InputRow> rows = read_points_csv(args.input);
     std::vector<BatchPoint> points;
     points.reserve(rows.size());
     for (const InputRow& row : rows) points.push_back(to_batch_point(row));
-    const std::vector<BridgeResult> results =
-        solve_batch(points, args.options, resolve_threads(args.threads));
+    const std::vector<BridgeResult> results = solve_batch(points, args.options, threads);
     OutputFile output(args.output, "--output");
     std::ostream& out = output.stream();
     write_csv_header(out, true);
     for (std::size_t i = 0; i < rows.size(); ++i) write_csv_row(out, rows[i], record_of(results[i]));
     return;
   }
-  for (const char* required : {"--ratio", "--theta", "--suction", "--gap"}) {
-    if (command.count(required) == 0) {
-      throw UsageError(std::string(required) + " is required (or give --input points.csv)");
-    }
-  }
   validate_row(args.row);
   const BatchPoint point = to_batch_point(args.row);
   BridgeSolver solver(args.options);
   const BridgeResult result = solver.solve(point.params, point.gap);
+  OutputFile output(args.output, "--output");
+  std::ostream& out = output.stream();
   if (args.format == "json") {
-    fmt::print("{}\n", to_json(args.row, record_of(result)));
+    out << to_json(args.row, record_of(result)) << '\n';
   } else {
-    write_csv_header(std::cout, true);
-    write_csv_row(std::cout, args.row, record_of(result));
+    write_csv_header(out, true);
+    write_csv_row(out, args.row, record_of(result));
   }
   if (result.status == Status::kSolverFailure) {
     throw std::runtime_error("solver failure: " + result.reason);
@@ -97,8 +110,8 @@ void register_solve_command(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--input", args->input,
                       "CSV with columns ratio,theta,suction,gap (theta in degrees)");
-  command->add_option("--output", args->output, "CSV output of a batch (default: stdout)");
-  command->add_option("--threads", args->threads, "threads for a batch (0 = all cores)")
+  command->add_option("--output", args->output, "output file (default: stdout)");
+  command->add_option("--threads", args->threads, "threads for a batch, [0, 1024] (0 = all cores)")
       ->capture_default_str();
   add_solver_options(*command, args->options);
   command->callback([args, command] { run_solve(*args, *command); });

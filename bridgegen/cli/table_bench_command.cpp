@@ -7,13 +7,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <numbers>
 #include <random>
-#include <sstream>
 
 #include "bridgegen/analytic.hpp"
 #include "bridgegen/table_generator.hpp"
@@ -155,8 +153,95 @@ void add_errors(MethodRow& row, const std::vector<Sample>& samples,
   }
 }
 
+// One --presets item: a preset name or a custom resolution "RxSxW" (three integers).
+TableOptions parse_preset(const std::string& item) {
+  if (item.find_first_of("0123456789") == std::string::npos) {
+    try {
+      return TableOptions::preset(item);
+    } catch (const std::invalid_argument&) {
+      throw UsageError("--presets: '" + item +
+                       "' is neither a preset (coarse, default, fine) nor RxSxW node counts");
+    }
+  }
+  std::vector<int> nodes;
+  std::size_t start = 0;
+  while (nodes.size() < 4) {
+    const std::size_t x = item.find('x', start);
+    const std::string count = item.substr(start, x == std::string::npos ? x : x - start);
+    const double value = count.empty() ? NAN : parse_number(count, "--presets");
+    if (!(value == std::floor(value) && value >= 4 && value <= 4096)) {
+      throw UsageError("--presets: '" + item + "' is not RxSxW with three node counts in [4, " +
+                       "4096] (e.g. 20x128x64)");
+    }
+    nodes.push_back(static_cast<int>(value));
+    if (x == std::string::npos) break;
+    start = x + 1;
+  }
+  if (nodes.size() != 3) {
+    throw UsageError("--presets: '" + item +
+                     "' is not RxSxW with three node counts in [4, 4096] (e.g. 20x128x64)");
+  }
+  TableOptions options;
+  options.ratio_nodes = nodes[0];
+  options.suction_nodes = nodes[1];
+  options.gap_nodes = nodes[2];
+  return options;
+}
+
+// Every option, before the minutes of solving: out-of-range values used to surface as an
+// error about a random sample, or not at all.
+void check_options(const TableBenchArgs& args) {
+  check_range("--theta", args.theta_deg, 0, 80, "[0, 80] degrees");
+  check_range("--points", static_cast<double>(args.points), 100, 1e7, "[100, 1e7]");
+  // The tables span r in [1, ratio_max]; samples are log-uniform in the same range.
+  if (!(args.ratio_max > 1 && args.ratio_max <= 1000)) {
+    throw UsageError("--ratio-max = " + format_double(args.ratio_max) +
+                     " is outside the allowed range (1, 1000]");
+  }
+  // Samples are log-uniform in s: both bounds must be positive.
+  if (!(args.suction_min > 0 && args.suction_min < 1e5)) {
+    throw UsageError("--suction-min = " + format_double(args.suction_min) +
+                     " is outside the allowed range (0, 1e5) (samples are log-uniform in s)");
+  }
+  if (!(args.suction_max > args.suction_min && args.suction_max <= 1e5)) {
+    throw UsageError("--suction-max = " + format_double(args.suction_max) +
+                     " is outside the allowed range (--suction-min = " +
+                     format_double(args.suction_min) + ", 1e5]");
+  }
+  if (!args.keep.empty() && !std::filesystem::is_directory(args.keep)) {
+    throw UsageError("--keep: '" + args.keep + "' is not a directory");
+  }
+}
+
 void run_table_bench(const TableBenchArgs& args) {
   const int threads = resolve_threads(args.threads);
+  check_options(args);
+  // The presets to generate, each checked as generate_tables will check it.
+  std::vector<std::pair<std::string, TableOptions>> presets;
+  if (args.table.empty()) {
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t comma = args.presets.find(',', start);
+      const std::string item =
+          args.presets.substr(start, comma == std::string::npos ? comma : comma - start);
+      if (item.empty()) {
+        throw UsageError("--presets: item " + std::to_string(presets.size() + 1) + " of '" +
+                         args.presets + "' is empty");
+      }
+      TableOptions options = parse_preset(item);
+      options.theta_deg = {args.theta_deg};
+      options.ratio_max = args.ratio_max;
+      options.threads = threads;
+      try {
+        options.validate();
+      } catch (const std::invalid_argument& e) {
+        throw UsageError("--presets " + item + ": " + e.what());
+      }
+      presets.emplace_back(item, options);
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+  }
   BridgeSolver solver;
   fmt::print("# table-bench: theta = {} deg, {} points (60% uniform in d in [deepest tabulated "
              "overlap, 0.999 d_rupt], 20% |d| < 0.01 d_rupt, 20% d in [0.99, 0.999] d_rupt),\n"
@@ -306,21 +391,8 @@ void run_table_bench(const TableBenchArgs& args) {
     row.size_mb = static_cast<double>(std::filesystem::file_size(args.table)) / 1e6;
     bench_table(*table, "table file", row);
   }
-  std::stringstream preset_list(args.table.empty() ? args.presets : std::string());
-  std::string preset;
-  while (std::getline(preset_list, preset, ',')) {
-    TableOptions options;
-    int n_r = 0, n_s = 0, n_w = 0;
-    if (std::sscanf(preset.c_str(), "%dx%dx%d", &n_r, &n_s, &n_w) == 3) {
-      options.ratio_nodes = n_r;  // a custom resolution, "RxSxW"
-      options.suction_nodes = n_s;
-      options.gap_nodes = n_w;
-    } else {
-      options = TableOptions::preset(preset);
-    }
-    options.theta_deg = {args.theta_deg};
-    options.ratio_max = args.ratio_max;
-    options.threads = threads;
+  for (const auto& [preset, resolution] : presets) {
+    TableOptions options = resolution;
     const auto start = Clock::now();
     tables::TableSet set = generate_tables(options);
     MethodRow row;
@@ -387,33 +459,33 @@ void run_table_bench(const TableBenchArgs& args) {
 
 void register_table_bench_command(CLI::App& app) {
   auto args = std::make_shared<TableBenchArgs>();
-  CLI::App* command = app.add_subcommand(
-      "table-bench", "Benchmark: table size, generation time, ns per lookup and error against "
-                     "direct solves, for several resolutions, beside the direct solve, the "
-                     "toroidal approximation and Willett's closed form");
-  command->add_option("--theta", args->theta_deg, "contact angle [degrees]")
+  CLI::App* command =
+      app.add_subcommand("table-bench",
+                         "Benchmark: table size, generation time, ns per lookup and error against "
+                         "direct solves, for several resolutions, beside the direct solve, the "
+                         "toroidal approximation and Willett's closed form");
+  command->add_option("--theta", args->theta_deg, "contact angle [degrees], [0, 80]")
       ->capture_default_str();
-  command->add_option("--points", args->points, "random points (>= 100)")->capture_default_str();
-  command->add_option("--presets", args->presets,
-                      "comma-separated table presets (coarse, default, fine) or RxSxW node counts")
+  command->add_option("--points", args->points, "random points, [100, 1e7]")->capture_default_str();
+  command
+      ->add_option("--presets", args->presets,
+                   "comma-separated table presets (coarse, default, fine) or RxSxW node counts")
       ->capture_default_str();
-  command->add_option("--ratio-max", args->ratio_max, "largest r of tables and samples")
+  command->add_option("--ratio-max", args->ratio_max, "largest r of tables and samples, (1, 1000]")
       ->capture_default_str();
-  command->add_option("--suction-min", args->suction_min, "smallest sampled s")
+  command->add_option("--suction-min", args->suction_min, "smallest sampled s, (0, 1e5)")
       ->capture_default_str();
-  command->add_option("--suction-max", args->suction_max, "largest sampled s")
+  command->add_option("--suction-max", args->suction_max, "largest sampled s, (--suction-min, 1e5]")
       ->capture_default_str();
-  command->add_option("--threads", args->threads, "0 = all cores")->capture_default_str();
+  command->add_option("--threads", args->threads, "[0, 1024] (0 = all cores)")
+      ->capture_default_str();
   command->add_option("--seed", args->seed, "random seed")->capture_default_str();
   command->add_option("--csv", args->csv, "also write the rows as CSV (scripts/plot_pareto.py)");
   command->add_option("--keep", args->keep, "directory where the generated tables are kept");
   command->add_option("--table", args->table,
                       "benchmark this table file (its --theta table) instead of generating "
                       "--presets, e.g. one kept by --keep");
-  command->callback([args] {
-    if (args->points < 100) throw UsageError("--points must be >= 100");
-    run_table_bench(*args);
-  });
+  command->callback([args] { run_table_bench(*args); });
 }
 
 }  // namespace bridge::cli

@@ -11,7 +11,6 @@
 #include <memory>
 #include <numbers>
 #include <optional>
-#include <sstream>
 #include <tuple>
 
 #include "bridgegen/table_generator.hpp"
@@ -68,27 +67,6 @@ class ProgressBar {
   double last_ = -1.0;
   int last_percent_ = -100;
 };
-
-std::vector<double> parse_theta_list(const std::string& list) {
-  std::vector<double> values;
-  std::stringstream stream(list);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    std::size_t used = 0;
-    double value = 0;
-    try {
-      value = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size()) {
-      throw UsageError("--theta: '" + item + "' is not a number (expected e.g. --theta 0,10,30)");
-    }
-    values.push_back(value);
-  }
-  if (values.empty()) throw UsageError("--theta: give at least one angle in degrees");
-  return values;
-}
 
 struct TableArgs {
   std::string output;
@@ -206,7 +184,7 @@ void run_table(const TableArgs& args, const CLI::App& command) {
     return;
   }
   TableOptions options = TableOptions::preset(args.preset);
-  options.theta_deg = parse_theta_list(args.theta);
+  options.theta_deg = parse_number_list(args.theta, "--theta");
   if (args.ratio_max) options.ratio_max = *args.ratio_max;
   if (args.suction_min) options.suction_min = *args.suction_min;
   if (args.suction_max) options.suction_max = *args.suction_max;
@@ -243,8 +221,29 @@ struct QueryArgs {
   std::string output;
 };
 
+// The status names of `query`: solve's names (Status) where the meaning is the same, and the
+// table's own outcomes in the same snake_case (tables::to_string gives prose for messages).
+const char* status_name(tables::LookupStatus status) {
+  switch (status) {
+    case tables::LookupStatus::kOk:
+      return to_string(Status::kOk);
+    case tables::LookupStatus::kNoBridge:
+      return to_string(Status::kNoBridge);
+    case tables::LookupStatus::kOutOfRange:
+      return "out_of_range";
+    case tables::LookupStatus::kGapBelowRange:
+      return "gap_below_range";
+    case tables::LookupStatus::kFailedNode:
+      return "failed_node";
+    case tables::LookupStatus::kFieldNotStored:
+      return "field_not_stored";
+  }
+  return "unknown";
+}
+
 ResultRecord lookup_record(const tables::TableSet& set, const InputRow& row,
-                           std::vector<std::unique_ptr<tables::Interpolator>>& cache) {
+                           std::vector<std::unique_ptr<tables::Interpolator>>& cache,
+                           tables::LookupStatus& status) {
   ResultRecord record;
   const double theta = row.theta_deg * kPi / 180.0;
   const tables::BridgeTable* table = set.find(theta, 1e-9);
@@ -260,9 +259,8 @@ ResultRecord lookup_record(const tables::TableSet& set, const InputRow& row,
   const std::size_t index = static_cast<std::size_t>(table - set.tables().data());
   if (cache.size() < set.size()) cache.resize(set.size());
   if (!cache[index]) cache[index] = std::make_unique<tables::Interpolator>(*table);
-  const tables::LookupStatus status =
-      cache[index]->lookup(row.ratio, row.suction, row.gap, record.quantities);
-  record.status = to_string(status);
+  status = cache[index]->lookup(row.ratio, row.suction, row.gap, record.quantities);
+  record.status = status_name(status);
   record.has_bridge = status == tables::LookupStatus::kOk;
   if (status == tables::LookupStatus::kNoBridge) {
     record.rupture_known = true;
@@ -278,36 +276,46 @@ ResultRecord lookup_record(const tables::TableSet& set, const InputRow& row,
     record.reason = "gap below the deepest overlap the table holds at this (ratio, suction)";
   } else if (status == tables::LookupStatus::kFailedNode) {
     record.reason = "the interpolation stencil touches a node the generator could not solve";
+  } else if (status == tables::LookupStatus::kFieldNotStored) {
+    record.reason = tables::to_string(status);
   }
   return record;
 }
 
 void run_query(const QueryArgs& args, const CLI::App& command) {
+  const bool batch = !args.input.empty();
+  check_point_options(command, batch);
   const tables::TableSet set = tables::read_table_file(args.table);
   std::vector<std::unique_ptr<tables::Interpolator>> cache;
-  if (!args.input.empty()) {
+  tables::LookupStatus status = tables::LookupStatus::kOk;
+  if (batch) {
     const std::vector<InputRow> rows = read_points_csv(args.input);
     OutputFile output(args.output, "--output");
     std::ostream& out = output.stream();
     write_csv_header(out, false);
-    for (const InputRow& row : rows) write_csv_row(out, row, lookup_record(set, row, cache));
+    for (const InputRow& row : rows) {
+      write_csv_row(out, row, lookup_record(set, row, cache, status));
+    }
     return;
   }
-  for (const char* required : {"--ratio", "--theta", "--suction", "--gap"}) {
-    if (command.count(required) == 0) {
-      throw UsageError(std::string(required) + " is required (or give --input points.csv)");
-    }
-  }
   validate_row(args.row);
-  const ResultRecord record = lookup_record(set, args.row, cache);
+  const ResultRecord record = lookup_record(set, args.row, cache, status);
+  OutputFile output(args.output, "--output");
+  std::ostream& out = output.stream();
   if (args.format == "json") {
-    fmt::print("{}\n", to_json(args.row, record));
+    out << to_json(args.row, record) << '\n';
   } else {
-    write_csv_header(std::cout, false);
-    write_csv_row(std::cout, args.row, record);
+    write_csv_header(out, false);
+    write_csv_row(out, args.row, record);
   }
-  if (record.status == "out_of_range" || record.status == "gap_below_range") {
+  // A point the table does not cover is a bad input, like solve's out-of-range parameters; a
+  // failed node is the table's fault, like solve's solver_failure.
+  if (status == tables::LookupStatus::kOutOfRange ||
+      status == tables::LookupStatus::kGapBelowRange) {
     throw UsageError(record.reason);
+  }
+  if (status == tables::LookupStatus::kFailedNode) {
+    throw std::runtime_error("failed node: " + record.reason);
   }
 }
 
@@ -380,7 +388,8 @@ void register_table_commands(CLI::App& app) {
     command->add_option("--overlap-factor", args->overlap_factor,
                         "tabulate overlaps of small bridges to about -k d_rupt only (0: all "
                         "to gap-min)");
-    command->add_option("--threads", args->threads, "0 = all cores")->capture_default_str();
+    command->add_option("--threads", args->threads, "[0, 1024] (0 = all cores)")
+        ->capture_default_str();
     add_solver_options(*command, args->solver);
     command->callback([args, command] { run_table(*args, *command); });
   }
@@ -397,7 +406,7 @@ void register_table_commands(CLI::App& app) {
         ->check(CLI::IsMember({"json", "csv"}))
         ->capture_default_str();
     command->add_option("--input", args->input, "CSV with columns ratio,theta,suction,gap");
-    command->add_option("--output", args->output, "CSV output of a batch (default: stdout)");
+    command->add_option("--output", args->output, "output file (default: stdout)");
     command->callback([args, command] { run_query(*args, *command); });
   }
   {

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "bridgegen/bridge_geometry.hpp"
+#include "format_number.hpp"
 #include "profile_integration.hpp"
 
 namespace bridge {
@@ -24,7 +25,7 @@ constexpr double kSuctionMin = -10.0;
 constexpr double kRatioMax = 1000.0;
 
 std::string range_error(const char* name, double value, const char* range) {
-  return std::string(name) + " = " + std::to_string(value) + " is outside the allowed range " +
+  return std::string(name) + " = " + detail::shortest(value) + " is outside the allowed range " +
          range;
 }
 
@@ -275,7 +276,7 @@ Rupture BridgeSolver::rupture(const BridgeParams& params) {
   while (!slope(guess, p)) {
     if (p.status == Status::kSolverFailure || guess < 1e-6) {
       result.reason =
-          "fold search: profile at delta1 = " + std::to_string(guess) + " failed: " + p.reason;
+          "fold search: profile at delta1 = " + detail::shortest(guess) + " failed: " + p.reason;
       return result;
     }
     guess *= 0.5;
@@ -308,7 +309,7 @@ Rupture BridgeSolver::rupture(const BridgeParams& params) {
       }
       if (!slope(delta, p)) {
         result.reason =
-            "fold search: profile at delta1 = " + std::to_string(delta) + " failed: " + p.reason;
+            "fold search: profile at delta1 = " + detail::shortest(delta) + " failed: " + p.reason;
         return result;
       }
       if (p.dgap_ddelta1 > 0.0) {
@@ -421,7 +422,7 @@ BridgeResult BridgeSolver::solve(const BridgeParams& params, double gap, const R
   }
   if (gap > fold.gap) {
     result.status = Status::kNoBridge;
-    result.reason = "gap beyond the rupture gap " + std::to_string(fold.gap);
+    result.reason = "gap beyond the rupture gap " + detail::shortest(fold.gap);
     result.quantities.rupture_gap = fold.gap;
     return result;
   }
@@ -482,9 +483,9 @@ BridgeResult BridgeSolver::solve(const BridgeParams& params, double gap, const R
   newton(delta, false);  // leaves p at full tolerance
   if (p.status != Status::kOk || std::abs(p.gap - gap) > 1e-9 * (1.0 + std::abs(gap))) {
     result.status = Status::kFillingAngleLimit;
-    result.reason = "gap " + std::to_string(gap) +
+    result.reason = "gap " + detail::shortest(gap) +
                     " is below the smallest gap of the stable branch for delta1 <= " +
-                    std::to_string(delta_max) + " rad";
+                    detail::shortest(delta_max) + " rad";
     if (p.status == Status::kSolverFailure) {
       result.status = Status::kSolverFailure;
       result.reason = p.reason;

@@ -2,10 +2,13 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
+#include "format_number.hpp"
 #include "tables/interpolator.hpp"
 
 namespace bridge {
@@ -13,11 +16,74 @@ namespace bridge {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
+// The bound dem puts on its thread counts ([run] threads, capillary.generate.threads): OpenMP
+// crashes or runs out of memory creating far more threads than any machine has.
+constexpr int kThreadsMax = 1024;
+// Smallest node spacing of an r or s axis, in the mapped x = ln(v + offset), relative to
+// max(1, |x|). A table file stores the nodes v = exp(x) - offset and its reader checks that
+// ln(v + offset) is uniform to 1e-9 of the spacing (tables::Axis::from_nodes). Rounding in exp,
+// the two additions of the offset and ln moves x by at most ~3 ulp of 1 plus 1 ulp of |x|, i.e.
+// 6.6e-16 max(1, |x|), so spacings below 6.6e-7 max(1, |x|) can write files that do not read
+// back (over random axes, failures were seen below 3e-7). 1e-6 is above the worst case and
+// still takes dem's narrowest slices (r up to 1.02 on 4096 nodes: 4.8e-6).
+constexpr double kMinSpacing = 1e-6;
+
+std::string number(double value) {
+  return detail::shortest(value);
+}
+
+// The angle part of a table's group name in the file (tables/src/table_file.cpp: degrees to 4
+// decimals, from θ in radians as generate_tables stores it).
+std::string group_label(double theta_deg) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.4f", theta_deg * kPi / 180.0 * 180 / std::numbers::pi);
+  return text;
+}
 
 void check_nodes(const char* name, int nodes) {
   if (nodes < 4 || nodes > 4096) {
     throw std::invalid_argument(std::string(name) + " = " + std::to_string(nodes) +
                                 " is outside the allowed range [4, 4096]");
+  }
+}
+
+// `value` rounded up to two significant digits: a minimum that is safely above the bound.
+double round_up(double value) {
+  const double unit = std::pow(10.0, std::floor(std::log10(value)) - 1.0);
+  return std::ceil(value / unit) * unit;
+}
+
+// Refuses a log axis whose nodes would be too close to be stored (kMinSpacing); names the
+// options and the smallest upper bound that works with this node count.
+void check_log_axis_width(const std::string& max_name, const std::string& min_text,
+                          const char* nodes_name, const char* coordinate, double min, double max,
+                          double offset, int nodes) {
+  const double x_lo = std::log(min + offset);
+  const double x_hi = std::log(max + offset);
+  const double scale = std::max({1.0, std::abs(x_lo), std::abs(x_hi)});
+  if ((x_hi - x_lo) / (nodes - 1) >= kMinSpacing * scale) return;
+  // Here x_hi - x_lo < 4095 kMinSpacing scale, under 0.5% of the scale: the factor 1.01 covers
+  // the growth of the scale with the width.
+  const double width = (nodes - 1) * kMinSpacing * 1.01 * std::max(1.0, std::abs(x_lo));
+  const double least = min + round_up(std::exp(x_lo) * std::expm1(width));
+  throw std::invalid_argument(max_name + " = " + number(max) + " is too close to " + min_text +
+                              " for " + nodes_name + " = " + std::to_string(nodes) +
+                              ": the nodes would be less than " + number(kMinSpacing * scale) +
+                              " apart in " + coordinate +
+                              ", too close to read back from a table file; the minimum is " +
+                              max_name + " = " + number(least) + " (or use fewer nodes)");
+}
+
+// The reader's own check on the axis as generate_tables builds it: a file written from these
+// options then reads back whatever the rounding (kMinSpacing makes this a second line of
+// defence, not expected to trigger).
+void check_axis_reads_back(const std::string& names, double min, double max, int nodes,
+                           double offset) {
+  try {
+    const tables::Axis axis = tables::Axis::log(min, max, nodes, offset);
+    tables::Axis::from_nodes(names, axis.mapping(), axis.offset(), axis.values());
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(names + " give an axis that a table file cannot hold: " + e.what());
   }
 }
 
@@ -59,37 +125,69 @@ TableOptions TableOptions::preset(const std::string& name) {
 
 void TableOptions::validate() const {
   if (theta_deg.empty()) throw std::invalid_argument("theta: at least one contact angle needed");
-  for (double theta : theta_deg) {
+  for (std::size_t i = 0; i < theta_deg.size(); ++i) {
+    const double theta = theta_deg[i];
     if (!(theta >= 0.0 && theta <= 80.0)) {
-      throw std::invalid_argument("theta = " + std::to_string(theta) +
+      throw std::invalid_argument("theta = " + number(theta) +
                                   " is outside the allowed range [0, 80] degrees");
+    }
+    // Each angle is one group of the file, named by the angle to 1e-4 degrees: two angles
+    // with the same name would fail only when the file is written, after all the solving.
+    for (std::size_t j = 0; j < i; ++j) {
+      if (theta_deg[j] == theta) {
+        throw std::invalid_argument("theta = " + number(theta) + " is given twice");
+      }
+      if (group_label(theta_deg[j]) == group_label(theta)) {
+        throw std::invalid_argument("theta = " + number(theta) + " and " + number(theta_deg[j]) +
+                                    " are the same table to 1e-4 degrees (a file names each "
+                                    "table by its angle to 4 decimals)");
+      }
     }
   }
   if (!(ratio_max > 1.0 && ratio_max <= 1000.0)) {
-    throw std::invalid_argument("ratio_max = " + std::to_string(ratio_max) +
+    throw std::invalid_argument("ratio_max = " + number(ratio_max) +
                                 " is outside the allowed range (1, 1000]");
   }
-  if (!(suction_min >= 0.0 && suction_max > suction_min && suction_max <= 1e5)) {
-    throw std::invalid_argument("suction range [" + std::to_string(suction_min) + ", " +
-                                std::to_string(suction_max) +
-                                "] is outside the allowed range 0 <= min < max <= 1e5");
+  if (!(suction_min >= 0.0 && suction_min < 1e5)) {
+    throw std::invalid_argument("suction_min = " + number(suction_min) +
+                                " is outside the allowed range [0, 1e5)");
   }
-  if (!(suction_offset >= 0.0 && suction_min + suction_offset > 0.0)) {
-    throw std::invalid_argument("suction_offset = " + std::to_string(suction_offset) +
-                                " must be >= 0, and > 0 when suction_min = 0");
+  if (!(suction_max > suction_min && suction_max <= 1e5)) {
+    throw std::invalid_argument(
+        "suction_max = " + number(suction_max) +
+        " is outside the allowed range (suction_min = " + number(suction_min) + ", 1e5]");
+  }
+  if (!(suction_offset >= 0.0 && suction_offset <= 1e5)) {
+    throw std::invalid_argument("suction_offset = " + number(suction_offset) +
+                                " is outside the allowed range [0, 1e5]");
+  }
+  if (!(suction_min + suction_offset > 0.0)) {
+    throw std::invalid_argument(
+        "suction_offset = 0 is not allowed with suction_min = 0 (the axis is uniform in "
+        "ln(s + suction_offset))");
   }
   if (!(gap_min >= -0.1 && gap_min < 0.0)) {
-    throw std::invalid_argument("gap_min = " + std::to_string(gap_min) +
+    throw std::invalid_argument("gap_min = " + number(gap_min) +
                                 " is outside the allowed range [-0.1, 0)");
   }
   if (!(overlap_factor >= 0.0 && overlap_factor <= 1000.0)) {
-    throw std::invalid_argument("overlap_factor = " + std::to_string(overlap_factor) +
+    throw std::invalid_argument("overlap_factor = " + number(overlap_factor) +
                                 " is outside the allowed range [0, 1000]");
   }
   check_nodes("ratio_nodes", ratio_nodes);
   check_nodes("suction_nodes", suction_nodes);
   check_nodes("gap_nodes", gap_nodes);
-  if (threads < 0) throw std::invalid_argument("threads must be >= 0 (0 = all cores)");
+  check_log_axis_width("ratio_max", "1", "ratio_nodes", "ln r", 1.0, ratio_max, 0.0, ratio_nodes);
+  check_log_axis_width("suction_max", "suction_min = " + number(suction_min), "suction_nodes",
+                       "ln(s + suction_offset)", suction_min, suction_max, suction_offset,
+                       suction_nodes);
+  check_axis_reads_back("ratio_max and ratio_nodes", 1.0, ratio_max, ratio_nodes, 0.0);
+  check_axis_reads_back("suction_min, suction_max, suction_offset and suction_nodes", suction_min,
+                        suction_max, suction_nodes, suction_offset);
+  if (!(threads >= 0 && threads <= kThreadsMax)) {
+    throw std::invalid_argument("threads = " + std::to_string(threads) +
+                                " is outside the allowed range [0, 1024] (0 = all cores)");
+  }
   solver.validate();
 }
 

@@ -4,6 +4,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "format_number.hpp"
+
 namespace bridge {
 
 namespace {
@@ -48,7 +50,7 @@ double gap_at_volume(BridgeSolver& solver, const BridgeParams& params, double vo
 
 VolumeRupture rupture_at_volume(BridgeSolver& solver, double ratio, double theta, double volume) {
   if (!(volume > 0.0 && volume <= 1.0)) {
-    throw std::invalid_argument("volume = " + std::to_string(volume) +
+    throw std::invalid_argument("volume = " + detail::shortest(volume) +
                                 " is outside the allowed range (0, 1] (V/R1^3)");
   }
   BridgeParams params{ratio, theta, 0.0};

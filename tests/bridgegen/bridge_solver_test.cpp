@@ -386,6 +386,20 @@ INSTANTIATE_TEST_SUITE_P(Validation, BadInputTest,
                            return param_info.param.parameter + std::to_string(param_info.index);
                          });
 
+// The message shows the value as given (shortest round trip), not as %f would: 0.9999999999
+// is not "1.000000", and 1e300 is not 300 digits.
+TEST(BridgeParams, ErrorShowsTheRejectedValueAsGiven) {
+  for (const auto& [ratio, text] : {std::pair{0.9999999999, "ratio = 0.9999999999 is outside"},
+                                    std::pair{1e300, "ratio = 1e+300 is outside"}}) {
+    try {
+      BridgeParams{ratio, 0.0, 1.0}.validate();
+      FAIL() << "expected std::invalid_argument for ratio " << ratio;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(SolverOptions, RejectsBadTolerances) {
   SolverOptions options;
   options.rel_tol = 0.0;

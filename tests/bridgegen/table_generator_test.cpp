@@ -5,6 +5,7 @@
 #include "bridgegen/table_generator.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -165,6 +166,153 @@ TEST(TableGenerator, OptionsValidateThemselves) {
   EXPECT_THROW(options.validate(), std::invalid_argument);
   EXPECT_THROW(TableOptions::preset("huge"), std::invalid_argument);
 }
+
+// The message of validate(), or "" when the options are accepted.
+std::string validation_error(const TableOptions& options) {
+  try {
+    options.validate();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TableGenerator, OptionsBeyondTheirRangeAreNamed) {
+  TableOptions options = small_options();
+  options.threads = 100000;  // OpenMP crashes creating that many
+  EXPECT_NE(validation_error(options).find("threads = 100000 is outside the allowed range [0, "
+                                           "1024]"),
+            std::string::npos)
+      << validation_error(options);
+  options = small_options();
+  options.suction_offset = 1e300;
+  EXPECT_NE(validation_error(options).find("suction_offset = 1e+300 is outside"), std::string::npos)
+      << validation_error(options);
+  options = small_options();
+  options.suction_min = 100.0;
+  options.suction_max = 1.0;
+  EXPECT_NE(validation_error(options).find("suction_max = 1 is outside"), std::string::npos)
+      << validation_error(options);
+}
+
+// Two angles that the file would give one group name are refused before any solving.
+TEST(TableGenerator, RepeatedContactAnglesAreRefused) {
+  TableOptions options = small_options();
+  options.theta_deg = {10.0, 20.0, 10.0};
+  EXPECT_NE(validation_error(options).find("theta = 10 is given twice"), std::string::npos)
+      << validation_error(options);
+  options.theta_deg = {10.0, 10.00001};
+  EXPECT_NE(validation_error(options).find("the same table to 1e-4 degrees"), std::string::npos)
+      << validation_error(options);
+  options.theta_deg = {10.0, 10.001};
+  EXPECT_EQ(validation_error(options), "");
+}
+
+// Axes too narrow for their node count are refused by the width rule, naming the option and the
+// smallest bound that works, and never by the reader's own check (the second line of defence):
+// over random narrow ranges, either the rule refuses or the axes are accepted.
+TEST(TableGenerator, NarrowAxesAreRefusedByTheWidthRule) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  long refused = 0, accepted = 0;
+  for (int k = 0; k < 3000; ++k) {
+    // One narrow axis at a time, from far too narrow (1e-10 wide) to comfortably wide (0.1).
+    TableOptions options = small_options();
+    const int nodes = 4 + static_cast<int>(unit(rng) * unit(rng) * 4092);
+    const double width = std::exp(std::log(1e-10) + unit(rng) * std::log(1e9));
+    if (k % 2 == 0) {
+      options.ratio_nodes = nodes;
+      options.ratio_max = 1.0 + width;
+    } else {
+      options.suction_nodes = nodes;
+      options.suction_offset = unit(rng) < 0.3 ? 0.0 : std::exp(std::log(1e-3) + unit(rng) * 14.0);
+      options.suction_min = std::exp(std::log(1e-3) + unit(rng) * std::log(1e7));
+      options.suction_max = options.suction_min * (1.0 + width);
+      if (options.suction_max > 1e5 || options.suction_offset > 1e5) continue;
+    }
+    const std::string error = validation_error(options);
+    if (error.empty()) {
+      ++accepted;
+    } else {
+      ++refused;
+      EXPECT_NE(error.find("is too close to"), std::string::npos) << error;
+      EXPECT_NE(error.find("the minimum is"), std::string::npos) << error;
+    }
+  }
+  EXPECT_GT(refused, 100);
+  EXPECT_GT(accepted, 100);
+}
+
+// The two ranges a fuzzer found: generated and written without complaint, then refused by the
+// reader ("axis ... is not uniform in its log mapping"). Now refused up front, by name.
+TEST(TableGenerator, FuzzedNarrowRangesAreRefused) {
+  TableOptions options = small_options();
+  options.theta_deg = {10.0};
+  options.ratio_nodes = options.suction_nodes = options.gap_nodes = 4;
+  options.ratio_max = 1.1;
+  options.suction_min = 1.0;
+  options.suction_max = 1.00000001;
+  options.suction_offset = 0.01;
+  EXPECT_NE(validation_error(options).find("suction_max = 1.00000001 is too close to suction_min "
+                                           "= 1 for suction_nodes = 4"),
+            std::string::npos)
+      << validation_error(options);
+  options.suction_max = 10.0;
+  options.ratio_max = 1.0000001;
+  EXPECT_NE(validation_error(options).find("ratio_max = 1.0000001 is too close to 1 for "
+                                           "ratio_nodes = 4"),
+            std::string::npos)
+      << validation_error(options);
+}
+
+// Narrow but accepted ranges: generate -> write -> read gives the same table.
+struct NarrowCase {
+  const char* name;
+  TableOptions options;
+};
+
+void PrintTo(const NarrowCase& c, std::ostream* os) {
+  *os << c.name;
+}
+
+class NarrowTable : public testing::TestWithParam<NarrowCase> {};
+
+TEST_P(NarrowTable, RoundTripsThroughHdf5) {
+  const TableOptions& options = GetParam().options;
+  ASSERT_EQ(validation_error(options), "");
+  const tables::TableSet set = generate_tables(options);
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("bridgegen_narrow_" + std::to_string(::getpid()) + ".h5");
+  tables::write_table_file(path, set);
+  tables::TableSet back;
+  EXPECT_NO_THROW(back = tables::read_table_file(path));
+  std::filesystem::remove(path);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_TRUE(back.tables().front() == set.tables().front());
+}
+
+TableOptions narrow(double ratio_max, double suction_min, double suction_max, double offset,
+                    int nodes) {
+  TableOptions options;
+  options.theta_deg = {10.0};
+  options.ratio_max = ratio_max;
+  options.suction_min = suction_min;
+  options.suction_max = suction_max;
+  options.suction_offset = offset;
+  options.ratio_nodes = options.suction_nodes = nodes;
+  options.gap_nodes = 4;
+  options.threads = 1;
+  return options;
+}
+
+// The smallest widths the errors suggest for 4 nodes, and a few more narrow ranges.
+INSTANTIATE_TEST_SUITE_P(
+    Accepted, NarrowTable,
+    testing::Values(NarrowCase{"ratio_at_minimum", narrow(1.0000031, 1.0, 10.0, 0.01, 4)},
+                    NarrowCase{"suction_at_minimum", narrow(1.1, 1.0, 1.0000031, 0.01, 4)},
+                    NarrowCase{"both_narrow_6_nodes", narrow(1.00005, 1000.0, 1000.1, 0.0, 6)},
+                    NarrowCase{"suction_from_zero", narrow(1.1, 0.0, 1e-4, 1e-3, 5)}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
 
 }  // namespace
 }  // namespace bridge

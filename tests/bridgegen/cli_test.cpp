@@ -1,0 +1,418 @@
+// The bridgegen command line on bad input (CTest bridgegen.cli.*): every case runs the binary
+// and checks the exit code and that the message names the option and the allowed range. A bad
+// value is an error (exit 2) before any work, never a crash, a hang, a NaN, a silently ignored
+// or clamped value, or a file that bridgegen itself cannot read back.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// CTest runs each test in a process of its own, two at a time: every process gets its own
+// scratch directory (removed at exit), so that no two write the same file.
+struct ScratchDir {
+  ScratchDir() : path(fs::current_path() / "cli_test_scratch" / std::to_string(getpid())) {
+    fs::create_directories(path);
+    std::ofstream(path / "pts.csv") << "ratio,theta,suction,gap\n1,10,1,0.1\n2,20,10,0.05\n";
+    std::ofstream(path / "hex.csv") << "ratio,theta,suction,gap\n0x2,10,1,0.1\n";
+  }
+  ~ScratchDir() {
+    std::error_code ignored;
+    fs::remove_all(path, ignored);
+  }
+  fs::path path;
+};
+
+fs::path scratch() {
+  static const ScratchDir dir;
+  return dir.path;
+}
+
+// Runs bridgegen with `args` (each passed as one word, however empty) in scratch(); a timeout
+// turns a hang into exit code 124 instead of a stuck test.
+Outcome run(const std::vector<std::string>& args) {
+  const fs::path dir = scratch();
+  const fs::path out = dir / "stdout.txt";
+  const fs::path err = dir / "stderr.txt";
+  std::string command = "cd '" + dir.string() + "' && timeout 300 '" BRIDGEGEN_EXE "'";
+  for (const std::string& arg : args) command += " '" + arg + "'";
+  command += " > '" + out.string() + "' 2> '" + err.string() + "'";
+  const int status = std::system(command.c_str());
+  Outcome result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  result.out = read_file(out);
+  result.err = read_file(err);
+  return result;
+}
+
+std::string describe(const std::vector<std::string>& args) {
+  std::string text = "bridgegen";
+  for (const std::string& arg : args) text += " '" + arg + "'";
+  return text;
+}
+
+// --- refused up front: exit 2, and the message says what is wrong with which option ---
+
+struct BadInput {
+  const char* name;
+  std::vector<std::string> args;
+  std::string message;  // must appear on stderr
+};
+
+void PrintTo(const BadInput& c, std::ostream* os) {
+  *os << describe(c.args);
+}
+
+class CliBadInput : public testing::TestWithParam<BadInput> {};
+
+TEST_P(CliBadInput, ExitsWithTwoNamingTheOption) {
+  const BadInput& c = GetParam();
+  const Outcome r = run(c.args);
+  EXPECT_EQ(r.exit_code, 2) << describe(c.args) << "\nstderr: " << r.err;
+  EXPECT_NE(r.err.find(c.message), std::string::npos)
+      << describe(c.args) << "\nexpected on stderr: " << c.message << "\nstderr: " << r.err;
+}
+
+const std::vector<std::string> kPoint = {"--ratio",   "2", "--theta", "10",
+                                         "--suction", "1", "--gap",   "0.1"};
+
+std::vector<std::string> solve_point(std::vector<std::string> extra) {
+  std::vector<std::string> args = {"solve"};
+  args.insert(args.end(), kPoint.begin(), kPoint.end());
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+const std::string kThreadsRange = "is outside the allowed range [0, 1024]";
+// Node counts of a quick table (θ = 10° by default); `table` refuses a bad range before
+// generating anything.
+const std::vector<std::string> kSmallTable = {
+    "table", "-o", "cli_bad.h5", "--ratio-nodes", "4", "--suction-nodes", "4", "--gap-nodes", "4"};
+
+std::vector<std::string> small_table(std::vector<std::string> extra) {
+  std::vector<std::string> args = kSmallTable;
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Threads, CliBadInput,
+    testing::Values(
+        // Used to segfault in libgomp, or abort with its out-of-memory message.
+        BadInput{"solve_batch_huge",
+                 {"solve", "--input", "pts.csv", "--threads", "100000"},
+                 "--threads = 100000 " + kThreadsRange},
+        BadInput{"solve_batch_int_max",
+                 {"solve", "--input", "pts.csv", "--threads", "2147483647"},
+                 "--threads = 2147483647 " + kThreadsRange},
+        // Used to be ignored: a single solve runs no threads.
+        BadInput{"solve_single_negative", solve_point({"--threads", "-3"}),
+                 "--threads = -3 " + kThreadsRange},
+        BadInput{"table_huge", small_table({"--threads", "100000"}),
+                 "--threads = 100000 " + kThreadsRange},
+        BadInput{"table_bench_huge",
+                 {"table-bench", "--threads", "100000"},
+                 "--threads = 100000 " + kThreadsRange}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+INSTANTIATE_TEST_SUITE_P(
+    Bench, CliBadInput,
+    testing::Values(
+        // inf never returned; nan and negative values skipped their table and exited 0.
+        BadInput{"min_seconds_inf",
+                 {"bench", "--min-seconds", "inf"},
+                 "--min-seconds = inf is outside the allowed range [0, 3600]"},
+        BadInput{"min_seconds_nan",
+                 {"bench", "--min-seconds", "nan"},
+                 "--min-seconds = nan is outside the allowed range [0, 3600]"},
+        BadInput{"min_seconds_negative",
+                 {"bench", "--min-seconds", "-1"},
+                 "--min-seconds = -1 is outside the allowed range [0, 3600]"},
+        BadInput{"accuracy_points_negative",
+                 {"bench", "--accuracy-points", "-5"},
+                 "--accuracy-points = -5 is outside the allowed range [0, 1e5]"},
+        BadInput{"stress_negative",
+                 {"bench", "--stress", "-3"},
+                 "--stress = -3 is outside the allowed range [0, 1e7]"}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+INSTANTIATE_TEST_SUITE_P(
+    TableRanges, CliBadInput,
+    testing::Values(
+        // Both used to write a file that `info` then refused ("axis ... is not uniform").
+        BadInput{"suction_too_narrow",
+                 small_table({"--ratio-max", "1.1", "--suction-min", "1", "--suction-max",
+                              "1.00000001"}),
+                 "--suction-max = 1.00000001 is too close to --suction-min = 1 for "
+                 "--suction-nodes = 4"},
+        BadInput{"ratio_too_narrow", small_table({"--ratio-max", "1.0000001"}),
+                 "--ratio-max = 1.0000001 is too close to 1 for --ratio-nodes = 4"},
+        BadInput{"ratio_too_narrow_names_minimum", small_table({"--ratio-max", "1.0000001"}),
+                 "the minimum is --ratio-max = 1.0000031"},
+        BadInput{"suction_reversed", small_table({"--suction-min", "100", "--suction-max", "1"}),
+                 "--suction-max = 1 is outside the allowed range (--suction-min = 100, 1e5]"},
+        BadInput{"theta_trailing_comma", small_table({"--theta", "10,"}),
+                 "--theta: item 2 of '10,' is empty"},
+        BadInput{"theta_leading_comma", small_table({"--theta", ",10"}),
+                 "--theta: item 1 of ',10' is empty"},
+        // Used to be read as 16 degrees.
+        BadInput{"theta_hex", small_table({"--theta", "0x10"}),
+                 "--theta: '0x10' is not a decimal number"},
+        // Used to fail after solving the first table, with the angle in radians.
+        BadInput{"theta_duplicate", small_table({"--theta", "10,10"}),
+                 "--theta = 10 is given twice"},
+        BadInput{"theta_same_group", small_table({"--theta", "10,10.00001"}),
+                 "--theta = 10.00001 and 10 are the same table"},
+        // Used to be floored silently.
+        BadInput{"rel_tol_tiny", small_table({"--rel-tol", "1e-20"}),
+                 "--rel-tol = 1e-20 is outside the allowed range [1e-15, 1e-3]"}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+INSTANTIATE_TEST_SUITE_P(
+    TableBench, CliBadInput,
+    testing::Values(
+        // Used to be accepted (reversed range) or to report a random sample with s = -nan.
+        BadInput{"suction_reversed",
+                 {"table-bench", "--suction-min", "100", "--suction-max", "1"},
+                 "--suction-max = 1 is outside the allowed range (--suction-min = 100, 1e5]"},
+        BadInput{"suction_min_zero",
+                 {"table-bench", "--suction-min", "0"},
+                 "--suction-min = 0 is outside the allowed range (0, 1e5)"},
+        BadInput{"suction_min_negative",
+                 {"table-bench", "--suction-min", "-1"},
+                 "--suction-min = -1 is outside the allowed range (0, 1e5)"},
+        BadInput{"ratio_max_below_one",
+                 {"table-bench", "--ratio-max", "0.5"},
+                 "--ratio-max = 0.5 is outside the allowed range (1, 1000]"},
+        BadInput{"presets_trailing_x",
+                 {"table-bench", "--presets", "4x4x4x"},
+                 "--presets: '4x4x4x' is not RxSxW"},
+        BadInput{"presets_unknown",
+                 {"table-bench", "--presets", "coarse,huge"},
+                 "--presets: 'huge' is neither a preset"}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+INSTANTIATE_TEST_SUITE_P(References, CliBadInput,
+                         testing::Values(
+                             // These used to say "stod", or to read "1x" as 1 and "5junk" as 5, or
+                             // to write a header only.
+                             BadInput{"suction_word",
+                                      {"references", "--suction", "abc"},
+                                      "--suction: 'abc' is not a decimal number"},
+                             BadInput{"suction_empty_item",
+                                      {"references", "--suction", "1,,2"},
+                                      "--suction: item 2 of '1,,2' is empty"},
+                             BadInput{"suction_overflow",
+                                      {"references", "--suction", "1e999"},
+                                      "--suction: '1e999' is beyond the range of a double"},
+                             BadInput{"suction_trailing_junk",
+                                      {"references", "--suction", "1x"},
+                                      "--suction: '1x' is not a decimal number"},
+                             BadInput{"suction_junk_then_number",
+                                      {"references", "--suction", "5junk,10"},
+                                      "--suction: '5junk' is not a decimal number"},
+                             BadInput{"suction_empty",
+                                      {"references", "--suction", ""},
+                                      "--suction: item 1 of '' is empty"}),
+                         [](const auto& param_info) { return std::string(param_info.param.name); });
+
+INSTANTIATE_TEST_SUITE_P(
+    SingleValues, CliBadInput,
+    testing::Values(
+        // Empty strings used to be read as 0.
+        BadInput{"solve_theta_empty",
+                 {"solve", "--ratio", "2", "--theta", "", "--suction", "1", "--gap", "0.1"},
+                 "--theta: '' is not a decimal number"},
+        BadInput{"solve_ratio_empty",
+                 {"solve", "--ratio", "", "--theta", "10", "--suction", "1", "--gap", "0.1"},
+                 "--ratio: '' is not a decimal number"},
+        BadInput{"query_theta_empty",
+                 {"query", "--table", "none.h5", "--ratio", "2", "--theta", "", "--suction", "1",
+                  "--gap", "0.1"},
+                 "--theta: '' is not a decimal number"},
+        BadInput{"solve_ratio_hex",
+                 {"solve", "--ratio", "0x10", "--theta", "10", "--suction", "1", "--gap", "0.1"},
+                 "--ratio: '0x10' is not a decimal number"},
+        // %f used to show these as 1.000000 and as 300 digits.
+        BadInput{
+            "solve_ratio_just_below_one",
+            {"solve", "--ratio", "0.9999999999", "--theta", "10", "--suction", "1", "--gap", "0.1"},
+            "--ratio = 0.9999999999 is outside the allowed range [1, 1000]"},
+        BadInput{"solve_ratio_huge",
+                 {"solve", "--ratio", "1e300", "--theta", "10", "--suction", "1", "--gap", "0.1"},
+                 "--ratio = 1e+300 is outside the allowed range [1, 1000]"},
+        BadInput{"solve_rel_tol_tiny", solve_point({"--rel-tol", "1e-20"}),
+                 "--rel-tol = 1e-20 is outside the allowed range [1e-15, 1e-3]"},
+        // query used to accept what solve refuses.
+        BadInput{"query_input_with_ratio",
+                 {"query", "--table", "none.h5", "--input", "pts.csv", "--ratio", "2"},
+                 "--ratio cannot be combined with --input"},
+        // A batch cell follows the same rules (stod used to read 0x2 as 2).
+        BadInput{"solve_input_hex_cell",
+                 {"solve", "--input", "hex.csv"},
+                 "--input: hex.csv:2: column 'ratio': '0x2' is not a decimal number"},
+        BadInput{"solve_input_with_ratio",
+                 {"solve", "--input", "pts.csv", "--ratio", "2"},
+                 "--ratio cannot be combined with --input"}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+// --- integers are decimal: CLI11 alone reads 010 as the octal 8 ---
+
+TEST(CliNumbers, LeadingZerosAreDecimal) {
+  const Outcome r = run({"references", "--suction", "1", "--points", "010"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 11) << r.out;  // header + 10 gaps
+}
+
+// --- single-mode --output is honoured, not ignored ---
+
+TEST(CliSolve, SingleSolveWritesOutput) {
+  fs::remove(scratch() / "single.json");
+  const Outcome r = run(solve_point({"--output", "single.json"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_NE(read_file(scratch() / "single.json").find("\"status\": \"ok\""), std::string::npos);
+}
+
+// --- references never writes inf: an approximation without a finite value is an empty cell ---
+
+TEST(CliReferences, NoInfiniteCells) {
+  // Willett's numeric fit overflows here (r = 1000, θ = 80°, s = 1e4, V/R³ ~ 1e-9).
+  const Outcome r = run(
+      {"references", "--ratio", "1000", "--theta", "80", "--suction", "10000", "--points", "12"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 13) << r.out;
+  EXPECT_EQ(r.out.find("inf"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+}
+
+// --- query: the status names of solve, and exit codes from the status itself ---
+
+class CliQuery : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const Outcome r = run({"table", "-o", "query.h5", "--theta", "10", "--ratio-nodes", "4",
+                           "--suction-nodes", "4", "--gap-nodes", "4", "--ratio-max", "2",
+                           "--suction-min", "1", "--suction-max", "10", "--threads", "1"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  static Outcome query(const std::string& ratio, const std::string& gap) {
+    return run({"query", "--table", "query.h5", "--ratio", ratio, "--theta", "10", "--suction", "5",
+                "--gap", gap});
+  }
+};
+
+// These used to exit 0, with prose for a status ("r or s out of the table range").
+TEST_F(CliQuery, OutOfRangeExitsWithTwo) {
+  const Outcome r = query("20", "0.01");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.out.find("\"status\": \"out_of_range\""), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("ratio in [1, 2]"), std::string::npos) << r.err;
+}
+
+TEST_F(CliQuery, GapBelowRangeExitsWithTwo) {
+  const Outcome r = query("1.5", "-0.09");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.out.find("\"status\": \"gap_below_range\""), std::string::npos) << r.out;
+}
+
+TEST_F(CliQuery, NoBridgeIsSolvesName) {
+  const Outcome r = query("1.5", "5");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"status\": \"no_bridge\""), std::string::npos) << r.out;
+}
+
+TEST_F(CliQuery, BatchRowsCarryTheStatusNames) {
+  std::ofstream(scratch() / "query_points.csv")
+      << "ratio,theta,suction,gap\n1.5,10,5,0.01\n1.5,10,5,5\n20,10,5,0.01\n1.5,10,5,-0.09\n";
+  const Outcome r = run({"query", "--table", "query.h5", "--input", "query_points.csv"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* status : {",ok,", ",no_bridge,", ",out_of_range,", ",gap_below_range,"}) {
+    EXPECT_NE(r.out.find(status), std::string::npos) << status << "\n" << r.out;
+  }
+}
+
+// --- table: whatever it accepts to write, it reads back ---
+
+struct TableRange {
+  const char* name;
+  std::vector<std::string> args;
+  bool accepted;
+};
+
+void PrintTo(const TableRange& c, std::ostream* os) {
+  *os << describe(c.args);
+}
+
+class CliTableRoundTrip : public testing::TestWithParam<TableRange> {};
+
+// Either `table` refuses the range (exit 2, naming the option) or `info` reads the file back.
+TEST_P(CliTableRoundTrip, RefusedOrReadsBack) {
+  const TableRange& c = GetParam();
+  const std::string file = std::string("round_trip_") + c.name + ".h5";
+  fs::remove(scratch() / file);
+  std::vector<std::string> args = {
+      "table", "-o",          file, "--theta",   "10", "--ratio-nodes", "4", "--suction-nodes",
+      "4",     "--gap-nodes", "4",  "--threads", "1"};
+  args.insert(args.end(), c.args.begin(), c.args.end());
+  const Outcome made = run(args);
+  if (made.exit_code == 0) {
+    const Outcome info = run({"info", file});
+    EXPECT_EQ(info.exit_code, 0) << describe(args) << " wrote a file info refuses:\n" << info.err;
+  } else {
+    EXPECT_EQ(made.exit_code, 2) << made.err;
+    EXPECT_NE(made.err.find("is too close to"), std::string::npos) << made.err;
+  }
+  EXPECT_EQ(made.exit_code == 0, c.accepted) << describe(args) << "\n" << made.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Narrow, CliTableRoundTrip,
+    testing::Values(
+        // The fuzzed ranges: refused now, written and then unreadable before.
+        TableRange{"fuzz_suction",
+                   {"--ratio-max", "1.1", "--suction-min", "1", "--suction-max", "1.00000001"},
+                   false},
+        TableRange{"fuzz_ratio", {"--ratio-max", "1.0000001", "--suction-min", "1"}, false},
+        // Narrow but accepted: the minima the errors suggest, and a few just above them.
+        TableRange{"ratio_at_minimum", {"--ratio-max", "1.0000031", "--suction-min", "1"}, true},
+        TableRange{"suction_at_minimum",
+                   {"--ratio-max", "1.1", "--suction-min", "1", "--suction-max", "1.0000031"},
+                   true},
+        TableRange{"ratio_narrow", {"--ratio-max", "1.00002", "--suction-min", "1"}, true},
+        TableRange{"suction_narrow_high",
+                   {"--ratio-max", "1.1", "--suction-min", "1000", "--suction-max", "1000.1",
+                    "--suction-offset", "0"},
+                   true},
+        TableRange{"suction_narrow_offset",
+                   {"--ratio-max", "1.1", "--suction-min", "0", "--suction-max", "0.0001",
+                    "--suction-offset", "0.001"},
+                   true}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+}  // namespace
