@@ -111,12 +111,14 @@ int main(int argc, char** argv) {
       fmt::print(
           "{}: {}\n  theta = {:g} deg, scene needs r in [1, {:.6g}], s in [{:.6g}, {:.6g}]\n"
           "  slice: {} x {} x {} nodes (r x s x w), {:.1f} kB, gap_min = {:g}, failed nodes in "
-          "the file: {}\n  largest rupture distance D_rupt = {:.6g} m = {:.4g} D_min\n",
+          "the file: {}\n  largest rupture distance D_rupt = {:.6g} m = {:.4g} D_min\n"
+          "  cached bridge force (polynomial per w interval) against the interpolation: {:.2g} "
+          "relative at most\n",
           wet.table_path.string(), wet.generated ? "generated" : "read",
           scene.capillary.contact_angle, wet.range.ratio_max, wet.range.suction_min,
           wet.range.suction_max, t.ratio_nodes(), t.suction_nodes(), t.w_nodes(),
           t.memory_bytes() / 1024.0, t.gap_min(), wet.failed_nodes, wet.rupture_distance_max,
-          wet.rupture_distance_max / (2.0 * r_min));
+          wet.rupture_distance_max / (2.0 * r_min), wet.cell_fit_error);
       if (accuracy_samples > 0) {
         const dem::TableAccuracy a = dem::measure_table_accuracy(
             wet, scene.capillary, r_min, r_max, accuracy_samples, 1, std::max(opt.threads, 0));

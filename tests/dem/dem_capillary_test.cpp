@@ -251,8 +251,7 @@ TEST_F(Wet, ASliceGeneratedWithoutMarginCoversTheScene) {
   CapillarySpec spec = spec_;
   spec.range_margin = 0.0;
   spec.ratio_nodes = 4;
-  spec.suction_nodes = 4;
-  spec.gap_nodes = 8;
+  spec.suction_nodes = 4;  // gap nodes as the fixture's: fewer would be refused as too coarse
   const fs::path dir = temp_dir("margin0");
   spec.table = (dir / "slice.h5").string();
   CapillarySetup s;
@@ -261,6 +260,24 @@ TEST_F(Wet, ASliceGeneratedWithoutMarginCoversTheScene) {
   EXPECT_TRUE(s.table->covers(s.range));
   ASSERT_NO_THROW(s = setup_capillarity(spec, r_min_, r_max_, dir, false));  // read back
   EXPECT_FALSE(s.generated);
+  fs::remove_all(dir);
+}
+
+TEST_F(Wet, TheCachedForceFollowsTheInterpolationAndACoarseTableIsRefused) {
+  // The fixture's table (32 gap nodes): the GapCell polynomials within rounding noise of the
+  // interpolant (2e-11 measured on the paper tables).
+  EXPECT_LT(setup_.cell_fit_error, 1e-9);
+  // 5 gap nodes over the same span: the fit on a w interval is far off, refused.
+  CapillarySpec spec = spec_;
+  spec.gap_nodes = 5;
+  const fs::path dir = temp_dir("coarse");
+  spec.table = (dir / "coarse.h5").string();
+  try {
+    (void)setup_capillarity(spec, r_min_, r_max_, dir, false);
+    FAIL() << "accepted";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("too coarse"), std::string::npos) << e.what();
+  }
   fs::remove_all(dir);
 }
 
