@@ -155,10 +155,11 @@ int main(int argc, char** argv) {
     if (const dem::CapillarySetup* wet = runner.capillary())
       fmt::print(
           "[dem] capillary bridges: table {} ({}), r in [1, {:.5g}], s in [{:.5g}, {:.5g}], "
-          "largest rupture distance {:.4g} m, interaction margin {:.4g} m\n",
+          "largest rupture distance {:.4g} m, interaction margin {:.4g} m, cached force within "
+          "{:.2g} of the interpolation\n",
           wet->table_path.string(), wet->generated ? "generated" : "read", wet->range.ratio_max,
           wet->range.suction_min, wet->range.suction_max, wet->rupture_distance_max,
-          sim.numerics().interaction_margin);
+          sim.numerics().interaction_margin, wet->cell_fit_error);
     const bool met = runner.run();
     const auto& t = runner.simulation().timings();
     fmt::print(

@@ -263,21 +263,19 @@ TEST_F(Wet, ASliceGeneratedWithoutMarginCoversTheScene) {
   fs::remove_all(dir);
 }
 
-TEST_F(Wet, TheCachedForceFollowsTheInterpolationAndACoarseTableIsRefused) {
+TEST_F(Wet, TheCachedForceFollowsTheInterpolationMeasuredAtSetUp) {
   // The fixture's table (32 gap nodes): the GapCell polynomials within rounding noise of the
   // interpolant (2e-11 measured on the paper tables).
   EXPECT_LT(setup_.cell_fit_error, 1e-9);
-  // 5 gap nodes over the same span: the fit on a w interval is far off, refused.
+  // 5 gap nodes over the same span: the fit is visibly off (2e-7 measured), but still within
+  // kMaxCellFitError, so accepted; the measurement is not a constant.
   CapillarySpec spec = spec_;
   spec.gap_nodes = 5;
   const fs::path dir = temp_dir("coarse");
   spec.table = (dir / "coarse.h5").string();
-  try {
-    (void)setup_capillarity(spec, r_min_, r_max_, dir, false);
-    FAIL() << "accepted";
-  } catch (const SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("too coarse"), std::string::npos) << e.what();
-  }
+  const CapillarySetup coarse = setup_capillarity(spec, r_min_, r_max_, dir, false);
+  EXPECT_GT(coarse.cell_fit_error, 1e-8);
+  EXPECT_LT(coarse.cell_fit_error, kMaxCellFitError);
   fs::remove_all(dir);
 }
 
