@@ -4,12 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
 #include "format_number.hpp"
 #include "tables/interpolator.hpp"
+#include "tables/table_file.hpp"
 
 namespace bridge {
 
@@ -32,12 +32,9 @@ std::string number(double value) {
   return detail::shortest(value);
 }
 
-// The angle part of a table's group name in the file (tables/src/table_file.cpp: degrees to 4
-// decimals, from θ in radians as generate_tables stores it).
+// The group the file gives a table of this angle, from θ in radians as generate_tables stores it.
 std::string group_label(double theta_deg) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.4f", theta_deg * kPi / 180.0 * 180 / std::numbers::pi);
-  return text;
+  return tables::table_group_name(theta_deg * kPi / 180.0);
 }
 
 void check_nodes(const char* name, int nodes) {

@@ -46,12 +46,6 @@ std::string utc_now() {
   return text;
 }
 
-std::string group_name(double theta) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%s%.4fdeg", kTablePrefix, theta * 180 / std::numbers::pi);
-  return text;
-}
-
 void check_attribute_names(const Attributes& attributes, std::span<const std::string_view> reserved,
                            std::string_view where) {
   for (const auto& [name, value] : attributes) {
@@ -232,15 +226,21 @@ std::string read_optional_string(hid_t loc, const std::string& name) {
 
 }  // namespace
 
+std::string table_group_name(double theta) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%s%.4fdeg", kTablePrefix, theta * 180 / std::numbers::pi);
+  return text;
+}
+
 void write_table_file(const std::filesystem::path& path, const TableSet& set) {
   if (set.empty()) throw std::invalid_argument("write_table_file: the table set is empty");
   check_attribute_names(set.attributes, kRootReserved, "the file root");
   std::set<std::string> names;
   for (const BridgeTable& table : set.tables()) {
     check_attribute_names(table.attributes(), kTableReserved, "a table group");
-    if (!names.insert(group_name(table.theta())).second) {
+    if (!names.insert(table_group_name(table.theta())).second) {
       throw std::invalid_argument(concat("two tables map to the group name '",
-                                         group_name(table.theta()),
+                                         table_group_name(table.theta()),
                                          "' (contact angles closer than 1e-4 deg)"));
     }
     table.validate();
@@ -277,7 +277,7 @@ void write_table_file(const std::filesystem::path& path, const TableSet& set) {
                         std::string_view(p.created.empty() ? utc_now() : p.created), "/");
     write_attributes(root, set.attributes, "/");
     for (const BridgeTable& table : set.tables())
-      write_table(root, group_name(table.theta()), table);
+      write_table(root, table_group_name(table.theta()), table);
     file.close("H5Fclose", file_text);
     std::filesystem::rename(temporary, path);
   } catch (const std::exception& e) {

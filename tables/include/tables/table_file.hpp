@@ -13,6 +13,10 @@ inline constexpr std::string_view kSchemaName = "pendular-bridge-table";
 /// Value of the root attribute "schema_version" this build writes and reads.
 inline constexpr int kSchemaVersion = 2;  // 2: overlap_factor (gap span), volume_includes_lens
 
+/// The HDF5 group of the table for contact angle `theta` (rad) in a file: "theta_<deg>deg" with
+/// the angle in degrees to 4 decimals, so two angles closer than that cannot share a file.
+std::string table_group_name(double theta);
+
 /// Writes every table of `set` (validated first) to `path`, replacing it. The
 /// file is written next to `path` and renamed into place, so a failed write
 /// never leaves a half-written table under that name. Throws std::runtime_error
