@@ -168,7 +168,8 @@ int main(int argc, char** argv) {
         t.neighbour_search, t.rebuilds, t.forces, t.integration, runner.output_seconds());
     if (runner.protocol().stage < n_stages) {
       fmt::print("[dem] stopped at step {} (--stop-after); continue with --restart {}\n",
-                 runner.simulation().step_count(), (opt.output_dir / "checkpoint.state").string());
+                 runner.simulation().step_count(),
+                 (opt.output_dir / dem::output_files::kCheckpoint).string());
       return 0;
     }
     return met ? 0 : 3;

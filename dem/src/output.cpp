@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dem/scene.hpp"
+
 namespace dem {
 
 std::vector<SeriesColumn> default_series_columns() {
@@ -309,11 +311,12 @@ void write_box_vtu(const std::filesystem::path& path, const Box& box) {
 }
 
 std::string snapshot_name(std::int64_t index, bool box) {
-  return fmt::format("snapshots/{}_{:05d}.vtu", box ? "box" : "particles", index);
+  return fmt::format("{}/{}_{:05d}.vtu", output_files::kSnapshots, box ? "box" : "particles",
+                     index);
 }
 
 std::string bridges_snapshot_name(std::int64_t index) {
-  return fmt::format("snapshots/bridges_{:05d}.vtu", index);
+  return fmt::format("{}/bridges_{:05d}.vtu", output_files::kSnapshots, index);
 }
 
 void write_pvd(const std::filesystem::path& path, const std::vector<SnapshotEntry>& entries,

@@ -208,10 +208,10 @@ Runner::Runner(Scene scene, RunOptions options)
     sim_.clear_capillarity();  // a wet saved state loaded by a dry scene: no bridges
   }
   if (opt_.write_files) {
-    std::filesystem::create_directories(opt_.output_dir / "snapshots");
+    std::filesystem::create_directories(opt_.output_dir / output_files::kSnapshots);
     if (scene_.capillary.enabled)
       for (SeriesColumn& c : capillary_series_columns()) series_.add_column(std::move(c));
-    series_.open(opt_.output_dir / "series.csv",
+    series_.open(opt_.output_dir / output_files::kSeries,
                  opt_.restart_file.empty() ? -1 : sim_.step_count());
   }
 }
@@ -302,7 +302,8 @@ void Runner::write_snapshot_() {
   if (scene_.capillary.enabled)
     write_bridges_vtu(opt_.output_dir / bridges_snapshot_name(index), sim_, evaluate_bridges());
   proto_.snapshots.push_back({sim_.time(), index});
-  write_pvd(opt_.output_dir / "snapshots.pvd", proto_.snapshots, scene_.capillary.enabled);
+  write_pvd(opt_.output_dir / output_files::kSnapshotIndex, proto_.snapshots,
+            scene_.capillary.enabled);
   output_seconds_ += wall_seconds() - t0;
 }
 
@@ -524,7 +525,7 @@ bool Runner::run() {
       const bool stop = opt_.stop_after_steps >= 0 && step - start_step_ >= opt_.stop_after_steps;
       if (opt_.write_files && s.type != StageType::kSave &&
           ((scene_.checkpoint_every > 0 && step % scene_.checkpoint_every == 0) || stop))
-        save_checkpoint(opt_.output_dir / "checkpoint.state");
+        save_checkpoint(opt_.output_dir / output_files::kCheckpoint);
       if (stop) {
         if (opt_.write_files) series_.flush();
         return false;
@@ -535,7 +536,7 @@ bool Runner::run() {
   }
   if (opt_.write_files) {
     series_.flush();
-    write_state_file(opt_.output_dir / "final.state", sim_);
+    write_state_file(opt_.output_dir / output_files::kFinalState, sim_);
   }
   return all_met;
 }

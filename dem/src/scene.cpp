@@ -228,8 +228,7 @@ StageSpec parse_stage(const toml::table& t, std::size_t index) {
               "stage[{}].file = \"{}\" must be a file name (or a relative path) inside the output "
               "directory, without '..'",
               index, s.file));
-        for (const char* reserved :
-             {"series.csv", "snapshots", "snapshots.pvd", "checkpoint.state", "final.state"})
+        for (const char* reserved : output_files::kAll)
           if (first == reserved)
             throw SceneError(fmt::format(
                 "stage[{}].file = \"{}\" would overwrite the run's own output {}; choose another "

@@ -2,6 +2,7 @@
 // Scene files (TOML): material, sample, numerics, outputs and the protocol stages.
 // Every key is validated; see dem/README.md for the full key reference.
 
+#include <array>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -52,6 +53,18 @@ struct StageSpec {
   // save
   std::string file;  ///< state file, relative to the output directory
 };
+
+/// What a run writes into its output directory (besides the save stages' files, which may not
+/// take these names).
+namespace output_files {
+inline constexpr const char* kSeries = "series.csv";
+inline constexpr const char* kSnapshots = "snapshots";  ///< directory of the VTU files
+inline constexpr const char* kSnapshotIndex = "snapshots.pvd";
+inline constexpr const char* kCheckpoint = "checkpoint.state";
+inline constexpr const char* kFinalState = "final.state";
+inline constexpr std::array<const char*, 5> kAll = {kSeries, kSnapshots, kSnapshotIndex,
+                                                    kCheckpoint, kFinalState};
+}  // namespace output_files
 
 /// One point of the suction schedule.
 struct SuctionPoint {
