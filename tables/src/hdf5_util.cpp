@@ -322,9 +322,9 @@ std::string read_string_attribute(hid_t loc, const std::string& name, std::strin
   const std::string where = concat(path, "@", name);
   Datatype file_type(H5Aget_type(attribute.get()), "H5Aget_type", where);
   const htri_t variable = check(H5Tis_variable_str(file_type.get()), "H5Tis_variable_str", where);
-  Datatype memory_type(H5Tcopy(H5T_C_S1), "H5Tcopy", where);
-  check(H5Tset_cset(memory_type.get(), H5Tget_cset(file_type.get())), "H5Tset_cset", where);
   if (variable > 0) {
+    Datatype memory_type(H5Tcopy(H5T_C_S1), "H5Tcopy", where);
+    check(H5Tset_cset(memory_type.get(), H5Tget_cset(file_type.get())), "H5Tset_cset", where);
     check(H5Tset_size(memory_type.get(), H5T_VARIABLE), "H5Tset_size", where);
     char* pointer = nullptr;
     check(H5Aread(attribute.get(), memory_type.get(), &pointer), "H5Aread", where);
@@ -332,12 +332,19 @@ std::string read_string_attribute(hid_t loc, const std::string& name, std::strin
     H5free_memory(pointer);
     return value;
   }
+  // Read the stored bytes as they are (memory type = file type) and strip the padding here:
+  // a conversion to a C string of the same size keeps one byte for a NUL, which cuts the last
+  // character of a string stored at its exact length (h5py's NULLPAD bytes, SPACEPAD).
   const std::size_t size = H5Tget_size(file_type.get());
   if (size == 0) fail("H5Tget_size", where);
-  check(H5Tset_size(memory_type.get(), size), "H5Tset_size", where);
+  const H5T_str_t pad = H5Tget_strpad(file_type.get());
+  if (pad == H5T_STR_ERROR) fail("H5Tget_strpad", where);
   std::string value(size, '\0');
-  check(H5Aread(attribute.get(), memory_type.get(), value.data()), "H5Aread", where);
+  check(H5Aread(attribute.get(), file_type.get(), value.data()), "H5Aread", where);
+  // NULLTERM and NULLPAD end at the first NUL (if any: some writers fill a NULLTERM string to
+  // its full size); SPACEPAD pads with blanks.
   value.resize(std::min(value.find('\0'), value.size()));
+  if (pad == H5T_STR_SPACEPAD) value.resize(value.find_last_not_of(' ') + 1);
   return value;
 }
 

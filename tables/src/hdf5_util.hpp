@@ -109,7 +109,8 @@ std::vector<std::int8_t> read_int8(hid_t dataset, const std::vector<hsize_t>& di
                                    std::string_view path);
 
 // --- Attributes (scalar double, int64 or fixed-length UTF-8 string; readers
-// also accept variable-length strings from other writers). ---
+// also accept other writers' strings: variable-length, or fixed-length with any
+// padding, NUL-terminated or not). ---
 void write_attribute(hid_t loc, const std::string& name, double value, std::string_view path);
 void write_attribute(hid_t loc, const std::string& name, std::int64_t value, std::string_view path);
 void write_attribute(hid_t loc, const std::string& name, std::string_view value,

@@ -291,9 +291,18 @@ void write_table_file(const std::filesystem::path& path, const TableSet& set) {
 TableSet read_table_file(const std::filesystem::path& path) {
   const std::string file_text = path.string();
   try {
+    // HDF5 would say no more than "unable to open file" for all of these.
     std::error_code error;
-    if (!std::filesystem::is_regular_file(path, error)) {
+    const std::filesystem::file_status status = std::filesystem::status(path, error);
+    if (status.type() == std::filesystem::file_type::not_found) {
       throw std::runtime_error("no such file");
+    }
+    if (error) throw std::runtime_error(error.message());  // e.g. permission denied
+    if (std::filesystem::is_directory(status)) {
+      throw std::runtime_error("is a directory, not a table file");
+    }
+    if (!std::filesystem::is_regular_file(status)) {
+      throw std::runtime_error("not a regular file (a device, FIFO or socket), not a table file");
     }
     const h5::QuietErrors quiet;
     if (H5Fis_hdf5(file_text.c_str()) <= 0) {

@@ -1020,6 +1020,23 @@ INSTANTIATE_TEST_SUITE_P(
                        "unknown key stage[0].stress"}),
     [](const auto& param_info) { return "case" + std::to_string(param_info.index); });
 
+// capillary.table naming a directory says so; it used to be reported as "no such file".
+TEST(WetScene, ATableThatIsADirectoryIsReportedAsOne) {
+  CapillarySpec spec = parse_scene("[capillary]\nsuction = 1e3" + kSave, "dir").capillary;
+  const fs::path dir = temp_dir("table_dir");
+  spec.table = dir.string();
+  try {
+    setup_capillarity(spec, 1e-3, 2e-3, dir, false);
+    FAIL() << "read a directory as a table";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("'" + dir.string() + "': is a directory, not a table file"),
+        std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
+}
+
 TEST(WetScene, SuctionScheduleIsPiecewiseLinearAndHeldAtItsEnds) {
   const Scene sc = parse_scene(
       "[capillary]\nsuction = [[1.0, 10.0], [3.0, 30.0], [4.0, 20.0]]" + kSave, "schedule");

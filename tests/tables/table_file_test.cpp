@@ -3,6 +3,7 @@
 #include "tables/table_file.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cctype>
 #include <cmath>
@@ -105,6 +106,56 @@ TEST(TableFile, LayoutIsReadableWithoutOurCode) {
   }
 }
 
+// Strings as other writers store them (h5py: np.bytes_ as fixed-length NULLPAD of exactly the
+// text's length, str as variable-length UTF-8) read back whole, padding removed. The
+// exact-size ones used to lose their last character.
+TEST(TableFile, ReadsStringsOfOtherWriters) {
+  const ScratchDir dir;
+  const auto path = dir.file("t.h5");
+  write_table_file(path, sample_set());
+  {
+    RawFile raw(path);
+    raw.set_fixed_string_attribute("/", "generator", "h5py fixed", 10, H5T_STR_NULLPAD);
+    raw.set_variable_string_attribute("/", "command", "h5py variable-length");
+    raw.set_fixed_string_attribute("/", "null_padded", "padded", 12, H5T_STR_NULLPAD);
+    raw.set_fixed_string_attribute("/", "space_padded", "spaced", 12, H5T_STR_SPACEPAD);
+    raw.set_fixed_string_attribute("/", "space_exact", "exact", 5, H5T_STR_SPACEPAD);
+    // NULLTERM without room for the NUL: out of the format's rules, but written by some tools.
+    raw.set_fixed_string_attribute("/", "null_term_full", "full", 4, H5T_STR_NULLTERM);
+    raw.set_fixed_string_attribute("/", "null_term", "short", 9, H5T_STR_NULLTERM);
+    raw.set_fixed_string_attribute(group(), "solver.method", "CVODES BDF", 10, H5T_STR_NULLPAD);
+  }
+  const TableSet set = read_table_file(path);
+  EXPECT_EQ(set.provenance.generator, "h5py fixed");
+  const Attributes expected = {{"command", std::string("h5py variable-length")},
+                               {"null_padded", std::string("padded")},
+                               {"space_padded", std::string("spaced")},
+                               {"space_exact", std::string("exact")},
+                               {"null_term_full", std::string("full")},
+                               {"null_term", std::string("short")},
+                               {"resolution_factor", 2.0}};
+  EXPECT_EQ(set.attributes, expected);
+  EXPECT_EQ(set.tables()[0].attributes().at("solver.method"),
+            AttributeValue(std::string("CVODES BDF")));
+}
+
+// The schema name and an axis mapping, compared as text, from the same writers.
+TEST(TableFile, ReadsSchemaAndMappingOfOtherWriters) {
+  const ScratchDir dir;
+  const auto path = dir.file("t.h5");
+  const TableSet set = sample_set();
+  write_table_file(path, set);
+  {
+    RawFile raw(path);
+    raw.set_fixed_string_attribute("/", "schema", std::string(kSchemaName), kSchemaName.size(),
+                                   H5T_STR_NULLPAD);
+    raw.set_variable_string_attribute(group() + "/ratio", "mapping", "linear");
+    raw.set_fixed_string_attribute(group() + "/suction", "mapping", "log", 3, H5T_STR_NULLPAD);
+  }
+  const TableSet back = read_table_file(path);
+  EXPECT_TRUE(back.tables() == set.tables());
+}
+
 TEST(TableFile, WriteRejectsBadInput) {
   const ScratchDir dir;
   TableSet set = sample_set();
@@ -163,6 +214,19 @@ std::vector<BadFileCase> bad_file_cases() {
   using P = const std::filesystem::path&;
   return {
       {"Missing", [](P p) { std::filesystem::remove(p); }, "no such file"},
+      // Both used to be reported as "no such file".
+      {"Directory",
+       [](P p) {
+         std::filesystem::remove(p);
+         std::filesystem::create_directory(p);
+       },
+       "is a directory, not a table file"},
+      {"Fifo",
+       [](P p) {
+         std::filesystem::remove(p);
+         ASSERT_EQ(mkfifo(p.c_str(), 0600), 0);
+       },
+       "not a regular file"},
       {"NotHdf5",
        [](P p) {
          test::write_bytes(p, {'f', 'o', 'r', 'c', 'e', '\n'});

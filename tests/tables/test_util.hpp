@@ -111,6 +111,28 @@ class RawFile {
     H5Sclose(space);
     H5Tclose(type);
   }
+  /// A fixed-length string attribute of exactly `size` bytes padded as `pad` (h5py writes
+  /// np.bytes_ as NULLPAD with size = length, no NUL). `value` may be shorter than `size`.
+  void set_fixed_string_attribute(const std::string& object, const std::string& name,
+                                  const std::string& value, std::size_t size, H5T_str_t pad) {
+    std::string bytes = value;
+    bytes.resize(size, pad == H5T_STR_SPACEPAD ? ' ' : '\0');
+    const hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, size);
+    H5Tset_strpad(type, pad);
+    write_string_attribute(object, name, type, bytes.data());
+    H5Tclose(type);
+  }
+  /// A variable-length UTF-8 string attribute (h5py's default for str).
+  void set_variable_string_attribute(const std::string& object, const std::string& name,
+                                     const std::string& value) {
+    const hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, H5T_VARIABLE);
+    H5Tset_cset(type, H5T_CSET_UTF8);
+    const char* pointer = value.c_str();
+    write_string_attribute(object, name, type, &pointer);
+    H5Tclose(type);
+  }
   std::vector<double> read_doubles(const std::string& path) {
     const hid_t dset = H5Dopen2(id_, path.c_str(), H5P_DEFAULT);
     EXPECT_GE(dset, 0) << path;
@@ -171,6 +193,18 @@ class RawFile {
   }
 
  private:
+  void write_string_attribute(const std::string& object, const std::string& name, hid_t type,
+                              const void* data) {
+    if (H5Aexists_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT) > 0)
+      remove_attribute(object, name);
+    const hid_t space = H5Screate(H5S_SCALAR);
+    const hid_t attr = H5Acreate_by_name(id_, object.c_str(), name.c_str(), type, space,
+                                         H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    EXPECT_GE(H5Awrite(attr, type, data), 0) << name;
+    H5Aclose(attr);
+    H5Sclose(space);
+  }
+
   hid_t id_ = H5I_INVALID_HID;
 };
 
