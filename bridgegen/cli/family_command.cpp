@@ -1,10 +1,12 @@
 // `bridgegen family`: the δ1 family of one (r, θ, s) as CSV, branches marked.
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <stdexcept>
 
 #include "commands.hpp"
 #include "io.hpp"
@@ -41,13 +43,24 @@ void run_family(const FamilyArgs& args) {
     out << format_double(p.quantities.delta1 != 0 ? p.quantities.delta1 : 0.0) << ','
         << (p.status == Status::kOk ? format_double(p.gap) : "") << ','
         << (p.status == Status::kOk ? format_double(p.dgap_ddelta1) : "") << ','
-        << (fold ? "fold" : point.stable ? "stable" : "unstable") << ',' << to_string(p.status);
+        << (fold           ? "fold"
+            : point.stable ? "stable"
+                           : "unstable")
+        << ',' << to_string(p.status);
     for (const auto& info : tables::kQuantities) {
       if (info.name == "delta1") continue;
       const bool known = p.status == Status::kOk || info.name == "rupture_gap";
       out << ',' << (known ? format_double(p.quantities.*info.member) : "");
     }
     out << ',' << format_double(p.stats.force_drift) << '\n';
+  }
+  // As for `solve`: rows of nothing but failures are not a family (the CSV stays, to inspect).
+  const auto failed = [](const FamilyPoint& point) {
+    return point.profile.status == Status::kSolverFailure;
+  };
+  if (!points.empty() && std::all_of(points.begin(), points.end(), failed)) {
+    throw std::runtime_error("solver failure: every profile of the family failed (first: " +
+                             points.front().profile.reason + ")");
   }
 }
 
@@ -56,8 +69,9 @@ void run_family(const FamilyArgs& args) {
 void register_family_command(CLI::App& app) {
   auto args = std::make_shared<FamilyArgs>();
   CLI::App* command = app.add_subcommand(
-      "family", "The delta1 family of profiles as CSV, with the stable/unstable branch and the "
-                "fold (rupture) marked. Plot with scripts/plot_family.py.");
+      "family",
+      "The delta1 family of profiles as CSV, with the stable/unstable branch and the "
+      "fold (rupture) marked. Plot with scripts/plot_family.py.");
   command->add_option("--ratio", args->ratio, "radius ratio r = R2/R1, [1, 1000]")->required();
   command->add_option("--theta", args->theta_deg, "contact angle [degrees], [0, 80]")->required();
   command->add_option("--suction", args->suction, "s = u_c R1/gamma, [0, 1e5]")->required();

@@ -50,10 +50,11 @@ std::string with_option_names(const CLI::App& app, const std::string& message) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"bridgegen: axisymmetric Laplace-Young liquid bridges between two spheres\n"
-               "(dimensionless with the smaller radius R1 and the surface tension gamma)"};
-  app.set_version_flag("--version", fmt::format("bridgegen {} ({})", pendular::kVersion,
-                                                pendular::kGitCommit));
+  CLI::App app{
+      "bridgegen: axisymmetric Laplace-Young liquid bridges between two spheres\n"
+      "(dimensionless with the smaller radius R1 and the surface tension gamma)"};
+  app.set_version_flag("--version",
+                       fmt::format("bridgegen {} ({})", pendular::kVersion, pendular::kGitCommit));
   app.require_subcommand(1);
   bridge::cli::register_solve_command(app);
   bridge::cli::register_family_command(app);
@@ -65,8 +66,12 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    // Help and version (exit code 0) print as CLI11 prints them. Other parse errors (unknown or
+    // missing options, bad values) get the prefix of bridgegen's own errors: app.exit() would
+    // print CLI11's bare message.
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+    fmt::print(stderr, "bridgegen: error: {}\nRun with --help for more information.\n", e.what());
+    return 2;
   } catch (const bridge::cli::UsageError& e) {
     fmt::print(stderr, "bridgegen: error: {}\n", e.what());
     return 2;

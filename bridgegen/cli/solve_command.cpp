@@ -20,8 +20,19 @@ void add_solver_options(CLI::App& command, SolverOptions& options) {
           },
           "Local relative tolerance per step, [1e-15, 1e-3]")
       ->default_str(format_double(options.rel_tol));
-  command.add_option("--abs-tol", options.abs_tol, "Local absolute tolerance (lengths /R1)")
-      ->capture_default_str();
+  // Below 1e-15 an absolute tolerance is under the rounding noise of the error estimate on the
+  // components that start at 0 (the integrals): DOP853 then fails every profile on a step
+  // underflow (from 1e-18 at --rel-tol 1e-3, 1e-24 at 1e-12) and CVODES at a loose --rel-tol
+  // loses the fold. [1e-15, 1e-3] gives the default's outcome at random points of the domain.
+  command
+      .add_option_function<double>(
+          "--abs-tol",
+          [&options](double value) {
+            check_range("--abs-tol", value, 1e-15, 1e-3, "[1e-15, 1e-3]");
+            options.abs_tol = value;
+          },
+          "Local absolute tolerance per step (lengths /R1), [1e-15, 1e-3]")
+      ->default_str(format_double(options.abs_tol));
   command
       .add_option_function<std::string>(
           "--integrator",
@@ -72,7 +83,8 @@ void run_solve(const SolveArgs& args, const CLI::App& command) {
     OutputFile output(args.output, "--output");
     std::ostream& out = output.stream();
     write_csv_header(out, true);
-    for (std::size_t i = 0; i < rows.size(); ++i) write_csv_row(out, rows[i], record_of(results[i]));
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      write_csv_row(out, rows[i], record_of(results[i]));
     return;
   }
   validate_row(args.row);

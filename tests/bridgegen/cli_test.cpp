@@ -268,6 +268,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "--ratio = 1e+300 is outside the allowed range [1, 1000]"},
         BadInput{"solve_rel_tol_tiny", solve_point({"--rel-tol", "1e-20"}),
                  "--rel-tol = 1e-20 is outside the allowed range [1e-15, 1e-3]"},
+        BadInput{"solve_abs_tol_tiny", solve_point({"--abs-tol", "1e-20"}),
+                 "--abs-tol = 1e-20 is outside the allowed range [1e-15, 1e-3]"},
         // query used to accept what solve refuses.
         BadInput{"query_input_with_ratio",
                  {"query", "--table", "none.h5", "--input", "pts.csv", "--ratio", "2"},
@@ -280,6 +282,123 @@ INSTANTIATE_TEST_SUITE_P(
                  {"solve", "--input", "pts.csv", "--ratio", "2"},
                  "--ratio cannot be combined with --input"}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
+
+// --- --abs-tol: a tolerance no integrator can meet is refused, as --rel-tol's are ---
+
+const std::vector<std::string> kFamily = {"family",    "--ratio", "2",         "--theta", "10",
+                                          "--suction", "1",       "--samples", "4"};
+
+std::vector<std::string> family(std::vector<std::string> extra) {
+  std::vector<std::string> args = kFamily;
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+const std::string kAbsTolRange = "is outside the allowed range [1e-15, 1e-3]";
+
+INSTANTIATE_TEST_SUITE_P(
+    AbsTol, CliBadInput,
+    testing::Values(
+        // Used to exit 0 with every row a solver_failure (DOP853 step underflow).
+        BadInput{"family_tiny", family({"--abs-tol", "1e-300"}),
+                 "bridgegen: error: --abs-tol = 1e-300 " + kAbsTolRange},
+        BadInput{"family_below_bound", family({"--abs-tol", "1e-16"}),
+                 "--abs-tol = 1e-16 " + kAbsTolRange},
+        BadInput{"family_zero", family({"--abs-tol", "0"}), "--abs-tol = 0 " + kAbsTolRange},
+        BadInput{"family_negative", family({"--abs-tol", "-1e-10"}),
+                 "--abs-tol = -1e-10 " + kAbsTolRange},
+        BadInput{"family_too_loose", family({"--abs-tol", "0.01"}),
+                 "--abs-tol = 0.01 " + kAbsTolRange},
+        BadInput{"family_nan", family({"--abs-tol", "nan"}), "--abs-tol = nan " + kAbsTolRange},
+        // Used to be accepted by table too, whose solves then fail as family's do.
+        BadInput{"table_tiny", small_table({"--abs-tol", "1e-300"}),
+                 "--abs-tol = 1e-300 " + kAbsTolRange}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+TEST(CliFamily, AbsTolAtItsBoundsSolves) {
+  for (const char* tolerance : {"1e-15", "1e-3"}) {
+    const Outcome r = run(family({"--abs-tol", tolerance}));
+    ASSERT_EQ(r.exit_code, 0) << tolerance << "\n" << r.err;
+    EXPECT_NE(r.out.find(",fold,ok,"), std::string::npos) << tolerance << "\n" << r.out;
+    EXPECT_EQ(r.out.find("solver_failure"), std::string::npos) << tolerance << "\n" << r.out;
+  }
+}
+
+// A family of nothing but failures is a failure (exit 1, as `solve`'s), rows still written.
+// Used to exit 0. r = 1000, s = -10: every profile runs into DOP853's step limit.
+TEST(CliFamily, EveryProfileFailedExitsWithOne) {
+  const Outcome r =
+      run({"family", "--ratio", "1000", "--theta", "0", "--suction", "-10", "--samples", "2"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("bridgegen: failure: solver failure: every profile of the family failed "
+                       "(first: DOP853: step_limit"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3) << r.out;  // header + 2 rows
+}
+
+// --- CLI11's own parse errors carry bridgegen's prefix, as every other error does ---
+
+INSTANTIATE_TEST_SUITE_P(
+    ParseErrors, CliBadInput,
+    testing::Values(
+        // These used to print CLI11's bare message.
+        BadInput{"unknown_option", solve_point({"--bogus"}),
+                 "bridgegen: error: The following argument was not expected: --bogus\n"},
+        BadInput{"missing_required",
+                 {"family", "--ratio", "2", "--suction", "1"},
+                 "bridgegen: error: --theta is required\n"},
+        BadInput{"bad_number",
+                 {"family", "--ratio", "x", "--theta", "10", "--suction", "1"},
+                 "bridgegen: error: --ratio: 'x' is not a decimal number\n"},
+        BadInput{"bad_integer", small_table({"--threads", "1.5"}),
+                 "bridgegen: error: --threads: '1.5' is not a decimal integer\n"},
+        BadInput{"not_a_choice", solve_point({"--format", "xml"}),
+                 "bridgegen: error: --format: xml not in {json,csv}\n"},
+        BadInput{"option_twice", solve_point({"--ratio", "3"}),
+                 "bridgegen: error: --ratio: At Most 1 required but received 2\n"},
+        BadInput{"no_subcommand", {}, "bridgegen: error: A subcommand is required\n"},
+        BadInput{"missing_positional", {"info"}, "bridgegen: error: table is required\n"}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+// The message starts with the prefix: no bare CLI11 line comes before it.
+TEST(CliParse, ErrorStartsWithThePrefix) {
+  const Outcome r = run({"solve", "--bogus"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.rfind("bridgegen: error: ", 0), 0u) << r.err;
+}
+
+// Help and version are not errors: printed on stdout, exit 0, no prefix.
+TEST(CliParse, HelpAndVersionExitZero) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"--help"}, {"--version"}, {"family", "--help"}, {"-h"}}) {
+    const Outcome r = run(args);
+    EXPECT_EQ(r.exit_code, 0) << describe(args) << "\n" << r.err;
+    EXPECT_EQ(r.err, "") << describe(args);
+    EXPECT_FALSE(r.out.empty()) << describe(args);
+    EXPECT_EQ(r.out.find("bridgegen: error"), std::string::npos) << describe(args) << "\n" << r.out;
+  }
+  EXPECT_EQ(run({"--version"}).out.rfind("bridgegen ", 0), 0u);
+  EXPECT_NE(run({"family", "--help"}).out.find("--abs-tol"), std::string::npos);
+}
+
+// --- a directory given as a table says so (it used to be "no such file"); exit 1 as for a
+// missing file ---
+
+TEST(CliTables, ADirectoryIsNotATable) {
+  fs::create_directories(scratch() / "a_dir.h5");
+  const std::string expected =
+      "bridgegen: failure: cannot read bridge table file 'a_dir.h5': is a directory, not a "
+      "table file";
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"info", "a_dir.h5"},
+        {"query", "--table", "a_dir.h5", "--ratio", "2", "--theta", "10", "--suction", "1", "--gap",
+         "0.1"}}) {
+    const Outcome r = run(args);
+    EXPECT_EQ(r.exit_code, 1) << describe(args) << "\n" << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << describe(args) << "\n" << r.err;
+  }
+}
 
 // --- integers are decimal: CLI11 alone reads 010 as the octal 8 ---
 
