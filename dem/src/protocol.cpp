@@ -180,6 +180,7 @@ Runner::Runner(Scene scene, RunOptions options)
     sim_ = load_named(in, opt_.restart_file);
   } else {
     sim_ = make_simulation(scene_, opt_.from_state);
+    sim_.reset_capillary_counters();  // a run from a saved state counts its own events
     for (int a = 0; a < 3; ++a) proto_.reference_length[a] = sim_.box().length(a);
   }
   if (opt_.threads >= 0) sim_.set_threads(opt_.threads);

@@ -1014,8 +1014,12 @@ namespace {
 constexpr char kMagic[8] = {'D', 'E', 'M', 'S', 'T', 'A', 'T', 'E'};
 // Version 2: PairState gained bridge_force (72 bytes). Version 3: the per-pair force outputs
 // and the per-particle entry lists, derived data of the force loop, are no longer stored.
-// Version 1 (64-byte PairState, dry runs) and 2 files are still read.
-constexpr std::uint32_t kStateVersion = 3;
+// Version 4: the capillary event counters follow, so that the counts of a restarted run are
+// those of the uninterrupted one. Version 1 (64-byte PairState, dry runs), 2 and 3 files are
+// still read (their counters start at zero).
+constexpr std::uint32_t kStateVersion = 4;
+static_assert(sizeof(CapillaryCounters) == 6 * sizeof(std::int64_t),
+              "CapillaryCounters is saved as a block: no padding");
 
 struct PairStateV1 {
   Vec3 shear_force;
@@ -1093,6 +1097,7 @@ void Simulation::save(std::ostream& os) const {
   put_vec(os, reference_position_);
   put(os, reference_wall_);
   put<std::uint8_t>(os, need_rebuild_ ? 1 : 0);
+  put(os, cap_counters_);
   if (!os) throw std::runtime_error("could not write state");
 }
 
@@ -1105,7 +1110,7 @@ Simulation Simulation::load(std::istream& is) {
   get(is, version);
   get(is, pair_size);
   const bool v1 = version == 1 && pair_size == sizeof(PairStateV1);
-  if (!v1 && ((version != 2 && version != kStateVersion) || pair_size != sizeof(PairState)))
+  if (!v1 && (version < 2 || version > kStateVersion || pair_size != sizeof(PairState)))
     throw std::runtime_error("state file version " + std::to_string(version) +
                              " not supported (expected 1 to " + std::to_string(kStateVersion) +
                              ")");
@@ -1178,6 +1183,13 @@ Simulation Simulation::load(std::istream& is) {
   std::uint8_t rebuild = 0;
   get(is, rebuild);
   s.need_rebuild_ = rebuild != 0;
+  if (version >= 4) {
+    get(is, s.cap_counters_);
+    const CapillaryCounters& k = s.cap_counters_;
+    if (std::min({k.created, k.created_at_start, k.ruptured, k.lost_on_rebuild, k.lookup_errors,
+                  k.deep_overlaps}) < 0)
+      throw std::runtime_error("state file corrupt (negative capillary event counts)");
+  }
   if (is.peek() != std::char_traits<char>::eof())
     throw std::runtime_error("state file corrupt (data after the end of the state)");
   const std::size_t n = p.position.size();

@@ -670,6 +670,12 @@ TEST_F(Wet, RunsAreBitIdenticalAcrossThreadCountsAndSaveRestore) {
   EXPECT_TRUE(test::same_motion(one, restored));
   EXPECT_EQ(test::state_bytes(one), test::state_bytes(restored));
   EXPECT_GT(one.capillary_counters().ruptured, 0);
+  // The event counts are part of the state: the restored run reports the whole run's.
+  const CapillaryCounters &k1 = one.capillary_counters(), &k2 = restored.capillary_counters();
+  EXPECT_EQ(k2.created, k1.created);
+  EXPECT_EQ(k2.ruptured, k1.ruptured);
+  EXPECT_EQ(k2.lookup_errors, k1.lookup_errors);
+  EXPECT_EQ(k2.deep_overlaps, k1.deep_overlaps);
 }
 
 // A wet packing renumbered at random (Simulation::reorder_particles) runs on as the same system

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <numeric>
@@ -388,6 +389,31 @@ TEST(Engine, LoadRejectsForeignData) {
   std::string bytes = test::state_bytes(sim);
   std::stringstream truncated(bytes.substr(0, bytes.size() / 2));
   EXPECT_THROW(Simulation::load(truncated), std::runtime_error);
+}
+
+// Version 4 files end with the capillary event counters (six int64): negative counts are
+// refused, and a version 3 file (the same bytes without them) still loads, counting from zero.
+TEST(Engine, StateFileCountersAreCheckedAndOlderFilesLoad) {
+  Simulation sim = test::random_gas(20, 0.2, 0.5, 0.05, 0.3, 0.1);
+  const std::string bytes = test::state_bytes(sim);
+  constexpr std::size_t kCounters = 6 * sizeof(std::int64_t);
+  std::string negative = bytes;
+  const std::int64_t minus_one = -1;
+  std::memcpy(negative.data() + negative.size() - sizeof minus_one, &minus_one, sizeof minus_one);
+  std::stringstream bad(negative);
+  try {
+    (void)Simulation::load(bad);
+    FAIL() << "loaded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("negative capillary event counts"), std::string::npos)
+        << e.what();
+  }
+  std::string v3 = bytes.substr(0, bytes.size() - kCounters);
+  const std::uint32_t version = 3;
+  std::memcpy(v3.data() + 8, &version, sizeof version);  // after the 8-byte magic
+  std::stringstream old(v3);
+  const Simulation loaded = Simulation::load(old);
+  EXPECT_EQ(test::state_bytes(loaded), bytes);
 }
 
 // Structurally valid state files whose values would break a run: each must be refused on load
