@@ -2,11 +2,13 @@
 // What dem_bench and dem_interleaved share: the bench packings' cache files and their wet
 // set-up (a table slice cached next to the binaries, the scenes' interaction margin).
 
+#include <algorithm>
 #include <cstddef>
 #include <filesystem>
 #include <string>
 
 #include "dem/protocol.hpp"
+#include "dem/scene.hpp"
 #include "dem/simulation.hpp"
 #include "dem/wet.hpp"
 
@@ -15,6 +17,16 @@ namespace dem_bench {
 /// The cached bench packing of n spheres (dem_bench prepares it on first use).
 inline std::filesystem::path packing_file(std::size_t n) {
   return std::filesystem::path(DEM_BENCH_CACHE) / ("packing_" + std::to_string(n) + ".state");
+}
+
+/// The scenes' default Verlet skin (dem::Scene: 0.05 D_min), which every packing is timed with
+/// (the results do not depend on it, the list size does): the cached packings keep the larger
+/// skin of their preparation.
+inline void use_scene_skin(dem::Simulation& sim) {
+  const auto& r = sim.particles().radius;
+  dem::Numerics nu = sim.numerics();
+  nu.verlet_skin = dem::Scene{}.verlet_skin * 2.0 * *std::min_element(r.begin(), r.end());
+  sim.configure(sim.law(), nu);
 }
 
 /// Capillary bridges at u_c = suction_kpa (kPa) for the spheres of `sim`: the table slice

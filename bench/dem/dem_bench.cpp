@@ -5,7 +5,8 @@
 //
 // The packings (frictionless fast servo compression of a seeded cloud to 10 kPa, then μ = 0.5)
 // are prepared on first use and cached next to the binary as packing_N.state. 100k spheres
-// run only with DEM_BENCH_LARGE=1 (its preparation takes minutes). DEM_BENCH_LANES=2|4|8 caps
+// run only with DEM_BENCH_LARGE=1 (its preparation takes minutes), 800k (2 x 2 x 2 copies of
+// the 100k packing, settled) with DEM_BENCH_HUGE=1. DEM_BENCH_LANES=2|4|8 caps
 // the lanes of the particle pass (default: the widest the CPU has; reported as `lanes`).
 
 #include <benchmark/benchmark.h>
@@ -31,23 +32,62 @@ namespace {
 
 using dem::Simulation;
 
+// The largest packing, 2 x 2 x 2 copies of the 100k one side by side: its cost per sphere
+// beyond the caches without the hours a compression of 800k spheres would take. The copies
+// meet at their flat wall faces (overlaps there are no deeper than at a wall); the walls
+// between them are gone, and the whole settles for 3,000 steps under the servo at 10 kPa.
+constexpr std::size_t kTiledSize = 800000;
+
+Simulation tiled_packing(const Simulation& base) {
+  const dem::Particles& b = base.particles();
+  const dem::Box& box = base.box();
+  dem::Particles pa;
+  for (int c = 0; c < 8; ++c) {
+    const dem::Vec3 shift{(c & 1) * box.length(0), ((c >> 1) & 1) * box.length(1),
+                          ((c >> 2) & 1) * box.length(2)};
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      pa.position.push_back(b.position[i] + shift);
+      pa.velocity.push_back(b.velocity[i]);
+      pa.angular_velocity.push_back(b.angular_velocity[i]);
+      pa.force.push_back(dem::Vec3{});
+      pa.torque.push_back(dem::Vec3{});
+      pa.radius.push_back(b.radius[i]);
+      pa.mass.push_back(b.mass[i]);
+      pa.inertia.push_back(b.inertia[i]);
+    }
+  }
+  dem::Box tiled = box;
+  for (int w = 0; w < 6; ++w) {
+    dem::Wall& wl = tiled.walls[w];
+    if (w % 2 == 1) wl.position = box.walls[w - 1].position + 2.0 * box.length(w / 2);
+    wl.mode = dem::WallMode::kStress;
+    wl.target_stress = 10e3;
+    wl.max_speed = 0.5 * 10.0 * tiled.length(w / 2);  // the last preparation stage's limit
+  }
+  Simulation sim(std::move(pa), tiled, base.law(), base.numerics());
+  sim.run(3000);
+  return sim;
+}
+
 Simulation prepare_packing(std::size_t n) {
   const std::filesystem::path cache = dem_bench::packing_file(n);
   // Every packing is timed in the locality order of its compressed positions (cells one
   // maximum diameter wide), whether it was just prepared or cached, by this or an older build,
-  // and with the scenes' default Verlet skin (dem::Scene: 0.05 D_min; the results do not depend
-  // on it, the list size does).
+  // and with the scenes' default Verlet skin.
   auto renumbered = [](Simulation sim) {
     sim.reorder_particles(dem::locality_order(sim.particles()));
-    const auto& r = sim.particles().radius;
-    dem::Numerics nu = sim.numerics();
-    nu.verlet_skin = dem::Scene{}.verlet_skin * 2.0 * *std::min_element(r.begin(), r.end());
-    sim.configure(sim.law(), nu);
+    dem_bench::use_scene_skin(sim);
     return sim;
   };
   if (std::filesystem::exists(cache)) {
     std::ifstream in(cache, std::ios::binary);
     return renumbered(Simulation::load(in));
+  }
+  if (n == kTiledSize) {
+    Simulation sim = tiled_packing(prepare_packing(kTiledSize / 8));
+    std::ofstream out(cache, std::ios::binary);
+    sim.save(out);
+    return renumbered(std::move(sim));
   }
   dem::CloudSpec spec;
   spec.count = n;
@@ -165,6 +205,11 @@ void sizes(benchmark::internal::Benchmark* b) {
   std::vector<long> ns = {1000, 5000, 20000};
   if (const char* large = std::getenv("DEM_BENCH_LARGE"); large && std::string(large) == "1")
     ns.push_back(100000);
+  // DEM_BENCH_HUGE=1: 800k spheres (tiled_packing), 1 thread and dry only.
+  if (const char* huge = std::getenv("DEM_BENCH_HUGE"); huge && std::string(huge) == "1") {
+    b->Args({static_cast<long>(kTiledSize), 1, 0, 0});
+    b->Args({static_cast<long>(kTiledSize), 2, 0, 0});
+  }
   // Per size and thread count: dry, dry with the wet margin, wet at 25 and 125 kPa (Tables 2-3).
   for (long n : ns)
     for (long t : {1, 2}) {

@@ -8,9 +8,12 @@
 //   dem_interleaved lanes N A B [BLOCKS] [THREADS]   lane limits A against B (2, 4 or 8)
 //   dem_interleaved order N [BLOCKS] [THREADS]       cached order against locality_order
 //   dem_interleaved skin N A B [BLOCKS] [THREADS]    Verlet skins A against B (× D_min)
+//   dem_interleaved size N M [BLOCKS] [THREADS]      packing N against packing M
+//   dem_interleaved threads N A B [BLOCKS]           A threads against B
 //
 // Prints, per variant, the best and the median block in M particle-steps/s, and the median of
-// the blocks' time ratios (second / first; below 1: the second is faster).
+// the blocks' time ratios per particle-step (second / first; below 1: the second is faster).
+// `size` measures how the cost per particle-step grows with N, in one process.
 
 #include <algorithm>
 #include <chrono>
@@ -38,7 +41,9 @@ Simulation load_packing(const std::string& packing) {
       count ? dem_bench::packing_file(std::stoul(packing)) : std::filesystem::path(packing);
   std::ifstream in(file, std::ios::binary);
   if (!in) throw std::runtime_error(file.string() + " missing: run dem_bench first");
-  return Simulation::load(in);
+  Simulation sim = Simulation::load(in);
+  dem_bench::use_scene_skin(sim);  // as dem_bench times it (skin mode sets its own)
+  return sim;
 }
 
 double median(std::vector<double> v) {
@@ -51,7 +56,9 @@ int usage() {
                "usage: dem_interleaved wet-dry N [BLOCKS] [THREADS]\n"
                "       dem_interleaved lanes N A B [BLOCKS] [THREADS]\n"
                "       dem_interleaved order N [BLOCKS] [THREADS]\n"
-               "       dem_interleaved skin N A B [BLOCKS] [THREADS]\n");
+               "       dem_interleaved skin N A B [BLOCKS] [THREADS]\n"
+               "       dem_interleaved size N M [BLOCKS] [THREADS]\n"
+               "       dem_interleaved threads N A B [BLOCKS]\n");
   return 2;
 }
 
@@ -64,10 +71,17 @@ int main(int argc, char** argv) {
   int next = 3;
   int lanes_a = 8, lanes_b = 8;
   double skin_a = 0.0, skin_b = 0.0;  // × the smallest diameter
+  int threads_a = 1, threads_b = 1;
   if (mode == "lanes") {
     if (argc < 5) return usage();
     lanes_a = std::atoi(argv[3]);
     lanes_b = std::atoi(argv[4]);
+    next = 5;
+  } else if (mode == "threads") {
+    if (argc < 5) return usage();
+    threads_a = std::atoi(argv[3]);
+    threads_b = std::atoi(argv[4]);
+    if (threads_a < 1 || threads_b < 1) return usage();
     next = 5;
   } else if (mode == "skin") {
     if (argc < 5) return usage();
@@ -75,6 +89,9 @@ int main(int argc, char** argv) {
     skin_b = std::atof(argv[4]);
     if (!(skin_a > 0.0 && skin_b > 0.0)) return usage();
     next = 5;
+  } else if (mode == "size") {
+    if (argc < 4) return usage();
+    next = 4;
   } else if (mode != "wet-dry" && mode != "order") {
     return usage();
   }
@@ -86,10 +103,20 @@ int main(int argc, char** argv) {
     const std::size_t n = first.particles().size();
     first.set_threads(threads);
     if (mode != "order") first.reorder_particles(dem::locality_order(first.particles()));
-    Simulation second = first;
+    Simulation second = mode == "size" ? load_packing(argv[3]) : first;
     std::string names[2] = {"dry", "wet 25 kPa"};
-    if (mode == "wet-dry") {
+    if (mode == "size") {
+      second.set_threads(threads);
+      second.reorder_particles(dem::locality_order(second.particles()));
+      names[0] = std::to_string(n) + " spheres";
+      names[1] = std::to_string(second.particles().size()) + " spheres";
+    } else if (mode == "wet-dry") {
       dem_bench::apply_wet(second, dem_bench::wet_setup(second, 25.0), true);
+    } else if (mode == "threads") {
+      first.set_threads(threads_a);
+      second.set_threads(threads_b);
+      names[0] = std::to_string(threads_a) + " thread(s)";
+      names[1] = std::to_string(threads_b) + " thread(s)";
     } else if (mode == "lanes") {
       first.set_lane_limit(lanes_a);
       second.set_lane_limit(lanes_b);
@@ -111,9 +138,11 @@ int main(int argc, char** argv) {
       names[1] = "locality_order";
     }
     // Blocks of ~2e6 particle-steps (a fraction of a second), warm-up first.
-    const int steps = std::max(10, static_cast<int>(2000000 / n));
-    first.run(steps);
-    second.run(steps);
+    const std::size_t sizes[2] = {n, second.particles().size()};
+    int steps[2];
+    for (int v = 0; v < 2; ++v) steps[v] = std::max(10, static_cast<int>(2000000 / sizes[v]));
+    first.run(steps[0]);
+    second.run(steps[1]);
     std::vector<double> t[2], ratio;
     for (int b = 0; b < blocks; ++b) {
       double block[2];
@@ -121,23 +150,24 @@ int main(int argc, char** argv) {
         const int v = (b + k) % 2;  // alternate which goes first
         Simulation& sim = v == 0 ? first : second;
         const auto t0 = std::chrono::steady_clock::now();
-        sim.run(steps);
-        block[v] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        sim.run(steps[v]);
+        block[v] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
+                   (static_cast<double>(sizes[v]) * steps[v] / 1e6);  // s per 1e6 particle-steps
       }
       t[0].push_back(block[0]);
       t[1].push_back(block[1]);
       ratio.push_back(block[1] / block[0]);
     }
-    const double work = static_cast<double>(n) * steps / 1e6;
-    std::printf("N %zu, %d thread(s), %d blocks of %d steps\n", n, threads, blocks, steps);
+    std::printf("N %zu, %d thread(s), %d blocks of %d / %d steps\n", n, threads, blocks, steps[0],
+                steps[1]);
     for (int v = 0; v < 2; ++v)
       std::printf("  %-18s best %6.2f  median %6.2f M particle-steps/s\n", names[v].c_str(),
-                  work / *std::min_element(t[v].begin(), t[v].end()), work / median(t[v]));
+                  1.0 / *std::min_element(t[v].begin(), t[v].end()), 1.0 / median(t[v]));
     std::printf("  time %s / %s: median of the blocks' ratios %.3f\n", names[1].c_str(),
                 names[0].c_str(), median(ratio));
     std::printf("  list pairs per sphere %.2f / %.2f, rebuilds in the blocks %lld / %lld\n",
-                static_cast<double>(first.interactions().first.size()) / n,
-                static_cast<double>(second.interactions().first.size()) / n,
+                static_cast<double>(first.interactions().first.size()) / sizes[0],
+                static_cast<double>(second.interactions().first.size()) / sizes[1],
                 static_cast<long long>(first.timings().rebuilds),
                 static_cast<long long>(second.timings().rebuilds));
   } catch (const std::exception& e) {
