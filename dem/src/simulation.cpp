@@ -392,9 +392,9 @@ void Simulation::plan_threads_(int threads) {
   const std::size_t n = particles_.size();
   const std::uint32_t* po = inter_.pair_offset.data();
   const std::uint32_t* second = inter_.second.data();
-  // Contiguous particle ranges of about equal work, a particle costing about two pairs. A thread
-  // computes its cross pairs before the barrier, where the others wait for the slowest: so the
-  // work to balance is each thread's sweep without them. Two passes: the ranges by total work,
+  // Contiguous particle ranges of about equal work, a particle costing about two pairs. The
+  // cross pairs are computed before the barrier, shared evenly by the threads: so the work to
+  // balance is each thread's sweep without them. Two passes: the ranges by total work,
   // then by work minus the cross pairs those ranges gave.
   std::vector<double> weight(n);
   for (std::size_t p = 0; p < n; ++p) weight[p] = static_cast<double>(po[p + 1] - po[p]) + 2.0;
@@ -496,11 +496,13 @@ void Simulation::advance_particles_() {
     CapillaryCounters events;
     if (omp_get_num_threads() != nt) {
       // Fewer threads than planned (an OpenMP limit): one thread does it all, same results.
-      if (omp_get_thread_num() == 0) (this->*pass)(wet, PassRange{0, n, 0, 0, 0}, max_d2, events);
+      if (omp_get_thread_num() == 0)
+        (this->*pass)(wet, PassRange{0, n, 0, 0, 0, 0, 0}, max_d2, events);
     } else {
       const int t = omp_get_thread_num();
-      const PassRange range{thread_begin_[t], thread_begin_[t + 1], n_cross, thread_cross_begin_[t],
-                            thread_cross_begin_[t + 1]};
+      const PassRange range{thread_begin_[t],       thread_begin_[t + 1],       n_cross,
+                            thread_cross_begin_[t], thread_cross_begin_[t + 1], n_cross * t / nt,
+                            n_cross * (t + 1) / nt};
       (this->*pass)(wet, range, max_d2, events);
     }
     // Integer event counts: the reduction is exact, so the run stays deterministic.
@@ -532,7 +534,7 @@ template <bool kWet, class L>
 [[gnu::always_inline]] inline void Simulation::advance_range_(const PassRange& range,
                                                               double& max_d2,
                                                               CapillaryCounters& events) {
-  const auto [p_begin, p_end, n_cross, cross_begin, cross_end] = range;
+  const auto [p_begin, p_end, n_cross, cross_begin, cross_end, compute_begin, compute_end] = range;
   constexpr int kW = lanes::kWidth<L>;
   constexpr std::uint32_t kChunk = 64;  // pairs; the chunk's buffers stay in L1
 
@@ -594,19 +596,48 @@ template <bool kWet, class L>
   };
 
   if (n_cross > 0) {
-    // Cross pairs first, each by the thread that owns its pair state (so that no state cache
-    // line is written by two threads), with the scalar kernels (few pairs; the same results).
-    // Nobody integrates a particle before the barrier.
-    for (std::size_t c = cross_begin; c < cross_end; ++c) {
-      const std::uint32_t k = cross[c], i = first[k], j = second[k];
-      if constexpr (kWet) {
+    // Cross pairs first, shared evenly by the threads, with the scalar kernels (few pairs; the
+    // same results whoever computes them). The whole team waits at the barrier for the last
+    // share: computed by their owners alone, they kept the last thread idle for 12 % of a
+    // 2-thread step at 20k spheres. Only the states at the edge of two shares can share a cache
+    // line. Nobody integrates a particle before the barrier.
+    if constexpr (kWet) {
+      for (std::size_t c = compute_begin; c < compute_end; ++c) {
+        const std::uint32_t k = cross[c], i = first[k], j = second[k];
         count(sphere_sphere_wet(x[i], x[j], v[i], v[j], w[i], w[j], rad[i], rad[j], law, dt, *table,
                                 suction_per_radius, gamma, st[k], points[k], cells[k],
                                 cross_out[c]));
-      } else {
-        sphere_sphere_contact(x[i], x[j], v[i], v[j], w[i], w[j], rad[i], rad[j], law, dt, st[k],
-                              cross_out[c]);
       }
+    } else {
+      // Dry: sphere_sphere_contact, with the touching pairs kW at a time in the lane kernel (a
+      // third of the scalar kernel's time; the last group repeats its last pair).
+      std::size_t group[kW];
+      int n_group = 0;
+      auto contacts = [&]() __attribute__((always_inline)) {
+        std::uint32_t li[kW], lj[kW];
+        PairState* ls[kW];
+        PairForce* lo[kW];
+        for (int l = 0; l < kW; ++l) {
+          const std::size_t g = group[l < n_group ? l : n_group - 1];
+          li[l] = first[cross[g]];
+          lj[l] = second[cross[g]];
+          ls[l] = st + cross[g];
+          lo[l] = cross_out + g;
+        }
+        lanes::touching_contacts<L>(x, v, w, rad, li, lj, ls, lo, law, dt, nullptr);
+        n_group = 0;
+      };
+      for (std::size_t c = compute_begin; c < compute_end; ++c) {
+        const std::uint32_t k = cross[c], i = first[k], j = second[k];
+        const double rsum = rad[i] + rad[j];
+        if (norm2(x[j] - x[i]) >= rsum * rsum) {
+          detail::separate(st[k], cross_out[c]);
+          continue;
+        }
+        group[n_group++] = c;
+        if (n_group == kW) contacts();
+      }
+      if (n_group > 0) contacts();
     }
 #pragma omp barrier
   }

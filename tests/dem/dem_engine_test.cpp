@@ -264,6 +264,39 @@ TEST(Engine, EveryLaneWidthGivesIdenticalResults) {
   }
 }
 
+// Pairs across two threads' particle ranges are computed before the sweep, shared evenly by
+// the threads (dry: the touching ones in the lane kernel): a packing compressed by servo walls,
+// with many touching pairs at every range boundary, gives the bits of one thread on 2 and 3.
+class ThreadCount : public ::testing::TestWithParam<int> {};
+
+TEST_P(ThreadCount, CompressedPackingGivesTheBitsOfOneThread) {
+  auto compressed = [](int threads) {
+    Simulation sim = test::random_gas(500, 0.3, 0.5, 0.05, 0.3, 0.1, 5);
+    sim.set_threads(threads);
+    for (Wall& wl : sim.mutable_box().walls) {
+      wl.mode = WallMode::kStress;
+      wl.target_stress = 50e3;
+      wl.max_speed = 0.5;
+    }
+    sim.run(1000);
+    sim.set_threads(1);  // the state file records the thread count setting
+    return sim;
+  };
+  const Simulation one = compressed(1);
+  std::size_t contacts = 0;
+  for (const PairState& st : one.interactions().state) contacts += st.in_contact();
+  ASSERT_GT(contacts, 1000u);
+  Simulation probe = test::random_gas(500, 0.3, 0.5, 0.05, 0.3, 0.1, 5);
+  probe.set_threads(GetParam());
+  ASSERT_EQ(probe.team_size(), GetParam());
+  EXPECT_TRUE(test::state_bytes(compressed(GetParam())) == test::state_bytes(one));
+}
+
+INSTANTIATE_TEST_SUITE_P(Engine, ThreadCount, ::testing::Values(2, 3),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return std::to_string(info.param) + "Threads";
+                         });
+
 TEST(Engine, LaneLimitIsTwoFourOrEight) {
   Simulation sim = test::random_gas(20, 0.2, 0.5, 0.05, 0.3, 0.1);
   EXPECT_THROW(sim.set_lane_limit(3), std::invalid_argument);
