@@ -34,8 +34,9 @@ using dem::Simulation;
 
 // The largest packing, 2 x 2 x 2 copies of the 100k one side by side: its cost per sphere
 // beyond the caches without the hours a compression of 800k spheres would take. The copies
-// meet at their flat wall faces (overlaps there are no deeper than at a wall); the walls
-// between them are gone, and the whole settles for 3,000 steps under the servo at 10 kPa.
+// meet at their flat wall faces (two spheres there overlap by up to the sum of their former
+// wall overlaps); the walls between them are gone, and the whole settles for 3,000 steps under
+// the servo at 10 kPa.
 constexpr std::size_t kTiledSize = 800000;
 
 Simulation tiled_packing(const Simulation& base) {
@@ -62,7 +63,7 @@ Simulation tiled_packing(const Simulation& base) {
     if (w % 2 == 1) wl.position = box.walls[w - 1].position + 2.0 * box.length(w / 2);
     wl.mode = dem::WallMode::kStress;
     wl.target_stress = 10e3;
-    wl.max_speed = 0.5 * 10.0 * tiled.length(w / 2);  // the last preparation stage's limit
+    wl.max_speed = 0.5 * 10.0 * 2.0 * box.length(w / 2);  // the last preparation stage's limit
   }
   Simulation sim(std::move(pa), tiled, base.law(), base.numerics());
   sim.run(3000);
@@ -205,7 +206,7 @@ void sizes(benchmark::internal::Benchmark* b) {
   std::vector<long> ns = {1000, 5000, 20000};
   if (const char* large = std::getenv("DEM_BENCH_LARGE"); large && std::string(large) == "1")
     ns.push_back(100000);
-  // DEM_BENCH_HUGE=1: 800k spheres (tiled_packing), 1 thread and dry only.
+  // DEM_BENCH_HUGE=1: 800k spheres (tiled_packing), dry only, on 1 and 2 threads.
   if (const char* huge = std::getenv("DEM_BENCH_HUGE"); huge && std::string(huge) == "1") {
     b->Args({static_cast<long>(kTiledSize), 1, 0, 0});
     b->Args({static_cast<long>(kTiledSize), 2, 0, 0});

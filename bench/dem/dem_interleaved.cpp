@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
     if (argc < 5) return usage();
     threads_a = std::atoi(argv[3]);
     threads_b = std::atoi(argv[4]);
-    if (threads_a < 1 || threads_b < 1) return usage();
+    if (threads_a < 1 || threads_b < 1 || argc > 6) return usage();  // no THREADS here
     next = 5;
   } else if (mode == "skin") {
     if (argc < 5) return usage();
@@ -158,8 +158,11 @@ int main(int argc, char** argv) {
       t[1].push_back(block[1]);
       ratio.push_back(block[1] / block[0]);
     }
-    std::printf("N %zu, %d thread(s), %d blocks of %d / %d steps\n", n, threads, blocks, steps[0],
-                steps[1]);
+    std::printf("N %zu, %s thread(s), %d blocks of %d / %d steps\n", n,
+                mode == "threads"
+                    ? (std::to_string(threads_a) + " / " + std::to_string(threads_b)).c_str()
+                    : std::to_string(threads).c_str(),
+                blocks, steps[0], steps[1]);
     for (int v = 0; v < 2; ++v)
       std::printf("  %-18s best %6.2f  median %6.2f M particle-steps/s\n", names[v].c_str(),
                   1.0 / *std::min_element(t[v].begin(), t[v].end()), 1.0 / median(t[v]));

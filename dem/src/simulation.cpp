@@ -521,8 +521,9 @@ void Simulation::advance_particles_() {
 }
 
 // One thread's part of the particle pass; with several threads it is entered by the whole
-// team (each thread computes its cross pairs [cross_begin, cross_end) of n_cross, then all meet
-// at a barrier, then each sweeps its range).
+// team (each thread computes its even share [compute_begin, compute_end) of the n_cross cross
+// pairs, then all meet at a barrier, then each sweeps its range, reading back the results of
+// its own cross pairs [cross_begin, cross_end) in their place).
 //
 // The sweep goes through the range's pairs in chunks: classify them (touching, bridge, cross,
 // nothing), look the bridges up (their forces first: a touching pair's joins its contact force
@@ -596,8 +597,8 @@ template <bool kWet, class L>
   };
 
   if (n_cross > 0) {
-    // Cross pairs first, shared evenly by the threads, with the scalar kernels (few pairs; the
-    // same results whoever computes them). The whole team waits at the barrier for the last
+    // Cross pairs first, shared evenly by the threads (the same results whoever computes them;
+    // wet ones with the scalar kernel, few pairs). The whole team waits at the barrier for the last
     // share: computed by their owners alone, they kept the last thread idle for 12 % of a
     // 2-thread step at 20k spheres. Only the states at the edge of two shares can share a cache
     // line. Nobody integrates a particle before the barrier.
@@ -631,7 +632,9 @@ template <bool kWet, class L>
         const std::uint32_t k = cross[c], i = first[k], j = second[k];
         const double rsum = rad[i] + rad[j];
         if (norm2(x[j] - x[i]) >= rsum * rsum) {
-          detail::separate(st[k], cross_out[c]);
+          // detail::separate(), storing the state only when it changes (as the sweep does).
+          if (st[k].in_contact()) detail::separate(st[k], cross_out[c]);
+          cross_out[c] = PairForce{};
           continue;
         }
         group[n_group++] = c;

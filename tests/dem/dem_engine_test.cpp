@@ -270,6 +270,9 @@ TEST(Engine, EveryLaneWidthGivesIdenticalResults) {
 class ThreadCount : public ::testing::TestWithParam<int> {};
 
 TEST_P(ThreadCount, CompressedPackingGivesTheBitsOfOneThread) {
+  // With fewer threads than planned the engine runs on one (same bits): nothing to compare.
+  if (omp_get_thread_limit() < GetParam() || omp_get_dynamic())
+    GTEST_SKIP() << "OpenMP may give fewer than " << GetParam() << " threads";
   auto compressed = [](int threads) {
     Simulation sim = test::random_gas(500, 0.3, 0.5, 0.05, 0.3, 0.1, 5);
     sim.set_threads(threads);
@@ -293,8 +296,8 @@ TEST_P(ThreadCount, CompressedPackingGivesTheBitsOfOneThread) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Engine, ThreadCount, ::testing::Values(2, 3),
-                         [](const ::testing::TestParamInfo<int>& info) {
-                           return std::to_string(info.param) + "Threads";
+                         [](const ::testing::TestParamInfo<int>& param_info) {
+                           return std::to_string(param_info.param) + "Threads";
                          });
 
 TEST(Engine, LaneLimitIsTwoFourOrEight) {
@@ -446,7 +449,7 @@ TEST(Engine, StateFileCountersAreCheckedAndOlderFilesLoad) {
   std::memcpy(v3.data() + 8, &version, sizeof version);  // after the 8-byte magic
   std::stringstream old(v3);
   const Simulation loaded = Simulation::load(old);
-  EXPECT_EQ(test::state_bytes(loaded), bytes);
+  EXPECT_TRUE(test::state_bytes(loaded) == bytes);
 }
 
 // Structurally valid state files whose values would break a run: each must be refused on load
