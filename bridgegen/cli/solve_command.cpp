@@ -9,30 +9,26 @@
 namespace bridge::cli {
 
 void add_solver_options(CLI::App& command, SolverOptions& options) {
+  // A tolerance per step, in [1e-15, 1e-3].
+  auto add_tolerance = [&command](const char* name, double& tolerance, const std::string& help) {
+    command
+        .add_option_function<double>(
+            name,
+            [name, &tolerance](double value) {
+              check_range(name, value, 1e-15, 1e-3, "[1e-15, 1e-3]");
+              tolerance = value;
+            },
+            help + ", [1e-15, 1e-3]")
+        ->default_str(format_double(tolerance));
+  };
   // Below 1e-15 a relative tolerance is below the rounding of doubles: the integrators give the
   // same digits at 1e-16, 1e-20 or 1e-300, so such a value would be silently ignored.
-  command
-      .add_option_function<double>(
-          "--rel-tol",
-          [&options](double value) {
-            check_range("--rel-tol", value, 1e-15, 1e-3, "[1e-15, 1e-3]");
-            options.rel_tol = value;
-          },
-          "Local relative tolerance per step, [1e-15, 1e-3]")
-      ->default_str(format_double(options.rel_tol));
+  add_tolerance("--rel-tol", options.rel_tol, "Local relative tolerance per step");
   // Below 1e-15 an absolute tolerance is under the rounding noise of the error estimate on the
   // components that start at 0 (the integrals): DOP853 then fails every profile on a step
   // underflow (from 1e-18 at --rel-tol 1e-3, 1e-24 at 1e-12) and CVODES at a loose --rel-tol
   // loses the fold. [1e-15, 1e-3] gives the default's outcome at random points of the domain.
-  command
-      .add_option_function<double>(
-          "--abs-tol",
-          [&options](double value) {
-            check_range("--abs-tol", value, 1e-15, 1e-3, "[1e-15, 1e-3]");
-            options.abs_tol = value;
-          },
-          "Local absolute tolerance per step (lengths /R1), [1e-15, 1e-3]")
-      ->default_str(format_double(options.abs_tol));
+  add_tolerance("--abs-tol", options.abs_tol, "Local absolute tolerance per step (lengths /R1)");
   command
       .add_option_function<std::string>(
           "--integrator",
