@@ -497,12 +497,11 @@ void Simulation::advance_particles_() {
     if (omp_get_num_threads() != nt) {
       // Fewer threads than planned (an OpenMP limit): one thread does it all, same results.
       if (omp_get_thread_num() == 0)
-        (this->*pass)(wet, PassRange{0, n, 0, 0, 0, 0, 0}, max_d2, events);
+        (this->*pass)(wet, PassRange{0, n, 0, 0, 0, 0}, max_d2, events);
     } else {
       const int t = omp_get_thread_num();
-      const PassRange range{thread_begin_[t],       thread_begin_[t + 1],       n_cross,
-                            thread_cross_begin_[t], thread_cross_begin_[t + 1], n_cross * t / nt,
-                            n_cross * (t + 1) / nt};
+      const PassRange range{thread_begin_[t],       thread_begin_[t + 1], n_cross,
+                            thread_cross_begin_[t], n_cross * t / nt,     n_cross * (t + 1) / nt};
       (this->*pass)(wet, range, max_d2, events);
     }
     // Integer event counts: the reduction is exact, so the run stays deterministic.
@@ -523,7 +522,7 @@ void Simulation::advance_particles_() {
 // One thread's part of the particle pass; with several threads it is entered by the whole
 // team (each thread computes its even share [compute_begin, compute_end) of the n_cross cross
 // pairs, then all meet at a barrier, then each sweeps its range, reading back the results of
-// its own cross pairs [cross_begin, cross_end) in their place).
+// its own cross pairs, from cross_begin on, in their place).
 //
 // The sweep goes through the range's pairs in chunks: classify them (touching, bridge, cross,
 // nothing), look the bridges up (their forces first: a touching pair's joins its contact force
@@ -535,7 +534,7 @@ template <bool kWet, class L>
 [[gnu::always_inline]] inline void Simulation::advance_range_(const PassRange& range,
                                                               double& max_d2,
                                                               CapillaryCounters& events) {
-  const auto [p_begin, p_end, n_cross, cross_begin, cross_end, compute_begin, compute_end] = range;
+  const auto [p_begin, p_end, n_cross, cross_begin, compute_begin, compute_end] = range;
   constexpr int kW = lanes::kWidth<L>;
   constexpr std::uint32_t kChunk = 64;  // pairs; the chunk's buffers stay in L1
 
@@ -633,8 +632,11 @@ template <bool kWet, class L>
         const double rsum = rad[i] + rad[j];
         if (norm2(x[j] - x[i]) >= rsum * rsum) {
           // detail::separate(), storing the state only when it changes (as the sweep does).
-          if (st[k].in_contact()) detail::separate(st[k], cross_out[c]);
-          cross_out[c] = PairForce{};
+          if (st[k].in_contact()) {
+            detail::separate(st[k], cross_out[c]);
+          } else {
+            cross_out[c] = PairForce{};
+          }
           continue;
         }
         group[n_group++] = c;
@@ -1217,13 +1219,7 @@ Simulation Simulation::load(std::istream& is) {
   std::uint8_t rebuild = 0;
   get(is, rebuild);
   s.need_rebuild_ = rebuild != 0;
-  if (version >= 4) {
-    get(is, s.cap_counters_);
-    const CapillaryCounters& k = s.cap_counters_;
-    if (std::min({k.created, k.created_at_start, k.ruptured, k.lost_on_rebuild, k.lookup_errors,
-                  k.deep_overlaps}) < 0)
-      throw std::runtime_error("state file corrupt (negative capillary event counts)");
-  }
+  if (version >= 4) get(is, s.cap_counters_);
   if (is.peek() != std::char_traits<char>::eof())
     throw std::runtime_error("state file corrupt (data after the end of the state)");
   const std::size_t n = p.position.size();
@@ -1271,6 +1267,10 @@ void Simulation::validate_loaded_values_() const {
   auto corrupt = [](const std::string& what) {
     throw std::runtime_error("state file corrupt (" + what + ")");
   };
+  const CapillaryCounters& k = cap_counters_;
+  if (std::min({k.created, k.created_at_start, k.ruptured, k.lost_on_rebuild, k.lookup_errors,
+                k.deep_overlaps}) < 0)
+    corrupt("negative capillary event counts");
   const Particles& p = particles_;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const std::string sphere = "sphere " + std::to_string(i);

@@ -154,12 +154,12 @@ class Simulation {
   void index_interactions_();
   void plan_threads_(int threads);
   void advance_particles_();
-  // One thread's part of the particle pass: particles [p_begin, p_end), its cross pairs
-  // [cross_begin, cross_end) of n_cross, and the cross pairs it computes before the sweep,
-  // [compute_begin, compute_end) (an even share of all).
+  // One thread's part of the particle pass: particles [p_begin, p_end), its own cross pairs
+  // from cross_begin on (of n_cross; the sweep meets them in list order), and the cross pairs it
+  // computes before the sweep, [compute_begin, compute_end) (an even share of all).
   struct PassRange {
     std::uint32_t p_begin, p_end;
-    std::size_t n_cross, cross_begin, cross_end, compute_begin, compute_end;
+    std::size_t n_cross, cross_begin, compute_begin, compute_end;
   };
   // With L-wide contact kernels; entered through advance_range_baseline_, advance_range_avx2_
   // or advance_range_avx512_ (the same code compiled for AVX2 or AVX-512F).
