@@ -4,7 +4,7 @@ find_package(tomlplusplus REQUIRED)
 # Engine: particles, walls, contact law, capillary bridges, neighbour search, integration,
 # measurements. Bridges are looked up in tables:: interpolators.
 add_library(dem_engine STATIC src/simulation.cpp src/measure.cpp src/capillary_measure.cpp
-  src/generate.cpp)
+  src/menisci_overlaps.cpp src/generate.cpp)
 target_include_directories(dem_engine PUBLIC include)
 target_link_libraries(dem_engine PUBLIC tables OpenMP::OpenMP_CXX PRIVATE pendular_options)
 # sqrt as one instruction (no errno branch); results are unchanged (IEEE sqrt is exact-rounded).

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "dem/capillary.hpp"
+#include "dem/menisci_overlaps.hpp"
 
 namespace dem {
 
@@ -74,7 +75,10 @@ std::vector<BridgeSample> collect_bridges(const Simulation& sim) {
     const std::uint32_t i = in.first[k], j = in.second[k];
     BridgeSample b;
     b.pair = static_cast<std::uint32_t>(k);
+    b.first = i;
+    b.second = j;
     const double ri = pa.radius[i], rj = pa.radius[j];
+    b.first_is_smaller = ri <= rj;
     b.r1 = std::min(ri, rj);
     b.ratio = std::max(ri, rj) / b.r1;
     b.suction = cap.suction / cap.surface_tension * b.r1;
@@ -189,6 +193,10 @@ CapillaryMeasurement measure_capillary(const Simulation& sim, const Measurement&
     c.closure = max_abs(minus(minus(total, m.contact_stress), tensors)) / ref;
     c.closure_forces = max_abs(minus(minus(total, m.contact_stress), forces_applied)) / ref;
   }
+  const MenisciOverlaps overlaps = find_menisci_overlaps(pa.size(), bridges);
+  c.menisci_overlaps = overlaps.cap_pairs;
+  c.spheres_with_overlaps = overlaps.spheres;
+  c.bridges_in_overlaps = overlaps.bridges;
   for (int a = 0; a < 3; ++a) c.bishop[a] = m.wall_stress[a] + uc * c.saturation;
   c.p_bishop = m.p + uc * c.saturation;
   c.q_bishop = m.q;

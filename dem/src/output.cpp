@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dem/menisci_overlaps.hpp"
 #include "dem/scene.hpp"
 
 namespace dem {
@@ -133,6 +134,13 @@ std::vector<SeriesColumn> capillary_series_columns() {
   add("p_bish", "Pa", "p + u_c S_w", [](M m) { return m.p_bishop; });
   add("q_bish", "Pa", "q (Bishop's stress is the total stress plus an isotropic term)",
       [](M m) { return m.q_bishop; });
+  add("menisci_overlaps", "-",
+      "pairs of bridges whose wetted caps overlap on a shared sphere (merged menisci)",
+      [](M m) { return static_cast<double>(m.menisci_overlaps); });
+  add("spheres_with_overlaps", "-", "spheres carrying at least one pair of overlapping caps",
+      [](M m) { return static_cast<double>(m.spheres_with_overlaps); });
+  add("bridges_in_overlaps", "-", "bridges whose cap overlaps another bridge's cap",
+      [](M m) { return static_cast<double>(m.bridges_in_overlaps); });
   return c;
 }
 
@@ -269,6 +277,10 @@ void write_bridges_vtu(const std::filesystem::path& path, const Simulation& sim,
   cell("gap", [](const BridgeSample& b) { return b.gap * b.r1; });
   cell("delta1", [](const BridgeSample& b) { return b.ok ? b.q.delta1 : 0.0; });
   cell("delta2", [](const BridgeSample& b) { return b.ok ? b.q.delta2 : 0.0; });
+  const MenisciOverlaps overlaps = find_menisci_overlaps(n, bridges);
+  data_array(os, "overlaps", 1, [&] {
+    for (std::uint32_t c : overlaps.per_bridge) os << c << '\n';
+  });
   os << "      </CellData>\n      <Cells>\n"
         "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
   for (const BridgeSample& b : bridges) os << in.first[b.pair] << ' ' << in.second[b.pair] << '\n';

@@ -510,6 +510,23 @@ bool Runner::run() {
               m.p_cont, c.p_cont_eq5, c.closure, c.closure_forces, c.identity_residual,
               k.created + k.created_at_start, k.ruptured, k.lost_on_rebuild, k.lookup_errors,
               k.deep_overlaps);
+          const double overlap_fraction =
+              static_cast<double>(c.spheres_with_overlaps) /
+              static_cast<double>(sim_.particles().size());
+          fmt::print(
+              "[dem] stage {} menisci: {} pairs of overlapping caps, {} bridges in them, {} "
+              "spheres ({:.2f} %) carry one\n",
+              proto_.stage, c.menisci_overlaps, c.bridges_in_overlaps, c.spheres_with_overlaps,
+              100.0 * overlap_fraction);
+          if (overlap_fraction > scene_.capillary.overlap_warning)
+            fmt::print(stderr,
+                       "[dem] warning: stage {}: {:.2f} % of the spheres carry bridges whose "
+                       "wetted caps overlap (more than capillary.overlap_warning = {:g}): there "
+                       "the menisci merge into clusters, the liquid is no longer in separate "
+                       "pendular bridges, and their forces, volumes and mu tensors are not those "
+                       "of isolated bridges (series columns menisci_overlaps, "
+                       "spheres_with_overlaps, bridges_in_overlaps)\n",
+                       proto_.stage, 100.0 * overlap_fraction, scene_.capillary.overlap_warning);
           if (k.deep_overlaps > 0)
             fmt::print(stderr,
                        "[dem] warning: {} bridge-steps overlapped deeper than the table covers "

@@ -290,6 +290,7 @@ void parse_capillary(const toml::table* t, CapillarySpec& c) {
   c.contact_angle = r.number("contact_angle", c.contact_angle, {0.0, 80.0});
   c.table = r.string("table", "");
   c.exact_outputs = r.boolean("exact_outputs", false);
+  c.overlap_warning = r.number("overlap_warning", c.overlap_warning, {0.0, 1.0});
   const toml::node* g = r.raw("generate");
   if (g && !g->is_table()) throw SceneError("[capillary.generate] must be a table");
   TableReader gr(g ? g->as_table() : nullptr, "capillary.generate");

@@ -13,6 +13,8 @@ endfunction()
 pendular_dem_test(dem_contact_law_test dem_engine)
 gtest_discover_tests(dem_contact_law_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem."
   PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+pendular_dem_test(dem_menisci_overlaps_test dem_engine GTest::gmock)
+gtest_discover_tests(dem_menisci_overlaps_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem.")
 pendular_dem_test(dem_engine_test dem_engine)
 gtest_discover_tests(dem_engine_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem."
   PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
@@ -45,6 +47,14 @@ if(TARGET bridgegen_core)
   pendular_dem_test(dem_capillary_test dem_app bridgegen_core)
   gtest_discover_tests(dem_capillary_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem."
     PROPERTIES FIXTURES_REQUIRED dem_wet_packing ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+
+  # The menisci-overlap columns and the snapshot's per-bridge counts of the wet fixture against
+  # an independent count from its last bridges snapshot.
+  add_test(NAME dem.menisci_overlaps_match_an_independent_count
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/count_menisci_overlaps.py fixture_wet
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(dem.menisci_overlaps_match_an_independent_count PROPERTIES
+    FIXTURES_REQUIRED dem_wet_packing)
 
   # Scene errors of the [capillary] section exit with 2 and name the key.
   add_test(NAME dem.cli_bad_capillary_exit_code

@@ -17,6 +17,8 @@ namespace dem {
 /// One bridge at an output step, in the dimensionless variables of its table (physics.md §1).
 struct BridgeSample {
   std::uint32_t pair = 0;  ///< index in Interactions::first / second / state
+  std::uint32_t first = 0, second = 0;  ///< the pair's spheres; `direction` points first -> second
+  bool first_is_smaller = true;  ///< sphere `first` has the radius R1 (and the filling angle δ1)
   double r1 = 0.0;         ///< m, the smaller radius R1
   double ratio = 1.0;      ///< r = R2/R1 >= 1
   double suction = 0.0;    ///< s = u_c R1/γ
@@ -65,6 +67,9 @@ struct CapillaryMeasurement {
   /// max_ij |σ^cap(Eq. 4) - σ^cap(Love-Weber of the forces of the same evaluation)|_ij /
   /// max_ij |σ^cap(Love-Weber)|: the per-bridge μUNSAT identity summed over the packing.
   double identity_residual = 0.0;
+  /// Menisci whose wetted caps overlap on a shared sphere (menisci_overlaps.hpp): the pairs of
+  /// such caps, the spheres carrying one and the bridges in one.
+  long long menisci_overlaps = 0, spheres_with_overlaps = 0, bridges_in_overlaps = 0;
   std::array<double, 3> bishop{};  ///< Pa, Σ_aa - u_n + u_c S_w (Eq. 23 with χ = S_w)
   double p_bishop = 0.0, q_bishop = 0.0;
 };

@@ -58,7 +58,8 @@ class SeriesWriter {
 /// Particles as VTU points: radius, velocity, angular velocity, force, contact count.
 void write_particles_vtu(const std::filesystem::path& path, const Simulation& sim);
 /// The bridges as line cells between sphere centres (points: all spheres), with cell data
-/// force (N), volume (m^3), gap (m), filling angles (rad); from evaluated samples.
+/// force (N), volume (m^3), gap (m), filling angles (rad) and overlaps (the other bridges whose
+/// wetted cap meets this one's, menisci_overlaps.hpp); from evaluated samples.
 void write_bridges_vtu(const std::filesystem::path& path, const Simulation& sim,
                        const std::vector<BridgeSample>& bridges);
 /// The box between the wall planes as one hexahedron with the wall stresses as field data.

@@ -81,6 +81,9 @@ struct CapillarySpec {
   std::string table;                  ///< HDF5 table file; generated and written if missing
                                       ///< (empty: generated into the output directory)
   bool exact_outputs = false;         ///< output-step bridge quantities by exact solves
+  /// A wet stage ends with a warning when more than this fraction of the spheres carry
+  /// overlapping menisci (menisci_overlaps.hpp); 1 never warns.
+  double overlap_warning = 0.05;
   // Generation of a missing table (bridgegen): the slice the scene needs, plus a margin.
   int ratio_nodes = 6;     ///< nodes in ln r over [1, r_max (1 + margin)]
   int suction_nodes = 0;   ///< nodes in ln s; 0: 6 + 24 per decade of the range
