@@ -8,3 +8,6 @@ target_compile_definitions(dem_bench PRIVATE DEM_BENCH_CACHE="${CMAKE_CURRENT_BI
 add_executable(dem_interleaved dem_interleaved.cpp)
 target_link_libraries(dem_interleaved PRIVATE dem_app pendular_options)
 target_compile_definitions(dem_interleaved PRIVATE DEM_BENCH_CACHE="${CMAKE_CURRENT_BINARY_DIR}")
+# The menisci-overlap detection of output steps, µs per call on synthetic bridge sets.
+add_executable(menisci_bench menisci_bench.cpp)
+target_link_libraries(menisci_bench PRIVATE dem_engine benchmark::benchmark pendular_options)

@@ -10,9 +10,14 @@ namespace {
 // One wetted cap on one sphere: the bridge it belongs to, its axis and half-angle.
 struct Cap {
   std::uint32_t bridge;
-  Vec3 axis;           // unit, from the sphere's centre towards the partner's
-  double half_angle;   // rad, the bridge's filling angle on this sphere
+  Vec3 axis;         // unit, from the sphere's centre towards the partner's
+  double half_angle;  // rad, the bridge's filling angle δ on this sphere
+  double cos_half, sin_half;  // cos δ, sin δ: cos(δ_a + δ_b) without a cos per pair
 };
+
+Cap make_cap(std::uint32_t bridge, const Vec3& axis, double half_angle) {
+  return {bridge, axis, half_angle, std::cos(half_angle), std::sin(half_angle)};
+}
 
 }  // namespace
 
@@ -37,21 +42,23 @@ MenisciOverlaps find_menisci_overlaps(std::size_t sphere_count,
     const double delta_first = b.first_is_smaller ? b.q.delta1 : b.q.delta2;
     const double delta_second = b.first_is_smaller ? b.q.delta2 : b.q.delta1;
     const auto index = static_cast<std::uint32_t>(k);
-    caps[fill[b.first]++] = {index, b.direction, delta_first};
-    caps[fill[b.second]++] = {index, -b.direction, delta_second};
+    caps[fill[b.first]++] = make_cap(index, b.direction, delta_first);
+    caps[fill[b.second]++] = make_cap(index, -b.direction, delta_second);
   }
   for (std::size_t s = 0; s < sphere_count; ++s) {
     bool any = false;
     for (std::uint32_t a = begin[s]; a < begin[s + 1]; ++a) {
       for (std::uint32_t c = a + 1; c < begin[s + 1]; ++c) {
-        const double sum = caps[a].half_angle + caps[c].half_angle;
-        // angle(n_a, n_c) < sum  <=>  n_a · n_c > cos(sum), cos decreasing on [0, π].
-        const bool overlap = sum >= std::numbers::pi || dot(caps[a].axis, caps[c].axis) > std::cos(sum);
+        const Cap &ca = caps[a], &cc = caps[c];
+        // angle(n_a, n_c) < δ_a + δ_c  <=>  n_a · n_c > cos(δ_a + δ_c), cos decreasing on [0, π].
+        const double cos_sum = ca.cos_half * cc.cos_half - ca.sin_half * cc.sin_half;
+        const bool overlap = ca.half_angle + cc.half_angle >= std::numbers::pi ||
+                             dot(ca.axis, cc.axis) > cos_sum;
         if (!overlap) continue;
         any = true;
         ++out.cap_pairs;
-        ++out.per_bridge[caps[a].bridge];
-        ++out.per_bridge[caps[c].bridge];
+        ++out.per_bridge[ca.bridge];
+        ++out.per_bridge[cc.bridge];
       }
     }
     out.spheres += any;
