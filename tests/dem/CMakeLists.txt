@@ -34,6 +34,8 @@ add_test(NAME dem.cli_bad_scene_exit_code
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME dem.cli_check_default_scene
   COMMAND $<TARGET_FILE:dem> check ${PROJECT_SOURCE_DIR}/dem/scenes/default.toml)
+add_test(NAME dem.cli_check_default_wet_scene
+  COMMAND $<TARGET_FILE:dem> check ${PROJECT_SOURCE_DIR}/dem/scenes/default_wet.toml)
 
 # Wet tests (issue 5): the small packing made wet at u_c = 25 kPa, with its bridge table slice
 # generated on first use (both in fixture_wet/). Exact bridge solves need bridgegen.
@@ -55,6 +57,13 @@ if(TARGET bridgegen_core)
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(dem.menisci_overlaps_match_an_independent_count PROPERTIES
     FIXTURES_REQUIRED dem_wet_packing)
+
+  # The default job's figure and summary script, on the dry and wet fixtures.
+  add_test(NAME dem.plot_default_draws_dry_against_wet
+    COMMAND sh -c "rm -rf plot_default && mkdir -p plot_default && ln -s ../fixture plot_default/dry && ln -s ../fixture_wet plot_default/wet && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/plot_default.py plot_default | grep -q '| wet |' && test -s plot_default/stress.png"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(dem.plot_default_draws_dry_against_wet PROPERTIES
+    FIXTURES_REQUIRED "dem_small_packing;dem_wet_packing")
 
   # Scene errors of the [capillary] section exit with 2 and name the key.
   add_test(NAME dem.cli_bad_capillary_exit_code
