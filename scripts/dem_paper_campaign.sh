@@ -12,7 +12,13 @@
 # but not with the bits of an uninterrupted one-thread run); so the script can be stopped and
 # started again. Logs: runs/paper/logs/.
 #
-# Usage: [JOBS=N] [WET=0|1] [TABLE4=0|1] scripts/dem_paper_campaign.sh [BUILD_DIR] [dense_A ...]
+# SCENES=NAME runs the scene set dem/scenes/NAME/ into runs/NAME/ (default: paper, the 20,000
+# spheres; paper5k is the reduced campaign, scripts/dem_make_paper_scenes.py --count 5000 --set
+# paper5k). EXTRA=1 adds Fig. 8's mu = inf tests (loose R = 5, dry and wet) and the two extra
+# sample seeds of dense A and loose A with their R = 1 tests, dry and wet.
+#
+# Usage: [JOBS=N] [WET=0|1] [TABLE4=0|1] [EXTRA=0|1] [SCENES=NAME]
+#        scripts/dem_paper_campaign.sh [BUILD_DIR] [dense_A ...]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build}
@@ -21,17 +27,20 @@ packings=("$@")
 ((${#packings[@]})) || packings=(dense_A dense_B loose_A loose_B)
 wet=${WET:-1}
 jobs=${JOBS:-$(nproc)}
+scenes=${SCENES:-paper}
+[[ $scenes =~ ^[A-Za-z0-9_.-]+$ ]] || { echo "SCENES must be a directory name (got '$scenes')" >&2; exit 2; }
 [[ $jobs =~ ^[1-9][0-9]*$ ]] || { echo "JOBS must be a positive integer (got '$jobs')" >&2; exit 2; }
 dem=$build/dem/dem
 [ -x "$dem" ] || { echo "no dem executable at $dem (build first)" >&2; exit 1; }
 dem=$(cd "$(dirname "$dem")" && pwd)/dem
 cd "$root"
-mkdir -p runs/paper/logs
+[ -d "dem/scenes/$scenes" ] || { echo "no scene set dem/scenes/$scenes" >&2; exit 2; }
+mkdir -p "runs/$scenes/logs"
 
-# run_scene NAME[=OUT]: dem/scenes/paper/NAME.toml into runs/paper/OUT (default NAME), skipped
+# run_scene NAME[=OUT]: dem/scenes/SCENES/NAME.toml into runs/SCENES/OUT (default NAME), skipped
 # when finished, resumed from its checkpoint when interrupted.
 run_scene() {
-  local name=${1%%=*} out=runs/paper/${1#*=} log=runs/paper/logs/${1%%=*}.log
+  local name=${1%%=*} out=runs/$scenes/${1#*=} log=runs/$scenes/logs/${1%%=*}.log
   if [ -f "$out/final.state" ] || [ -f "$out/prepared.state" ]; then
     echo "[campaign] $name: done before"
     return 0
@@ -40,7 +49,7 @@ run_scene() {
   [ -f "$out/checkpoint.state" ] && restart=(--restart "$out/checkpoint.state")
   echo "[campaign] $name: ${restart:+resumed, }started $(date +%H:%M)"
   local rc=0
-  "$dem" run "dem/scenes/paper/$name.toml" --output "$out" --threads 1 "${restart[@]}" \
+  "$dem" run "dem/scenes/$scenes/$name.toml" --output "$out" --threads 1 "${restart[@]}" \
     >> "$log" 2>&1 || rc=$?
   case $rc in
     0) echo "[campaign] $name: finished $(date +%H:%M)" ;;
@@ -50,7 +59,7 @@ run_scene() {
   esac
 }
 export -f run_scene
-export dem
+export dem scenes
 
 # run_level LEVEL RUN...: the runs of one dependency level, JOBS at a time. All of them run;
 # if one fails, the campaign stops after the level (later levels need its outputs).
@@ -64,7 +73,7 @@ run_level() {
   fi
 }
 
-# Level 1: the dry preparations (output runs/paper/PACKING, where the tests' scenes look).
+# Level 1: the dry preparations (output runs/SCENES/PACKING, where the tests' scenes look).
 # Level 2: the dry tests and the wet preparations (from the dry packings). Level 3: the wet tests.
 level1=() level2=() level3=()
 for p in "${packings[@]}"; do
@@ -75,6 +84,28 @@ for p in "${packings[@]}"; do
     for r in R0 R0.2 R1 R5; do level3+=("${p}_wet_$r"); done
   fi
 done
+if [ "${EXTRA:-0}" = 1 ]; then
+  for p in "${packings[@]}"; do
+    case $p in
+      loose_A | loose_B)
+        level2+=("${p}_R5_muinf")
+        [ "$wet" = 1 ] && level3+=("${p}_wet_R5_muinf")
+        ;;
+    esac
+    case $p in
+      dense_A | loose_A)
+        for k in 2 3; do
+          level1+=("prepare_${p}_seed$k=${p}_seed$k")
+          level2+=("${p}_seed${k}_R1")
+          if [ "$wet" = 1 ]; then
+            level2+=("prepare_${p}_seed${k}_wet=${p}_seed${k}_wet")
+            level3+=("${p}_seed${k}_wet_R1")
+          fi
+        done
+        ;;
+    esac
+  done
+fi
 if [ "${TABLE4:-0}" = 1 ]; then
   level1+=(prepare_dense_T4=dense_T4)
   level2+=(dense_T4_R1 dense_T4_R5)

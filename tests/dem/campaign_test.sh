@@ -15,11 +15,12 @@ fail() {
 # make_tree DIR: a repository stand-in with the script and a fake dem that logs its calls.
 make_tree() {
   local t=$1
-  rm -rf "$t" && mkdir -p "$t/scripts" "$t/build/dem" || fail "cannot make $t"
+  rm -rf "$t" && mkdir -p "$t/scripts" "$t/build/dem" "$t/dem/scenes/paper" "$t/dem/scenes/paper5k" ||
+    fail "cannot make $t"
   cp "$script" "$t/scripts/dem_paper_campaign.sh" || fail "cannot copy $script"
   cat > "$t/build/dem/dem" <<'EOF'
 #!/usr/bin/env bash
-# dem run dem/scenes/paper/NAME.toml --output OUT --threads 1 [--restart FILE]
+# dem run dem/scenes/SET/NAME.toml --output OUT --threads 1 [--restart FILE]
 name=$(basename "$2" .toml)
 out=$4
 log=$(dirname "$0")
@@ -81,7 +82,24 @@ grep -q "level 2: a run failed" t3/out.txt || fail "no message for the stopped c
 grep -q "_wet_R" t3/build/dem/calls.log && fail "a wet test ran after the failure"
 [ "$(grep -c "^dense_A_R" t3/build/dem/calls.log)" -eq 4 ] || fail "level 2 did not finish"
 
-# 4. Bad JOBS.
+# 4. Bad JOBS, a missing scene set.
 JOBS=0 bash t1/scripts/dem_paper_campaign.sh t1/build > /dev/null 2>&1
 [ $? -eq 2 ] || fail "JOBS=0 accepted"
+SCENES=nowhere bash t1/scripts/dem_paper_campaign.sh t1/build > /dev/null 2>&1
+[ $? -eq 2 ] || fail "a missing scene set accepted"
+
+# 5. Another scene set with the extra scenes: mu = inf along loose R = 5 and the two more
+# seeds of dense A and loose A (R = 1), dry and wet, in runs/paper5k/.
+make_tree t5
+SCENES=paper5k EXTRA=1 JOBS=2 bash t5/scripts/dem_paper_campaign.sh t5/build > t5/out.txt 2>&1 ||
+  fail "the paper5k campaign failed: $(cat t5/out.txt)"
+calls5=t5/build/dem/calls.log
+# 40 runs of the four packings, 4 mu = inf tests, 4 seed preparations, each with an R = 1 test,
+# a wet preparation and a wet R = 1 test.
+[ "$(wc -l < "$calls5")" -eq 60 ] || fail "expected 60 runs, got $(wc -l < "$calls5")"
+grep -q "^loose_B_wet_R5_muinf run dem/scenes/paper5k/loose_B_wet_R5_muinf.toml --output runs/paper5k/loose_B_wet_R5_muinf" "$calls5" ||
+  fail "the wet mu = inf test of loose B did not run from the paper5k set"
+grep -q "^prepare_dense_A_seed3 .*--output runs/paper5k/dense_A_seed3 " "$calls5" ||
+  fail "a seed's preparation did not write runs/paper5k/PACKING_seedK"
+grep -q "^dense_A_seed2_wet_R1 " "$calls5" || fail "a seed's wet test did not run"
 echo "campaign script: ok"
