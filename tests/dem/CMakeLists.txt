@@ -65,6 +65,14 @@ if(TARGET bridgegen_core)
   set_tests_properties(dem.plot_default_draws_dry_against_wet PROPERTIES
     FIXTURES_REQUIRED "dem_small_packing;dem_wet_packing")
 
+  # The paper report on a stand-in campaign (the fixtures as dense A's R = 1 pair): it writes its
+  # tables, figures and data, and redraws the same README from its data alone.
+  add_test(NAME dem.paper_report_redraws_from_its_data
+    COMMAND sh -c "rm -rf report_runs report && mkdir -p report_runs && ln -s ../fixture report_runs/dense_A_R1 && ln -s ../fixture_wet report_runs/dense_A_wet_R1 && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/paper_report.py report_runs report --commit test && grep -q '| dense_A | wet |' report/README.md && test -s report/fig_dense_contact_stress.png && test -s report/data/dense_A_wet_R1.csv && cp report/README.md first.md && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/paper_report.py --from-data report && cmp first.md report/README.md"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(dem.paper_report_redraws_from_its_data PROPERTIES
+    FIXTURES_REQUIRED "dem_small_packing;dem_wet_packing")
+
   # Scene errors of the [capillary] section exit with 2 and name the key.
   add_test(NAME dem.cli_bad_capillary_exit_code
     COMMAND sh -c "printf '[capillary]\\nsuction = 1e3\\ncontact_angel = 10\\n[[stage]]\\ntype=\"save\"\\nfile=\"x\"\\n' > bad_wet.toml; $<TARGET_FILE:dem> check bad_wet.toml 2> err_wet.txt; rc=$?; cat err_wet.txt; grep -q 'capillary.contact_angel' err_wet.txt && test $rc -eq 2"
