@@ -6,3 +6,9 @@ foreach(module bridgegen tables dem)
     add_subdirectory(${module})
   endif()
 endforeach()
+
+# Every relative link of the Markdown files resolves inside the repository, and no file mentions
+# the reference material kept outside it (scripts/check_links.py).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME docs.links
+  COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_links.py ${PROJECT_SOURCE_DIR})
