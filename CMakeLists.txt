@@ -29,6 +29,17 @@ find_package(GSL REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
+# The Python module links the static libraries into a shared object: position-independent code
+# everywhere. Executables are position-independent already (Debian's default, PIE); with no
+# semantic interposition -fPIC code inlines and calls as -fPIE code does.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+target_compile_options(pendular_options INTERFACE -fno-semantic-interposition)
+# Debian's python3 (the one with numpy and pybind11), whatever python3 comes first on PATH.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.6 CONFIG)
 
 # Version and commit are baked into the tools and into every table they write.
 execute_process(COMMAND git rev-parse --short=12 HEAD
@@ -50,6 +61,11 @@ if(PENDULAR_WITH_BRIDGEGEN)
 endif()
 if(PENDULAR_WITH_DEM)
   add_subdirectory(dem)
+endif()
+# The Python module needs bridgegen and Debian's python3 with pybind11 and numpy.
+option(PENDULAR_WITH_PYTHON "Build the Python module python/ (pybind11)" ON)
+if(PENDULAR_WITH_PYTHON AND PENDULAR_WITH_BRIDGEGEN AND pybind11_FOUND)
+  add_subdirectory(python)
 endif()
 
 if(PENDULAR_BUILD_TESTS)

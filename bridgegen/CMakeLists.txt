@@ -12,12 +12,13 @@ add_library(bridgegen_core
   src/batch.cpp
   src/volume_rupture.cpp
   src/sundials_check.cpp
+  src/progress_bar.cpp
 )
 target_include_directories(bridgegen_core PUBLIC include PRIVATE src)
 target_link_libraries(bridgegen_core
   PUBLIC tables_fields bridgegen_analytic
   PRIVATE pendular_options SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared GSL::gsl
-  OpenMP::OpenMP_CXX)
+  OpenMP::OpenMP_CXX fmt::fmt)
 
 # Table generation: exact solutions on the grids of tables/.
 add_library(bridgegen_tables src/table_generator.cpp)

@@ -8,6 +8,7 @@ packages=(
   libcli11-dev libfmt-dev libtomlplusplus-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-matplotlib
+  python3-dev python3-pybind11 pybind11-dev python3-pytest
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -9,6 +9,7 @@ add_library(tables
   src/field_mask.cpp
   src/hdf5_util.cpp
   src/interpolator.cpp
+  src/lookup_status.cpp
   src/synthetic.cpp
   src/table_file.cpp
   src/table_set.cpp

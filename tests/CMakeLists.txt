@@ -6,3 +6,11 @@ foreach(module bridgegen tables dem)
     add_subdirectory(${module})
   endif()
 endforeach()
+
+# The Python module, with Debian's python3 and pytest (tests/python/), against this build's CLIs.
+if(TARGET pendular_core)
+  add_test(NAME python.pytest
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PENDULAR_BUILD_DIR=${PROJECT_BINARY_DIR};OMP_WAIT_POLICY=PASSIVE")
+endif()

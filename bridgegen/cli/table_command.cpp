@@ -14,6 +14,7 @@
 #include <tuple>
 
 #include "bridgegen/table_generator.hpp"
+#include "bridgegen/progress_bar.hpp"
 #include "commands.hpp"
 #include "io.hpp"
 #include "tables/interpolator.hpp"
@@ -32,41 +33,6 @@ namespace bridge::cli {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-
-// A one-line progress bar with ETA on stderr: redrawn in place on a terminal,
-// one line per 10% otherwise (logs stay short).
-class ProgressBar {
- public:
-  explicit ProgressBar(std::string label)
-      : label_(std::move(label)), tty_(isatty(fileno(stderr)) != 0),
-        start_(std::chrono::steady_clock::now()) {}
-
-  void update(long done, long total) {
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const int percent = static_cast<int>(100 * done / std::max(total, 1L));
-    const bool redraw = tty_ ? elapsed - last_ >= 0.2 || done == total
-                             : percent / 10 != last_percent_ / 10 || done == total;
-    if (!redraw) return;
-    last_ = elapsed;
-    last_percent_ = percent;
-    const double eta = done > 0 ? elapsed * static_cast<double>(total - done) / done : 0.0;
-    constexpr int kWidth = 30;
-    const int filled = static_cast<int>(kWidth * done / std::max(total, 1L));
-    fmt::print(stderr, "{}{} [{}{}] {:3d}% {}/{}  elapsed {:.0f}s  ETA {:.0f}s{}",
-               tty_ ? "\r" : "", label_, std::string(filled, '#'),
-               std::string(kWidth - filled, '.'), percent, done, total, elapsed, eta,
-               tty_ ? (done == total ? "\n" : "") : "\n");
-    std::fflush(stderr);
-  }
-
- private:
-  std::string label_;
-  bool tty_;
-  std::chrono::steady_clock::time_point start_;
-  double last_ = -1.0;
-  int last_percent_ = -100;
-};
 
 struct TableArgs {
   std::string output;
@@ -221,26 +187,6 @@ struct QueryArgs {
   std::string output;
 };
 
-// The status names of `query`: solve's names (Status) where the meaning is the same, and the
-// table's own outcomes in the same snake_case (tables::to_string gives prose for messages).
-const char* status_name(tables::LookupStatus status) {
-  switch (status) {
-    case tables::LookupStatus::kOk:
-      return to_string(Status::kOk);
-    case tables::LookupStatus::kNoBridge:
-      return to_string(Status::kNoBridge);
-    case tables::LookupStatus::kOutOfRange:
-      return "out_of_range";
-    case tables::LookupStatus::kGapBelowRange:
-      return "gap_below_range";
-    case tables::LookupStatus::kFailedNode:
-      return "failed_node";
-    case tables::LookupStatus::kFieldNotStored:
-      return "field_not_stored";
-  }
-  return "unknown";
-}
-
 ResultRecord lookup_record(const tables::TableSet& set, const InputRow& row,
                            std::vector<std::unique_ptr<tables::Interpolator>>& cache,
                            tables::LookupStatus& status) {
@@ -260,7 +206,7 @@ ResultRecord lookup_record(const tables::TableSet& set, const InputRow& row,
   if (cache.size() < set.size()) cache.resize(set.size());
   if (!cache[index]) cache[index] = std::make_unique<tables::Interpolator>(*table);
   status = cache[index]->lookup(row.ratio, row.suction, row.gap, record.quantities);
-  record.status = status_name(status);
+  record.status = tables::status_name(status);
   record.has_bridge = status == tables::LookupStatus::kOk;
   if (status == tables::LookupStatus::kNoBridge) {
     record.rupture_known = true;

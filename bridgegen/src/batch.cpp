@@ -2,9 +2,21 @@
 
 #include <omp.h>
 
+#include <fmt/core.h>
+
+#include <cmath>
 #include <exception>
+#include <stdexcept>
 
 namespace bridge {
+
+void BatchPoint::validate() const {
+  params.validate();
+  if (!(gap >= -0.1 && std::isfinite(gap))) {
+    throw std::invalid_argument(fmt::format(
+        "gap = {} is outside the allowed range [-0.1, inf) (D/R1, negative: overlap)", gap));
+  }
+}
 
 std::vector<BridgeResult> solve_batch(const std::vector<BatchPoint>& points,
                                       const SolverOptions& options, int threads,

@@ -13,7 +13,10 @@ namespace bridge {
 /// One bridge to solve: family parameters and dimensionless gap.
 struct BatchPoint {
   BridgeParams params;
-  double gap = 0.0;  ///< d = D/R1
+  double gap = 0.0;  ///< d = D/R1, allowed [-0.1, inf)
+
+  /// Throws std::invalid_argument naming the parameter and its allowed range.
+  void validate() const;
 };
 
 /// Called from one thread at a time with the number of rows done so far.

@@ -47,6 +47,10 @@ enum class LookupStatus : std::uint8_t {
   kFieldNotStored,  ///< a requested field is not held by this interpolator
 };
 const char* to_string(LookupStatus status) noexcept;
+/// The status as the CLIs and the Python module name it: "ok" and "no_bridge" (bridgegen
+/// solve's names, same meaning), "out_of_range", "gap_below_range", "failed_node",
+/// "field_not_stored".
+const char* status_name(LookupStatus status) noexcept;
 
 /// What is interpolated: the stored values, or ln|v| for fields whose held
 /// nodes all share one strict sign (see the header comment).

@@ -1,0 +1,140 @@
+"""pendular: liquid bridges between spheres and the bridge tables, from Python.
+
+The same libraries as the `bridgegen` and `dem` command-line tools: the exact Laplace-Young
+solver, the HDF5 bridge tables and their interpolation. Every quantity is dimensionless with
+the smaller radius R1 and the surface tension gamma (docs/physics.md): ratio r = R2/R1 in
+[1, 1000], contact angle theta in degrees in [0, 80], suction s = u_c R1/gamma, gap d = D/R1
+(negative: overlap).
+
+Functions broadcast their array arguments against each other as numpy's ufuncs do, release the
+GIL and run in parallel (threads=0: all cores). Results are dicts of numpy arrays under the
+project's field names (delta1 ... mu_gamma_transverse, rupture_gap) plus "status", the CLIs'
+status names ("ok", "no_bridge", ...); a quantity that does not exist at a point is NaN. Bad
+values raise ValueError naming the parameter, the element and the allowed range.
+"""
+import csv
+import pathlib
+
+import numpy as np
+
+from . import _core
+
+__all__ = ["solve", "family", "rupture_gap", "generate_table", "Table", "read_series",
+           "FIELDS"]
+
+FIELDS = tuple(_core.field_names)  #: the bridge quantities, in the project's order
+
+
+def _broadcast(*args):
+    arrays = np.broadcast_arrays(*(np.asarray(a, dtype=np.float64) for a in args))
+    shape = arrays[0].shape
+    return shape, [np.ascontiguousarray(a).reshape(-1) for a in arrays]
+
+
+def _shaped(result, shape):
+    out = {}
+    for key, value in result.items():
+        value = np.asarray(value).reshape(shape)
+        out[key] = value[()] if shape == () else value
+    return out
+
+
+def solve(ratio, theta, suction, gap, *, threads=0, integrator="dop853", rel_tol=1e-12,
+          abs_tol=1e-14):
+    """The stable bridge at each (ratio, theta [deg], suction, gap): every field, "status",
+    "reason" (why a solve failed), and the statistics "profiles", "steps", "force_drift"."""
+    shape, flat = _broadcast(ratio, theta, suction, gap)
+    return _shaped(_core.solve(*flat, threads, integrator, rel_tol, abs_tol), shape)
+
+
+def rupture_gap(ratio, theta, suction, *, threads=0, integrator="dop853", rel_tol=1e-12,
+                abs_tol=1e-14):
+    """d_rupt = D_rupt/R1, the largest gap with a bridge, at each (ratio, theta [deg],
+    suction); NaN where the rupture search failed."""
+    shape, flat = _broadcast(ratio, theta, suction)
+    out = _core.rupture_gap(*flat, threads, integrator, rel_tol, abs_tol).reshape(shape)
+    return out[()] if shape == () else out
+
+
+def family(ratio, theta, suction, samples=200, *, integrator="dop853", rel_tol=1e-12,
+           abs_tol=1e-14):
+    """The delta1 family of one (ratio, theta [deg], suction): `samples` profiles over
+    (0, delta1_max] plus the fold, with "gap", "dgap_ddelta1", "branch" ("stable", "unstable",
+    "fold") and "status" (as `bridgegen family`)."""
+    return _core.family(float(ratio), float(theta), float(suction), int(samples), integrator,
+                        rel_tol, abs_tol)
+
+
+def generate_table(path, thetas=(10.0,), *, preset="default", threads=0, progress=True,
+                   ratio_max=None, ratio_nodes=None, suction_min=None, suction_max=None,
+                   suction_offset=None, suction_nodes=None, gap_nodes=None, gap_min=None,
+                   overlap_factor=None):
+    """Generates a table file as `bridgegen table` does: the preset's resolution ("coarse",
+    "default", "fine"), with any option given here replacing the preset's; a progress bar on
+    stderr when `progress`."""
+    overrides = dict(ratio_max=ratio_max, ratio_nodes=ratio_nodes, suction_min=suction_min,
+                     suction_max=suction_max, suction_offset=suction_offset,
+                     suction_nodes=suction_nodes, gap_nodes=gap_nodes, gap_min=gap_min,
+                     overlap_factor=overlap_factor)
+    _core.generate_table(str(path), [float(t) for t in np.atleast_1d(thetas)], preset,
+                         overrides, threads, progress)
+
+
+class Table:
+    """A bridge table file (`bridgegen table`, `dem tables`), validated on open.
+
+    thetas: its contact angles (degrees); ranges: per angle, the (ratio, suction) rectangle it
+    covers and its deepest gap."""
+
+    def __init__(self, path):
+        self._t = _core.Table(str(path))
+
+    @property
+    def thetas(self):
+        return list(self._t.thetas)
+
+    @property
+    def ranges(self):
+        return list(self._t.ranges)
+
+    @property
+    def path(self):
+        return self._t.path
+
+    def query(self, ratio, theta, suction, gap, fields=None, *, threads=0):
+        """Interpolated quantities (all, or the named `fields`) and "status" ("ok",
+        "no_bridge", "out_of_range", "gap_below_range", "failed_node"); rupture_gap is given
+        wherever it is known."""
+        shape, flat = _broadcast(ratio, theta, suction, gap)
+        names = None if fields is None else [str(f) for f in fields]
+        return _shaped(self._t.query(*flat, names, threads), shape)
+
+    def force(self, ratio, theta, suction, gap, *, threads=0):
+        """The interpolated force F/(gamma R1) alone, through the fast batched path; NaN where
+        there is no bridge or the point is outside the table."""
+        shape, flat = _broadcast(ratio, theta, suction, gap)
+        out = self._t.force(*flat, threads).reshape(shape)
+        return out[()] if shape == () else out
+
+    def __repr__(self):
+        return f"pendular.Table({self.path!r}, thetas={self.thetas})"
+
+
+def read_series(path):
+    """A dem run's time series (RUN_DIR or RUN_DIR/series.csv) as a numpy structured array,
+    one field per column (float64; 'nan' where undefined)."""
+    path = pathlib.Path(path)
+    if path.is_dir():
+        path = path / "series.csv"
+    with open(path, newline="") as handle:
+        reader = csv.reader(handle)
+        try:
+            names = next(reader)
+        except StopIteration:
+            raise ValueError(f"{path}: empty file, not a dem series") from None
+        rows = []
+        for line, row in enumerate(reader, start=2):
+            if len(row) != len(names):
+                raise ValueError(f"{path}:{line}: {len(row)} values, the header has {len(names)}")
+            rows.append(tuple(float(v) for v in row))
+    return np.array(rows, dtype=[(n, np.float64) for n in names])

@@ -1,0 +1,120 @@
+"""pendular.solve, rupture_gap and family against the bridgegen CLI and the solver's identities."""
+import csv
+import math
+import subprocess
+
+import numpy as np
+import pytest
+
+import pendular
+
+POINTS = [  # (ratio, theta deg, suction, gap): bridges, no bridge, overlap, catenoid
+    (1.0, 0.0, 10.0, 0.01), (2.0, 10.0, 25.0, 0.02), (1.5, 30.0, 100.0, -0.01),
+    (3.0, 60.0, 1.0, 0.2), (1.0, 10.0, 25.0, 5.0), (1.2, 5.0, 0.0, 0.05)]
+
+
+def cli_solve(bridgegen, tmp_path, points):
+    src, dst = tmp_path / "points.csv", tmp_path / "out.csv"
+    with open(src, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["ratio", "theta", "suction", "gap"])
+        w.writerows(points)
+    subprocess.run([str(bridgegen), "solve", "--input", str(src), "--output", str(dst),
+                    "--threads", "2"], check=False, capture_output=True)
+    with open(dst, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_solve_gives_the_cli_values_bit_for_bit(bridgegen, tmp_path):
+    rows = cli_solve(bridgegen, tmp_path, POINTS)
+    r = pendular.solve(*np.array(POINTS).T, threads=2)
+    for k, row in enumerate(rows):
+        assert r["status"][k] == row["status"]
+        for name in pendular.FIELDS:
+            expected = float(row[name]) if row[name] != "" else math.nan
+            got = r[name][k]
+            assert (math.isnan(expected) and math.isnan(got)) or got == expected, (k, name)
+
+
+def test_solve_reports_no_bridge_beyond_rupture_with_its_rupture_gap():
+    r = pendular.solve(1.0, 10.0, 25.0, 5.0)
+    assert r["status"] == "no_bridge"
+    assert math.isnan(r["force"])
+    assert r["rupture_gap"] == pytest.approx(pendular.rupture_gap(1.0, 10.0, 25.0), rel=1e-12)
+
+
+def test_rupture_gap_is_the_family_fold():
+    f = pendular.family(1.2, 10.0, 25.0, samples=60)
+    fold = np.flatnonzero(f["branch"] == "fold")
+    assert fold.size == 1
+    d_rupt = pendular.rupture_gap(1.2, 10.0, 25.0)
+    assert f["gap"][fold[0]] == pytest.approx(d_rupt, rel=1e-12)
+    # The fold is the largest gap of the family; the stable branch lies above it in delta1.
+    assert np.nanmax(f["gap"]) == pytest.approx(d_rupt, rel=1e-12)
+    stable = f["branch"] == "stable"
+    assert np.all(f["delta1"][stable] > f["delta1"][fold[0]])
+
+
+def test_force_satisfies_the_first_integral_at_the_contact_line():
+    # F = 2 pi y cos(phi) + pi s y^2 at sphere 1's contact line, y = sin(delta1),
+    # phi = delta1 + theta - pi/2 (docs/physics.md).
+    r = pendular.solve(1.0, 20.0, 10.0, 0.05)
+    d1, th = r["delta1"], math.radians(20.0)
+    y = math.sin(d1)
+    expected = 2 * math.pi * y * math.cos(d1 + th - math.pi / 2) + math.pi * 10.0 * y * y
+    assert r["force"] == pytest.approx(expected, rel=1e-9)
+
+
+@pytest.mark.parametrize("shape_a, shape_b", [((), ()), ((3,), ()), ((2, 1), (1, 3)), ((4,), (4,))])
+def test_solve_broadcasts_like_a_ufunc(shape_a, shape_b):
+    gap = np.full(shape_a, 0.02)
+    suction = np.full(shape_b, 25.0)
+    r = pendular.solve(1.0, 10, suction, gap)
+    expected = np.broadcast_shapes(shape_a, shape_b)
+    assert np.shape(r["force"]) == expected
+    assert np.shape(r["status"]) == expected
+    assert np.all(np.asarray(r["force"]) == pendular.solve(1.0, 10.0, 25.0, 0.02)["force"])
+
+
+def test_integer_and_list_inputs_are_converted_to_float64():
+    a = pendular.solve([1, 2], 10, 25, 0.02)
+    b = pendular.solve(np.array([1.0, 2.0]), 10.0, 25.0, 0.02)
+    assert a["force"].dtype == np.float64
+    assert np.array_equal(a["force"], b["force"])
+
+
+def test_results_do_not_depend_on_the_thread_count():
+    gaps = np.linspace(-0.02, 0.3, 24)
+    one = pendular.solve(1.5, 10.0, 30.0, gaps, threads=1)
+    two = pendular.solve(1.5, 10.0, 30.0, gaps, threads=2)
+    for name in pendular.FIELDS:
+        assert np.array_equal(one[name], two[name], equal_nan=True), name
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(ratio=0.5), "ratio = 0.5"),
+    (dict(ratio=2000.0), "[1, 1000]"),
+    (dict(theta=85.0), "theta"),
+    (dict(suction=1e6), "suction"),
+    (dict(gap=-0.5), "gap = -0.5"),
+    (dict(gap=math.nan), "gap"),
+    (dict(threads=-1), "threads = -1"),
+    (dict(integrator="rk4"), "integrator"),
+    (dict(rel_tol=0.1), "rel_tol"),
+])
+def test_bad_values_raise_value_error_naming_the_parameter(kwargs, message):
+    args = dict(ratio=1.0, theta=10.0, suction=25.0, gap=0.02)
+    options = {k: kwargs.pop(k) for k in list(kwargs) if k in ("threads", "integrator", "rel_tol")}
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=message.replace("[", r"\[").replace("]", r"\]")):
+        pendular.solve(**args, **options)
+
+
+def test_a_bad_element_of_an_array_is_named_with_its_index():
+    with pytest.raises(ValueError, match=r"ratio\[2\] = 0.9"):
+        pendular.solve([1.0, 1.5, 0.9], 10.0, 25.0, 0.02)
+
+
+def test_family_rejects_too_few_samples():
+    with pytest.raises(ValueError, match="samples = 1"):
+        pendular.family(1.0, 10.0, 25.0, samples=1)

@@ -1,0 +1,105 @@
+"""pendular.Table and generate_table against the bridgegen CLI's table and query."""
+import csv
+import math
+import subprocess
+
+import numpy as np
+import pytest
+
+import pendular
+
+
+def cli_query(bridgegen, table, tmp_path, points):
+    src, dst = tmp_path / "q.csv", tmp_path / "qout.csv"
+    with open(src, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["ratio", "theta", "suction", "gap"])
+        w.writerows(points)
+    subprocess.run([str(bridgegen), "query", "--table", str(table), "--input", str(src), "--output",
+                    str(dst)], check=False, capture_output=True)
+    with open(dst, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_table_knows_its_angles_and_ranges(small_table):
+    t = pendular.Table(small_table)
+    assert t.thetas == pytest.approx([0.0, 30.0], abs=1e-12)
+    r = t.ranges[0]
+    assert r["ratio"][0] == 1.0 and r["ratio"][1] == pytest.approx(2.0)
+    assert r["suction"] == pytest.approx((1.0, 100.0))
+
+
+def test_query_gives_the_cli_values_bit_for_bit(bridgegen, small_table, tmp_path):
+    rng = np.random.default_rng(3)
+    pts = [(float(a), th, float(s), float(d)) for a, s, d in
+           zip(rng.uniform(1, 2, 40), rng.uniform(1, 100, 40), rng.uniform(-0.03, 0.4, 40))
+           for th in (0.0,)]
+    pts += [(1.5, 30.0, 10.0, 0.01), (3.0, 30.0, 10.0, 0.01), (1.5, 0.0, 10.0, 50.0)]
+    rows = cli_query(bridgegen, small_table, tmp_path, pts)
+    r = pendular.Table(small_table).query(*np.array(pts).T)
+    assert list(r["status"]) == [row["status"] for row in rows]
+    for k, row in enumerate(rows):
+        for name in pendular.FIELDS:
+            expected = float(row[name]) if row[name] != "" else math.nan
+            assert (math.isnan(expected) and math.isnan(r[name][k])) or r[name][k] == expected
+
+
+def test_force_path_gives_the_query_force_bit_for_bit(small_table):
+    t = pendular.Table(small_table)
+    rng = np.random.default_rng(5)
+    n = 5000
+    args = (rng.uniform(1, 2, n), 30.0, rng.uniform(1, 100, n), rng.uniform(-0.04, 0.5, n))
+    f = t.force(*args, threads=2)
+    q = t.query(*args, fields=["force"])
+    assert np.array_equal(f, q["force"], equal_nan=True)
+    assert np.array_equal(np.isnan(f), q["status"] != "ok")
+
+
+def test_table_interpolates_the_exact_solution_within_its_accuracy(small_table):
+    t = pendular.Table(small_table)
+    q = t.query(1.3, 30.0, 20.0, 0.02)
+    exact = pendular.solve(1.3, 30.0, 20.0, 0.02)
+    assert q["status"] == "ok"
+    assert q["force"] == pytest.approx(exact["force"], rel=1e-4)  # coarse preset
+    assert q["volume"] == pytest.approx(exact["volume"], rel=1e-3)
+
+
+def test_query_statuses_name_what_happened(small_table):
+    t = pendular.Table(small_table)
+    r = t.query([1.5, 5.0, 1.5], 0.0, 10.0, [50.0, 0.01, -0.09])
+    assert list(r["status"]) == ["no_bridge", "out_of_range", "gap_below_range"]
+    assert np.isfinite(r["rupture_gap"][0]) and math.isnan(r["force"][0])
+
+
+def test_generate_table_writes_a_table_the_cli_reads(tmp_path, bridgegen):
+    path = tmp_path / "gen.h5"
+    pendular.generate_table(path, thetas=[10], preset="coarse", ratio_max=1.5, suction_min=5,
+                            suction_max=50, progress=False, threads=2)
+    info = subprocess.run([str(bridgegen), "info", str(path)], capture_output=True, text=True)
+    assert info.returncode == 0, info.stderr
+    t = pendular.Table(path)
+    assert t.thetas == pytest.approx([10.0])
+    q = t.query(1.2, 10, 20, 0.01)
+    assert q["force"] == pytest.approx(pendular.solve(1.2, 10, 20, 0.01)["force"], rel=1e-4)
+
+
+@pytest.mark.parametrize("call, error, message", [
+    (lambda t: t.query(1.5, 45.0, 10.0, 0.01), ValueError, r"theta = 45 is not in the table"),
+    (lambda t: t.query(1.5, 0.0, 10.0, 0.01, fields=["forse"]), ValueError, "unknown field 'forse'"),
+    (lambda t: t.force(1.5, 0.0, 10.0, 0.01, threads=5000), ValueError, "threads = 5000"),
+])
+def test_bad_table_calls_raise_naming_the_parameter(small_table, call, error, message):
+    with pytest.raises(error, match=message):
+        call(pendular.Table(small_table))
+
+
+def test_a_missing_table_file_is_an_error_naming_it(tmp_path):
+    with pytest.raises(RuntimeError, match="nothing.h5"):
+        pendular.Table(tmp_path / "nothing.h5")
+
+
+def test_generate_table_rejects_bad_options(tmp_path):
+    with pytest.raises(ValueError, match="ratio_max"):
+        pendular.generate_table(tmp_path / "x.h5", ratio_max=0.5, progress=False)
+    with pytest.raises(ValueError, match="preset"):
+        pendular.generate_table(tmp_path / "x.h5", preset="huge", progress=False)
