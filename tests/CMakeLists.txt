@@ -12,3 +12,11 @@ endforeach()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME docs.links
   COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_links.py ${PROJECT_SOURCE_DIR})
+
+# The Python module, with Debian's python3 and pytest (tests/python/), against this build's CLIs.
+if(TARGET pendular_core)
+  add_test(NAME python.pytest
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PENDULAR_BUILD_DIR=${PROJECT_BINARY_DIR};OMP_WAIT_POLICY=PASSIVE")
+endif()
