@@ -22,9 +22,7 @@ PENDING = {
     "docs/reliability.md",
     "docs/dependencies.md",
     "docs/lammps.md",
-    "docs/python.md",
     "docs/yade.md",
-    "docs/menisci-overlaps.md",
     "docs/paper/README.md",
 }
 
