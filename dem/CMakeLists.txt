@@ -3,10 +3,15 @@ find_package(tomlplusplus REQUIRED)
 
 # Engine: particles, walls, contact law, capillary bridges, neighbour search, integration,
 # measurements. Bridges are looked up in tables:: interpolators.
-add_library(dem_engine STATIC src/simulation.cpp src/measure.cpp src/capillary_measure.cpp
-  src/generate.cpp)
+# The Simulation class spans several files: construction, stepping and capillarity
+# (simulation.cpp), neighbour search (neighbours.cpp), the thread plan, the particle pass with one
+# translation unit per instruction set (particle_pass*.cpp), the walls and servo (walls.cpp).
+add_library(dem_engine STATIC src/simulation.cpp src/neighbours.cpp src/thread_plan.cpp
+  src/particle_pass.cpp src/particle_pass_avx2.cpp src/particle_pass_avx512.cpp src/walls.cpp
+  src/measure.cpp src/capillary_measure.cpp src/generate.cpp)
 target_include_directories(dem_engine PUBLIC include)
-target_link_libraries(dem_engine PUBLIC tables OpenMP::OpenMP_CXX PRIVATE pendular_options)
+target_link_libraries(dem_engine PUBLIC tables OpenMP::OpenMP_CXX PRIVATE fmt::fmt
+  pendular_options)
 # sqrt as one instruction (no errno branch); results are unchanged (IEEE sqrt is exact-rounded).
 # No implicit a*b + c fusion, whatever the target (the particle pass also has an AVX2 version):
 # the lane kernels must do the scalar kernels' roundings. Public, so that the tests and the
