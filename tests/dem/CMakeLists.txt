@@ -1,15 +1,16 @@
-# Tests of dem/ (issues 4-5). Each file is its own binary; the whole set runs in well under a
-# minute on two cores (small packings only; slow physics checks live in scripts/dem_*).
+# Tests of dem/. Each file dem_<concern>_test.cpp is its own binary; the whole set runs in well
+# under a minute on two cores (small packings only; slow physics checks live in scripts/dem_*).
 function(pendular_dem_test name)
   add_executable(${name} ${name}.cpp test_util.hpp)
-  target_link_libraries(${name} PRIVATE ${ARGN} pendular_options GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${ARGN} pendular_options fmt::fmt GTest::gmock
+    GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE DEM_SCENE_DIR="${PROJECT_SOURCE_DIR}/dem/scenes"
     DEM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}" DEM_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixture"
     DEM_WET_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixture_wet")
 endfunction()
 
 # Passive OpenMP waits everywhere: ctest -j2 runs two test processes on two cores, and spinning
-# barriers would then stall both (test times grew ~20x under such contention).
+# barriers would then stall both (a test then takes many times longer).
 pendular_dem_test(dem_contact_law_test dem_engine)
 gtest_discover_tests(dem_contact_law_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem."
   PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
@@ -33,8 +34,8 @@ add_test(NAME dem.cli_bad_scene_exit_code
 add_test(NAME dem.cli_check_default_scene
   COMMAND $<TARGET_FILE:dem> check ${PROJECT_SOURCE_DIR}/dem/scenes/default.toml)
 
-# Wet tests (issue 5): the small packing made wet at u_c = 25 kPa, with its bridge table slice
-# generated on first use (both in fixture_wet/). Exact bridge solves need bridgegen.
+# Wet tests: the small packing made wet at u_c = 25 kPa, with its bridge table slice generated on
+# first use (both in fixture_wet/; wet_fixture.hpp). Exact bridge solves need bridgegen.
 if(TARGET bridgegen_core)
   # The table is regenerated every time, so that it always matches the tables/ code in use.
   add_test(NAME dem.prepare_wet_packing
@@ -42,9 +43,12 @@ if(TARGET bridgegen_core)
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(dem.prepare_wet_packing PROPERTIES FIXTURES_SETUP dem_wet_packing
     FIXTURES_REQUIRED dem_small_packing)
-  pendular_dem_test(dem_capillary_test dem_app bridgegen_core)
-  gtest_discover_tests(dem_capillary_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem."
-    PROPERTIES FIXTURES_REQUIRED dem_wet_packing ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+  foreach(concern two_spheres bridge_lifecycle wet_stress wet_determinism wet_scene)
+    pendular_dem_test(dem_${concern}_test dem_app bridgegen_core)
+    target_sources(dem_${concern}_test PRIVATE wet_fixture.hpp)
+    gtest_discover_tests(dem_${concern}_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem."
+      PROPERTIES FIXTURES_REQUIRED dem_wet_packing ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+  endforeach()
 
   # Scene errors of the [capillary] section exit with 2 and name the key.
   add_test(NAME dem.cli_bad_capillary_exit_code

@@ -1,6 +1,7 @@
 // Engine-level checks: conservation laws, time step, neighbour-list invariance, determinism
 // and bit-identical save/restore.
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -20,6 +21,9 @@
 
 namespace dem {
 namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 
 // Potential energy of the normal springs (J): the shear springs are off (frictionless).
 double normal_spring_energy(const Simulation& sim) {
@@ -437,13 +441,8 @@ TEST(Engine, StateFileCountersAreCheckedAndOlderFilesLoad) {
   const std::int64_t minus_one = -1;
   std::memcpy(negative.data() + negative.size() - sizeof minus_one, &minus_one, sizeof minus_one);
   std::stringstream bad(negative);
-  try {
-    (void)Simulation::load(bad);
-    FAIL() << "loaded";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("negative capillary event counts"), std::string::npos)
-        << e.what();
-  }
+  EXPECT_THAT([&] { (void)Simulation::load(bad); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("negative capillary event counts")));
   std::string v3 = bytes.substr(0, bytes.size() - kCounters);
   const std::uint32_t version = 3;
   std::memcpy(v3.data() + 8, &version, sizeof version);  // after the 8-byte magic
@@ -470,12 +469,8 @@ TEST_P(BadState, IsRefusedOnLoad) {
   std::string bytes = test::state_bytes(sim);
   if (c.trailing_junk) bytes += "junk";
   std::stringstream in(bytes);
-  try {
-    (void)Simulation::load(in);
-    FAIL() << "loaded";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
-  }
+  EXPECT_THAT([&] { (void)Simulation::load(in); },
+              ThrowsMessage<std::runtime_error>(HasSubstr(c.message)));
 }
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();

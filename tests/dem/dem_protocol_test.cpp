@@ -1,6 +1,7 @@
 // Scenes, protocols and outputs: validation messages, the shipped scenes, wall stress against
 // the Love-Weber contact stress, the strain paths of Eq. 14, and checkpoint restarts.
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -28,63 +29,75 @@ fs::path temp_dir(const std::string& name) {
 }
 
 using test::BadScene;
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 
 class SceneValidation : public ::testing::TestWithParam<BadScene> {};
 
 TEST_P(SceneValidation, NamesTheKeyAndTheAllowedValues) {
   const auto& c = GetParam();
-  try {
-    parse_scene(c.text + "\n[[stage]]\ntype = \"save\"\nfile = \"x\"\n", "test.toml");
-    FAIL() << "accepted: " << c.text;
-  } catch (const SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();
-  }
+  EXPECT_THAT(
+      [&] { parse_scene(c.text + "\n[[stage]]\ntype = \"save\"\nfile = \"x\"\n", "test.toml"); },
+      ThrowsMessage<SceneError>(HasSubstr(c.expected)));
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Errors, SceneValidation,
     ::testing::Values(
-        BadScene{"[material]\nfrictoin = 0.3", "unknown key material.frictoin"},
-        BadScene{"[material]\nfriction = -0.1",
+        BadScene{"MisspeltFriction", "[material]\nfrictoin = 0.3", "unknown key material.frictoin"},
+        BadScene{"NegativeFriction", "[material]\nfriction = -0.1",
                  "material.friction = -0.1 is out of range; allowed [0, inf]"},
-        BadScene{"[material]\nfriction = \"high\"", "material.friction must be a number"},
-        BadScene{"[sample]\ncount = 0", "sample.count = 0 is out of range; allowed [1, "},
-        BadScene{"[sample]\ndiameter_min = 2e-5\ndiameter_max = 1e-5", "sample.diameter_max"},
-        BadScene{"[sample]\nstate = \"a.state\"\ncount = 10", "sample.count cannot be combined"},
-        BadScene{"[[stage]]\ntype = \"compress\"\npressure = 1e4\ndamping = 1.0",
+        BadScene{"FrictionNotANumber", "[material]\nfriction = \"high\"",
+                 "material.friction must be a number"},
+        BadScene{"ZeroCount", "[sample]\ncount = 0",
+                 "sample.count = 0 is out of range; allowed [1, "},
+        BadScene{"DiameterMaxBelowMin", "[sample]\ndiameter_min = 2e-5\ndiameter_max = 1e-5",
+                 "sample.diameter_max"},
+        BadScene{"StateWithCount", "[sample]\nstate = \"a.state\"\ncount = 10",
+                 "sample.count cannot be combined"},
+        BadScene{"StageDampingOne", "[[stage]]\ntype = \"compress\"\npressure = 1e4\ndamping = 1.0",
                  "stage[0].damping = 1 is out of range; allowed [0, 1)"},
-        BadScene{"[numerics]\ndamping = 1.0",
+        BadScene{"NumericsDampingOne", "[numerics]\ndamping = 1.0",
                  "numerics.damping = 1 is out of range; allowed [0, 1)"},
-        BadScene{"[numerics]\ntime_step_factor = 0", "numerics.time_step_factor"},
-        BadScene{"[outputs]\nseries_every = 3", "unknown key outputs"},
-        BadScene{"[output]\nseries_every = 0", "output.series_every = 0"},
-        BadScene{"[[stage]]\ntype = \"shear\"", "stage[0].type = \"shear\" is not allowed"},
-        BadScene{"[[stage]]\ntype = \"compress\"", "missing required key stage[0].pressure"},
-        BadScene{"[[stage]]\ntype = \"compress\"\npressur = 1e4",
+        BadScene{"ZeroTimeStepFactor", "[numerics]\ntime_step_factor = 0",
+                 "numerics.time_step_factor"},
+        BadScene{"UnknownSectionOutputs", "[outputs]\nseries_every = 3", "unknown key outputs"},
+        BadScene{"ZeroSeriesEvery", "[output]\nseries_every = 0", "output.series_every = 0"},
+        BadScene{"UnknownStageType", "[[stage]]\ntype = \"shear\"",
+                 "stage[0].type = \"shear\" is not allowed"},
+        BadScene{"CompressWithoutPressure", "[[stage]]\ntype = \"compress\"",
+                 "missing required key stage[0].pressure"},
+        BadScene{"MisspeltPressure", "[[stage]]\ntype = \"compress\"\npressur = 1e4",
                  "missing required key stage[0].pressure (the table has stage[0].pressur: "
                  "misspelt?)"},
-        BadScene{"[[stage]]\ntype = \"load\"\nR = 1\nstrain_rate = 1\ntarget_strain = 0.01\n"
+        BadScene{"PressureOnALoadStage",
+                 "[[stage]]\ntype = \"load\"\nR = 1\nstrain_rate = 1\ntarget_strain = 0.01\n"
                  "pressure = 3",
                  "unknown key stage[0].pressure"},
-        BadScene{"[[stage]]\ntype = \"load\"\nR = -1\nstrain_rate = 1\ntarget_strain = 0.01",
+        BadScene{"NegativeR",
+                 "[[stage]]\ntype = \"load\"\nR = -1\nstrain_rate = 1\ntarget_strain = 0.01",
                  "stage[0].R = -1 is out of range"},
-        BadScene{"[material\n", "TOML syntax error"},
-        BadScene{"[material]\ndensity = 1e-300", "material.density = 1e-300 is out of range"},
-        BadScene{"[material]\nnormal_stiffness_per_diameter = 1e-30",
+        BadScene{"TomlSyntaxError", "[material\n", "TOML syntax error"},
+        BadScene{"TinyDensity", "[material]\ndensity = 1e-300",
+                 "material.density = 1e-300 is out of range"},
+        BadScene{"TinyNormalStiffness", "[material]\nnormal_stiffness_per_diameter = 1e-30",
                  "material.normal_stiffness_per_diameter = 1e-30 is out of range"},
-        BadScene{"[sample]\ndiameter_min = 1e-100\ndiameter_max = 1e-100",
+        BadScene{"TinyDiameters", "[sample]\ndiameter_min = 1e-100\ndiameter_max = 1e-100",
                  "sample.diameter_min = 1e-100 is out of range"},
-        BadScene{"[[stage]]\ntype = \"save\"\nfile = \"/tmp/x.state\"", "inside the output"},
-        BadScene{"[[stage]]\ntype = \"save\"\nfile = \"../x.state\"", "without '..'"},
-        BadScene{"[[stage]]\ntype = \"save\"\nfile = \".\"", "inside the output"},
-        BadScene{"[[stage]]\ntype = \"save\"\nfile = \"series.csv\"",
+        BadScene{"SaveToAnAbsolutePath", "[[stage]]\ntype = \"save\"\nfile = \"/tmp/x.state\"",
+                 "inside the output"},
+        BadScene{"SaveAboveTheOutputDirectory", "[[stage]]\ntype = \"save\"\nfile = \"../x.state\"",
+                 "without '..'"},
+        BadScene{"SaveToTheOutputDirectory", "[[stage]]\ntype = \"save\"\nfile = \".\"",
+                 "inside the output"},
+        BadScene{"SaveOverTheSeries", "[[stage]]\ntype = \"save\"\nfile = \"series.csv\"",
                  "would overwrite the run's own output series.csv"},
-        BadScene{"[[stage]]\ntype = \"save\"\nfile = \"snapshots/a.state\"",
+        BadScene{"SaveIntoTheSnapshots", "[[stage]]\ntype = \"save\"\nfile = \"snapshots/a.state\"",
                  "would overwrite the run's own output snapshots"}),
-    [](const auto& param_info) { return "case" + std::to_string(param_info.index); });
+    test::bad_scene_name);
 
 // A restart keeps the series rows up to its step in the current columns, matched by name: a
-// file written with other columns (an older dem's checkpoint) stays consistent.
+// file written with other columns (e.g. by another version of dem) stays consistent.
 TEST(Series, RestartRewritesTheKeptRowsInTheCurrentColumns) {
   const auto dir = temp_dir("series_restart");
   const auto path = dir / "series.csv";

@@ -1,6 +1,7 @@
 #pragma once
 // Small fixtures shared by the dem tests.
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,13 +20,18 @@
 
 namespace dem::test {
 
-/// A scene text that parse_scene must reject, and a substring of the message it must give.
+/// A scene text that parse_scene must reject, and a substring of the message it must give;
+/// `name` (the test's name) says what is wrong with it.
 struct BadScene {
+  std::string name;
   std::string text;
   std::string expected;
 };
 inline void PrintTo(const BadScene& c, std::ostream* os) {
   *os << c.text;
+}
+inline std::string bad_scene_name(const ::testing::TestParamInfo<BadScene>& info) {
+  return info.param.name;
 }
 
 /// Whole file as bytes.
