@@ -1,4 +1,4 @@
-# dem: the DEM engine (issue 4) with capillary bridges (issue 5). See dem/README.md.
+# dem: the DEM engine with capillary bridges. See dem/README.md.
 find_package(tomlplusplus REQUIRED)
 
 # Engine: particles, walls, contact law, capillary bridges, neighbour search, integration,

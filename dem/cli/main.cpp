@@ -19,8 +19,8 @@ int main(int argc, char** argv) {
       "dem: discrete element engine for dry or wet (pendular) sphere packings in a box of rigid "
       "walls"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string(pendular::kVersion) + " (" +
-                                        std::string(pendular::kGitCommit) + ")");
+  app.set_version_flag("--version",
+                       fmt::format("{} ({})", pendular::kVersion, pendular::kGitCommit));
 
   std::string scene_path;
   dem::RunOptions opt;

@@ -1,5 +1,7 @@
 #include "dem/generate.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -66,9 +68,10 @@ Particles generate_cloud(const CloudSpec& spec, Box& box) {
       }
     }
     if (!placed)
-      throw std::runtime_error("could not place sphere " + std::to_string(p) + " of " +
-                               std::to_string(spec.count) +
-                               " in the cloud: lower sample.cloud_solid_fraction");
+      throw std::runtime_error(
+          fmt::format("could not place sphere {} of {} in the cloud: lower "
+                      "sample.cloud_solid_fraction",
+                      p, spec.count));
   }
   Particles particles;
   for (const std::uint32_t p : locality_order(pos, cell))

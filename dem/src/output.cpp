@@ -180,7 +180,7 @@ void SeriesWriter::open(const std::filesystem::path& path, std::int64_t keep_unt
     }
   }
   out_.open(path, std::ios::trunc);
-  if (!out_) throw std::runtime_error("cannot write " + path.string());
+  if (!out_) throw std::runtime_error(fmt::format("cannot write {}", path.string()));
   for (std::size_t k = 0; k < columns_.size(); ++k) out_ << (k ? "," : "") << columns_[k].name;
   out_ << '\n';
   for (const auto& l : kept) out_ << l << '\n';
@@ -216,7 +216,7 @@ void write_particles_vtu(const std::filesystem::path& path, const Simulation& si
       ++contacts[in.second[k]];
     }
   std::ofstream os(path);
-  if (!os) throw std::runtime_error("cannot write " + path.string());
+  if (!os) throw std::runtime_error(fmt::format("cannot write {}", path.string()));
   const std::size_t n = pa.size();
   os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
         "byte_order=\"LittleEndian\">\n  <UnstructuredGrid>\n    <Piece NumberOfPoints=\""
@@ -249,7 +249,7 @@ void write_bridges_vtu(const std::filesystem::path& path, const Simulation& sim,
   const Particles& pa = sim.particles();
   const Interactions& in = sim.interactions();
   std::ofstream os(path);
-  if (!os) throw std::runtime_error("cannot write " + path.string());
+  if (!os) throw std::runtime_error(fmt::format("cannot write {}", path.string()));
   const std::size_t n = pa.size(), nb = bridges.size();
   os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
         "byte_order=\"LittleEndian\">\n  <UnstructuredGrid>\n    <Piece NumberOfPoints=\""
@@ -284,7 +284,7 @@ void write_bridges_vtu(const std::filesystem::path& path, const Simulation& sim,
 
 void write_box_vtu(const std::filesystem::path& path, const Box& box) {
   std::ofstream os(path);
-  if (!os) throw std::runtime_error("cannot write " + path.string());
+  if (!os) throw std::runtime_error(fmt::format("cannot write {}", path.string()));
   const double x0 = box.walls[0].position, x1 = box.walls[1].position;
   const double y0 = box.walls[2].position, y1 = box.walls[3].position;
   const double z0 = box.walls[4].position, z1 = box.walls[5].position;
@@ -322,7 +322,7 @@ std::string bridges_snapshot_name(std::int64_t index) {
 void write_pvd(const std::filesystem::path& path, const std::vector<SnapshotEntry>& entries,
                bool bridges) {
   std::ofstream os(path);
-  if (!os) throw std::runtime_error("cannot write " + path.string());
+  if (!os) throw std::runtime_error(fmt::format("cannot write {}", path.string()));
   os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
   for (const auto& e : entries) {
     os << fmt::format("    <DataSet timestep=\"{}\" part=\"0\" file=\"{}\"/>\n", e.time,

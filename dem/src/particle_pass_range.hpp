@@ -92,9 +92,9 @@ template <bool kWet, class L>
   if (n_cross > 0) {
     // Cross pairs first, shared evenly by the threads (the same results whoever computes them;
     // wet ones with the scalar kernel, few pairs). The whole team waits at the barrier for the last
-    // share: computed by their owners alone, they kept the last thread idle for 12 % of a
-    // 2-thread step at 20k spheres. Only the states at the edge of two shares can share a cache
-    // line. Nobody integrates a particle before the barrier.
+    // share: computed by their owners alone, they would keep the last thread idle for about 12 %
+    // of a 2-thread step at 20k spheres. Only the states at the edge of two shares can share a
+    // cache line. Nobody integrates a particle before the barrier.
     if constexpr (kWet) {
       for (std::size_t c = compute_begin; c < compute_end; ++c) {
         const std::uint32_t k = cross[c], i = first[k], j = second[k];
@@ -179,8 +179,8 @@ template <bool kWet, class L>
     v[p] = vp;
     w[p] = Vec3{b[1], c[0], c[1]};
     const Vec3 xp = x[p] + dt * vp;
-    // Component by component: a whole-Vec3 store was built on the stack from three scalar
-    // stores and one 16-byte load in the wet pass, a store-forwarding stall per sphere.
+    // Component by component: GCC builds a whole-Vec3 store of the wet pass on the stack from
+    // three scalar stores and one 16-byte load, a store-forwarding stall per sphere.
     x[p].x = xp.x;
     x[p].y = xp.y;
     x[p].z = xp.z;
@@ -194,7 +194,7 @@ template <bool kWet, class L>
   // stream among the many others of this loop (measured: 3-9 % at 20k spheres; a small cost
   // where they fit in cache). They are fetched two chunks ahead, and the bridges' GapCells one
   // chunk ahead, chosen by states that have arrived (reading the flags of states just
-  // requested stalled the wet pass: 17 % of its time at 20k spheres).
+  // requested would stall the wet pass, about 17 % of its time at 20k spheres).
   constexpr std::size_t kPrefetchStatesAbove = std::size_t{2} << 20;  // bytes, about an L2 cache
   const bool prefetch_states = inter_.state.size() * sizeof(PairState) > kPrefetchStatesAbove;
   for (std::uint32_t k0 = pair_offset[p_begin]; k0 < k_end; k0 += kChunk) {

@@ -66,10 +66,10 @@ void write_file_atomically(const std::filesystem::path& path, Write write) {
   const auto tmp = path.string() + ".tmp";
   {
     std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
-    if (!os) throw std::runtime_error("cannot write " + tmp);
+    if (!os) throw std::runtime_error(fmt::format("cannot write {}", tmp));
     write(os);
     os.flush();
-    if (!os) throw std::runtime_error("cannot write " + tmp);
+    if (!os) throw std::runtime_error(fmt::format("cannot write {}", tmp));
   }
   std::filesystem::rename(tmp, path);
 }
@@ -107,7 +107,7 @@ Simulation load_named(std::istream& in, const std::string& path) {
   try {
     return Simulation::load(in);
   } catch (const std::exception& e) {
-    throw std::runtime_error("cannot read state file '" + path + "': " + e.what());
+    throw std::runtime_error(fmt::format("cannot read state file '{}': {}", path, e.what()));
   }
 }
 }  // namespace
@@ -116,7 +116,7 @@ Simulation make_simulation(const Scene& scene, const std::string& state_override
   const std::string state = state_override.empty() ? scene.state_file : state_override;
   if (!state.empty()) {
     std::ifstream in(state, std::ios::binary);
-    if (!in) throw std::runtime_error("cannot open state file " + state);
+    if (!in) throw std::runtime_error(fmt::format("cannot open state file {}", state));
     Simulation sim = load_named(in, state);
     // The scene's material applies to the saved packing (masses follow the scene density).
     Particles& pa = sim.mutable_particles();
@@ -145,17 +145,17 @@ Runner::Runner(Scene scene, RunOptions options)
   scene_hash_ = fnv1a(scene_.text);
   if (!opt_.restart_file.empty()) {
     std::ifstream in(opt_.restart_file, std::ios::binary);
-    if (!in) throw std::runtime_error("cannot open checkpoint " + opt_.restart_file);
+    if (!in) throw std::runtime_error(fmt::format("cannot open checkpoint {}", opt_.restart_file));
     char magic[8];
     in.read(magic, 8);
     const bool v2 = in && std::memcmp(magic, kCheckpointMagic, 8) == 0;
     if (!in || (!v2 && std::memcmp(magic, kCheckpointMagicV1, 8) != 0))
-      throw std::runtime_error(opt_.restart_file + " is not a dem checkpoint");
+      throw std::runtime_error(fmt::format("{} is not a dem checkpoint", opt_.restart_file));
     std::uint64_t hash = 0;
     get(in, hash);
     if (hash != scene_hash_)
-      throw std::runtime_error("checkpoint " + opt_.restart_file +
-                               " was written by a different scene file");
+      throw std::runtime_error(
+          fmt::format("checkpoint {} was written by a different scene file", opt_.restart_file));
     get(in, proto_.stage);
     get(in, proto_.stage_step);
     get(in, proto_.reference_length);

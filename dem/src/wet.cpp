@@ -95,10 +95,6 @@ std::int64_t table_files_opened() {
   return g_table_files_opened.load();
 }
 
-bool have_bridgegen() {
-  return DEM_WITH_BRIDGEGEN != 0;
-}
-
 tables::SceneRange capillary_range(const CapillarySpec& spec, double radius_min,
                                    double radius_max) {
   tables::SceneRange r;
@@ -168,8 +164,9 @@ CapillarySetup setup_capillarity(const CapillarySpec& spec, double radius_min, d
   out.theta = spec.contact_angle * kDegree;
   out.table_path =
       spec.table.empty() ? default_dir / "bridge_table.h5" : std::filesystem::path(spec.table);
-  const std::string name = spec.table.empty() ? "(generated) " + out.table_path.string()
-                                              : "capillary.table = '" + spec.table + "'";
+  const std::string name = spec.table.empty()
+                               ? fmt::format("(generated) {}", out.table_path.string())
+                               : fmt::format("capillary.table = '{}'", spec.table);
   tables::TableSet set;
   if (std::filesystem::exists(out.table_path)) {
     ++g_table_files_opened;
@@ -291,19 +288,19 @@ void write_table_accuracy(const std::filesystem::path& path, const TableAccuracy
   const std::filesystem::path tmp = path.string() + ".partial";
   {
     std::ofstream os(tmp);
-    if (!os) throw std::runtime_error("cannot write " + tmp.string());
+    if (!os) throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
     os << "samples " << a.samples << "\nbelow_range " << a.below_range << "\nskipped " << a.skipped
        << '\n';
     for (const auto& f : kAccuracyFields)
       os << f.name << ' ' << fmt::format("{}", a.*f.value) << '\n';
-    if (!os) throw std::runtime_error("cannot write " + tmp.string());
+    if (!os) throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
   }
   std::filesystem::rename(tmp, path);
 }
 
 TableAccuracy read_table_accuracy(const std::filesystem::path& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path.string());
+  if (!in) throw std::runtime_error(fmt::format("cannot open {}", path.string()));
   TableAccuracy a;
   std::string name;
   double value = 0.0;
@@ -326,7 +323,8 @@ TableAccuracy read_table_accuracy(const std::filesystem::path& path) {
       }
   }
   if (found != 3 + static_cast<int>(std::size(kAccuracyFields)))
-    throw std::runtime_error(path.string() + " is not a complete table accuracy report");
+    throw std::runtime_error(
+        fmt::format("{} is not a complete table accuracy report", path.string()));
   return a;
 }
 

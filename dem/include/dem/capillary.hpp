@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <numbers>
 
 #include "dem/model.hpp"
 #include "dem/vec3.hpp"
@@ -40,11 +41,10 @@ struct CapillaryCounters {
 /// dimensionless gap `gap` = D/R1 < 0 (0 when gap >= 0), in units of R1³. The table volume
 /// includes it (the true liquid volume); the μUNSAT identity pairs whole caps with V - lens.
 inline double lens_volume(double ratio, double gap) {
-  constexpr double kPi = 3.14159265358979323846;
   const double overlap = -gap;
   if (overlap <= 0.0) return 0.0;
   const double l = 1.0 + ratio + gap;
-  return kPi * overlap * overlap *
+  return std::numbers::pi * overlap * overlap *
          (l * l + 2.0 * l * (1.0 + ratio) - 3.0 * (ratio - 1.0) * (ratio - 1.0)) / (12.0 * l);
 }
 

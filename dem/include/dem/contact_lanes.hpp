@@ -4,9 +4,8 @@
 // in functions compiled for AVX2 or AVX-512F (the engine's particle pass has such versions,
 // chosen at run time) or in a build for a CPU that has it (PENDULAR_DEM_NATIVE). A contact is a
 // long chain of dependent operations (a sqrt, three divisions) with little else to overlap it;
-// lanes run two, four or eight chains in the instructions of one. Measured on the bench packing:
-// 29 ns per contact scalar, 20 ns with 2 lanes, 14 ns with 4; 8 lanes save another 2-4 % of the
-// step (the gathers and the memory traffic stay).
+// lanes run two, four or eight chains in the instructions of one (`dem_interleaved lanes`
+// compares the widths).
 //
 // Each lane performs exactly the IEEE operations of the scalar kernels (model.hpp) in the same
 // order, and SIMD sqrt and division are correctly rounded like the scalar ones, so the results

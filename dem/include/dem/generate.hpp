@@ -24,7 +24,7 @@ struct CloudSpec {
 /// Throws std::runtime_error if the cloud is too dense to place.
 Particles generate_cloud(const CloudSpec& spec, Box& box);
 
-/// Thickness of locality_order's slabs, in cells (8 to 32 measure alike at 100k spheres).
+/// Thickness of locality_order's slabs, in cells.
 inline constexpr int kLocalityTileCells = 16;
 
 /// A memory order of spheres for the force pass: order[new index] = old index. Cells `cell` (m,
@@ -32,8 +32,8 @@ inline constexpr int kLocalityTileCells = 16;
 /// thick along x; the slabs come one after the other, each in (z, y, x) cell order, spheres of
 /// one cell in their old order. A sphere is touched as the partner of its neighbours one
 /// z-layer below, then as its own: in (z, y, x) order over the whole box the pass streams a
-/// whole layer of the box in between, within a slab only the slab's part of it (dem/README.md,
-/// Status, session 6). Throws std::invalid_argument for a bad cell width or position.
+/// whole layer of the box in between, within a slab only the slab's part of it. Throws
+/// std::invalid_argument for a bad cell width or position.
 std::vector<std::uint32_t> locality_order(const std::vector<Vec3>& position, double cell);
 /// locality_order of the spheres' positions with cells one maximum diameter wide (the order a
 /// packing renumbered with Simulation::reorder_particles gets).

@@ -58,10 +58,7 @@ double max_rupture_distance(const tables::Interpolator& table, const CapillarySp
 /// none (tested).
 std::int64_t table_files_opened();
 
-/// True when dem was built with bridgegen (table generation and exact solves available).
-bool have_bridgegen();
-
-/// Fills q of every sample by an exact Laplace-Young solve (bridgegen, ~1-3 ms per bridge,
+/// Fills q of every sample by an exact Laplace-Young solve (bridgegen,
 /// `threads` OpenMP threads, 0 = all). A sample whose exact solve fails (e.g. a bridge just
 /// inside the interpolated rupture gap but beyond the exact one) keeps ok = false. Returns the
 /// number of such samples. Throws std::runtime_error when built without bridgegen.
