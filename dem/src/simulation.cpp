@@ -1,3 +1,8 @@
+// Simulation: construction, the step, and the capillary model. The rest of the class lives by
+// responsibility in neighbours.cpp (neighbour search, interaction index, renumbering),
+// thread_plan.cpp, particle_pass*.cpp (the particle pass, one file per instruction set) and
+// walls.cpp (walls, servo, damping).
+
 #include "dem/simulation.hpp"
 
 #include <algorithm>
