@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <utility>
@@ -98,9 +99,10 @@ void Simulation::rebuild_neighbours_() {
               buf.push_back(d2 < contact_reach * contact_reach ? j : j | kOnlyIfBridged);
             }
           }
-      std::sort(buf.begin() + begin, buf.end(), [](std::uint32_t a, std::uint32_t b) {
-        return (a & ~kOnlyIfBridged) < (b & ~kOnlyIfBridged);
-      });
+      std::sort(buf.begin() + static_cast<std::ptrdiff_t>(begin), buf.end(),
+                [](std::uint32_t a, std::uint32_t b) {
+                  return (a & ~kOnlyIfBridged) < (b & ~kOnlyIfBridged);
+                });
       buf.push_back(0xffffffffu);  // end-of-particle marker
     }
   }
