@@ -1,12 +1,16 @@
 # dem: the DEM engine (issue 4) with capillary bridges (issue 5). See dem/README.md.
 find_package(tomlplusplus REQUIRED)
+# xxHash (Debian's libxxhash-dev): the checksum that seals state files and checkpoints.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET GLOBAL libxxhash)
 
 # Engine: particles, walls, contact law, capillary bridges, neighbour search, integration,
 # measurements. Bridges are looked up in tables:: interpolators.
-add_library(dem_engine STATIC src/simulation.cpp src/measure.cpp src/capillary_measure.cpp
-  src/generate.cpp)
+add_library(dem_engine STATIC src/simulation.cpp src/state_io.cpp src/binary_io.cpp
+  src/measure.cpp src/capillary_measure.cpp src/generate.cpp)
 target_include_directories(dem_engine PUBLIC include)
-target_link_libraries(dem_engine PUBLIC tables OpenMP::OpenMP_CXX PRIVATE pendular_options)
+target_link_libraries(dem_engine PUBLIC tables OpenMP::OpenMP_CXX PRIVATE pendular_options
+  fmt::fmt PkgConfig::XXHASH)
 # sqrt as one instruction (no errno branch); results are unchanged (IEEE sqrt is exact-rounded).
 # No implicit a*b + c fusion, whatever the target (the particle pass also has an AVX2 version):
 # the lane kernels must do the scalar kernels' roundings. Public, so that the tests and the
@@ -27,7 +31,8 @@ endif()
 # Scenes, protocols and outputs on top of the engine. Table generation and exact bridge solves
 # come from bridgegen when it is built (PENDULAR_WITH_BRIDGEGEN); without it a wet scene needs
 # an existing table file.
-add_library(dem_app STATIC src/scene.cpp src/protocol.cpp src/output.cpp src/wet.cpp)
+add_library(dem_app STATIC src/scene.cpp src/protocol.cpp src/output.cpp src/wet.cpp
+  src/output_file.cpp src/output_lock.cpp src/memory_check.cpp)
 target_include_directories(dem_app PUBLIC include)
 target_link_libraries(dem_app PUBLIC dem_engine PRIVATE tomlplusplus::tomlplusplus fmt::fmt
   pendular_version pendular_options OpenMP::OpenMP_CXX)

@@ -44,6 +44,9 @@ int main(int argc, char** argv) {
                   "stop after this many steps of this run, writing a checkpoint")
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000000000}));
   run->add_flag("-q,--quiet", quiet, "no progress lines");
+  bool ignore_memory_check = false;
+  run->add_flag("--ignore-memory-check", ignore_memory_check,
+                "run even when the scene's memory estimate exceeds the available memory");
 
   auto* check = app.add_subcommand("check", "validate a scene file and print its stages");
   check->add_option("SCENE", scene_path, "scene file (TOML)")->required();
@@ -67,6 +70,9 @@ int main(int argc, char** argv) {
           ->check(CLI::Range(0, 100000000));
   tables_cmd->add_option("-j,--threads", opt.threads, "threads (generation and --check)")
       ->check(CLI::Range(0, 1024));
+  tables_cmd->add_flag("--ignore-memory-check", ignore_memory_check,
+                       "build the scene's sample even when its memory estimate exceeds the "
+                       "available memory");
   std::string accuracy_report;
   tables_cmd
       ->add_option("--report", accuracy_report,
@@ -103,7 +109,7 @@ int main(int argc, char** argv) {
         return 2;
       }
       if (opt.threads >= 0) scene.capillary.generate_threads = opt.threads;
-      const dem::Simulation sim = dem::make_simulation(scene);
+      const dem::Simulation sim = dem::make_simulation(scene, "", !ignore_memory_check);
       const auto [r_min, r_max] = dem::radius_range(sim.particles());
       const dem::CapillarySetup wet =
           dem::setup_capillarity(scene.capillary, r_min, r_max, output, true);
@@ -146,6 +152,7 @@ int main(int argc, char** argv) {
   }
   opt.output_dir = output;
   opt.progress = !quiet;
+  opt.check_memory = !ignore_memory_check;
   try {
     const std::size_t n_stages = scene.stages.size();
     dem::Runner runner(std::move(scene), opt);

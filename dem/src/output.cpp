@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -150,40 +151,85 @@ std::vector<std::string> split_csv(const std::string& line) {
 }
 }  // namespace
 
+std::string SeriesWriter::header_() const {
+  std::string h;
+  for (std::size_t k = 0; k < columns_.size(); ++k) h += (k ? "," : "") + columns_[k].name;
+  return h + '\n';
+}
+
+std::vector<std::string> SeriesWriter::convert_rows_(std::istream& in, const std::string& header,
+                                                     std::int64_t keep_until_step,
+                                                     std::uint64_t max_rows) {
+  // The kept rows are rewritten in this writer's columns, found by name in the old header, so
+  // that a restart by a version with other columns keeps a consistent file: a column the old
+  // file lacks is nan in its rows.
+  const std::vector<std::string> old_names = split_csv(header);
+  std::vector<int> from;  // per column: its index in the old rows, or -1
+  for (const SeriesColumn& c : columns_) {
+    const auto it = std::find(old_names.begin(), old_names.end(), c.name);
+    from.push_back(it == old_names.end() ? -1 : static_cast<int>(it - old_names.begin()));
+  }
+  std::vector<std::string> kept;
+  std::string line;
+  while (kept.size() < max_rows && std::getline(in, line)) {
+    const double step = std::strtod(line.c_str(), nullptr);
+    if (keep_until_step >= 0 && !(step <= static_cast<double>(keep_until_step))) continue;
+    const std::vector<std::string> values = split_csv(line);
+    std::string row;
+    for (std::size_t k = 0; k < columns_.size(); ++k) {
+      if (k) row += ',';
+      const int i = from[k];
+      row += i >= 0 && static_cast<std::size_t>(i) < values.size() ? values[i] : "nan";
+    }
+    kept.push_back(std::move(row));
+  }
+  return kept;
+}
+
+void SeriesWriter::create_(const std::filesystem::path& path,
+                           const std::vector<std::string>& kept) {
+  out_ = OutputFile::create(path);
+  std::ostream& os = out_->stream();
+  os << header_();
+  for (const auto& l : kept) os << l << '\n';
+  rows_ = kept.size();
+  out_->check();
+}
+
 void SeriesWriter::open(const std::filesystem::path& path, std::int64_t keep_until_step) {
   std::vector<std::string> kept;
   if (keep_until_step >= 0) {
     std::ifstream in(path);
-    std::string line;
-    // The kept rows are rewritten in this writer's columns, found by name in the old header, so
-    // that a restart by a version with other columns (a checkpoint from an older dem) keeps a
-    // consistent file: a column the old file lacks is nan in its rows.
-    std::vector<int> from;  // per column: its index in the old rows, or -1
-    if (std::getline(in, line)) {
-      const std::vector<std::string> old_names = split_csv(line);
-      for (const SeriesColumn& c : columns_) {
-        const auto it = std::find(old_names.begin(), old_names.end(), c.name);
-        from.push_back(it == old_names.end() ? -1 : static_cast<int>(it - old_names.begin()));
-      }
-    }
-    while (std::getline(in, line)) {
-      const double step = std::strtod(line.c_str(), nullptr);
-      if (!(step <= static_cast<double>(keep_until_step))) continue;
-      const std::vector<std::string> values = split_csv(line);
-      std::string row;
-      for (std::size_t k = 0; k < columns_.size(); ++k) {
-        if (k) row += ',';
-        const int i = from[k];
-        row += i >= 0 && static_cast<std::size_t>(i) < values.size() ? values[i] : "nan";
-      }
-      kept.push_back(std::move(row));
-    }
+    std::string header;
+    if (std::getline(in, header))
+      kept = convert_rows_(in, header, keep_until_step, std::numeric_limits<std::uint64_t>::max());
   }
-  out_.open(path, std::ios::trunc);
-  if (!out_) throw std::runtime_error("cannot write " + path.string());
-  for (std::size_t k = 0; k < columns_.size(); ++k) out_ << (k ? "," : "") << columns_[k].name;
-  out_ << '\n';
-  for (const auto& l : kept) out_ << l << '\n';
+  create_(path, kept);
+}
+
+void SeriesWriter::resume(const std::filesystem::path& path, std::uint64_t bytes,
+                          std::uint64_t rows) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot restart: cannot open the series file " + path.string());
+  std::string kept(bytes, '\0');
+  in.read(kept.data(), static_cast<std::streamsize>(bytes));
+  const auto lines = static_cast<std::uint64_t>(std::count(kept.begin(), kept.end(), '\n'));
+  if (!in || lines != rows + 1 || kept.back() != '\n')
+    throw std::runtime_error(fmt::format(
+        "cannot restart: the series file {} does not begin with the {} bytes ({} rows) its "
+        "checkpoint records: it was shortened or replaced since",
+        path.string(), bytes, rows));
+  in.close();
+  const std::string header = header_();
+  if (kept.compare(0, header.size(), header) == 0) {
+    out_ = OutputFile::resume(path, bytes);
+    rows_ = rows;
+    return;
+  }
+  std::istringstream old(kept);
+  std::string old_header;
+  std::getline(old, old_header);
+  create_(path, convert_rows_(old, old_header, -1, rows));
 }
 
 void SeriesWriter::write(const SeriesContext& ctx) {
@@ -194,7 +240,10 @@ void SeriesWriter::write(const SeriesContext& ctx) {
     // Shortest round-trip form; NaN (undefined λ) is written as nan.
     row += std::isnan(v) ? std::string("nan") : fmt::format("{}", v);
   }
-  out_ << row << '\n';
+  row += '\n';
+  out_->stream() << row;
+  ++rows_;
+  out_->check();  // a full disk stops the run at the row that did not fit
 }
 
 namespace {
@@ -215,99 +264,100 @@ void write_particles_vtu(const std::filesystem::path& path, const Simulation& si
       ++contacts[in.first[k]];
       ++contacts[in.second[k]];
     }
-  std::ofstream os(path);
-  if (!os) throw std::runtime_error("cannot write " + path.string());
-  const std::size_t n = pa.size();
-  os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
-        "byte_order=\"LittleEndian\">\n  <UnstructuredGrid>\n    <Piece NumberOfPoints=\""
-     << n << "\" NumberOfCells=\"0\">\n      <Points>\n";
-  auto vec = [&](const std::vector<Vec3>& v) {
-    return [&os, &v] {
-      for (const Vec3& a : v) os << fmt::format("{:.9g} {:.9g} {:.9g}\n", a.x, a.y, a.z);
+  write_file_atomically(path, [&](std::ostream& os) {
+    const std::size_t n = pa.size();
+    os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
+          "byte_order=\"LittleEndian\">\n  <UnstructuredGrid>\n    <Piece NumberOfPoints=\""
+       << n << "\" NumberOfCells=\"0\">\n      <Points>\n";
+    auto vec = [&](const std::vector<Vec3>& v) {
+      return [&os, &v] {
+        for (const Vec3& a : v) os << fmt::format("{:.9g} {:.9g} {:.9g}\n", a.x, a.y, a.z);
+      };
     };
-  };
-  data_array(os, "position", 3, vec(pa.position));
-  os << "      </Points>\n      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
-  data_array(os, "radius", 1, [&] {
-    for (double r : pa.radius) os << fmt::format("{:.9g}\n", r);
+    data_array(os, "position", 3, vec(pa.position));
+    os << "      </Points>\n      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
+    data_array(os, "radius", 1, [&] {
+      for (double r : pa.radius) os << fmt::format("{:.9g}\n", r);
+    });
+    data_array(os, "velocity", 3, vec(pa.velocity));
+    data_array(os, "angular_velocity", 3, vec(pa.angular_velocity));
+    data_array(os, "force", 3, vec(pa.force));
+    data_array(os, "contacts", 1, [&] {
+      for (int c : contacts) os << c << '\n';
+    });
+    os << "      </PointData>\n      <Cells>\n"
+          "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\"></DataArray>\n"
+          "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\"></DataArray>\n"
+          "        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\"></DataArray>\n"
+          "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
   });
-  data_array(os, "velocity", 3, vec(pa.velocity));
-  data_array(os, "angular_velocity", 3, vec(pa.angular_velocity));
-  data_array(os, "force", 3, vec(pa.force));
-  data_array(os, "contacts", 1, [&] {
-    for (int c : contacts) os << c << '\n';
-  });
-  os << "      </PointData>\n      <Cells>\n"
-        "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\"></DataArray>\n"
-        "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\"></DataArray>\n"
-        "        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\"></DataArray>\n"
-        "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
 }
 
 void write_bridges_vtu(const std::filesystem::path& path, const Simulation& sim,
                        const std::vector<BridgeSample>& bridges) {
   const Particles& pa = sim.particles();
   const Interactions& in = sim.interactions();
-  std::ofstream os(path);
-  if (!os) throw std::runtime_error("cannot write " + path.string());
-  const std::size_t n = pa.size(), nb = bridges.size();
-  os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
-        "byte_order=\"LittleEndian\">\n  <UnstructuredGrid>\n    <Piece NumberOfPoints=\""
-     << n << "\" NumberOfCells=\"" << nb << "\">\n      <Points>\n";
-  data_array(os, "position", 3, [&] {
-    for (const Vec3& a : pa.position) os << fmt::format("{:.9g} {:.9g} {:.9g}\n", a.x, a.y, a.z);
-  });
-  os << "      </Points>\n      <CellData Scalars=\"force\">\n";
-  auto cell = [&](const char* name, auto value) {
-    data_array(os, name, 1, [&] {
-      for (const BridgeSample& b : bridges) os << fmt::format("{:.9g}\n", value(b));
+  write_file_atomically(path, [&](std::ostream& os) {
+    const std::size_t n = pa.size(), nb = bridges.size();
+    os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
+          "byte_order=\"LittleEndian\">\n  <UnstructuredGrid>\n    <Piece NumberOfPoints=\""
+       << n << "\" NumberOfCells=\"" << nb << "\">\n      <Points>\n";
+    data_array(os, "position", 3, [&] {
+      for (const Vec3& a : pa.position) os << fmt::format("{:.9g} {:.9g} {:.9g}\n", a.x, a.y, a.z);
     });
-  };
-  cell("force", [&](const BridgeSample& b) { return in.state[b.pair].bridge_force; });
-  cell("volume",
-       [](const BridgeSample& b) { return b.ok ? b.q.volume * b.r1 * b.r1 * b.r1 : 0.0; });
-  cell("gap", [](const BridgeSample& b) { return b.gap * b.r1; });
-  cell("delta1", [](const BridgeSample& b) { return b.ok ? b.q.delta1 : 0.0; });
-  cell("delta2", [](const BridgeSample& b) { return b.ok ? b.q.delta2 : 0.0; });
-  os << "      </CellData>\n      <Cells>\n"
-        "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-  for (const BridgeSample& b : bridges) os << in.first[b.pair] << ' ' << in.second[b.pair] << '\n';
-  os << "        </DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" "
-        "format=\"ascii\">\n";
-  for (std::size_t k = 0; k < nb; ++k) os << 2 * (k + 1) << '\n';
-  os << "        </DataArray>\n        <DataArray type=\"UInt8\" Name=\"types\" "
-        "format=\"ascii\">\n";
-  for (std::size_t k = 0; k < nb; ++k) os << "3\n";  // VTK_LINE
-  os << "        </DataArray>\n      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n"
-        "</VTKFile>\n";
+    os << "      </Points>\n      <CellData Scalars=\"force\">\n";
+    auto cell = [&](const char* name, auto value) {
+      data_array(os, name, 1, [&] {
+        for (const BridgeSample& b : bridges) os << fmt::format("{:.9g}\n", value(b));
+      });
+    };
+    cell("force", [&](const BridgeSample& b) { return in.state[b.pair].bridge_force; });
+    cell("volume",
+         [](const BridgeSample& b) { return b.ok ? b.q.volume * b.r1 * b.r1 * b.r1 : 0.0; });
+    cell("gap", [](const BridgeSample& b) { return b.gap * b.r1; });
+    cell("delta1", [](const BridgeSample& b) { return b.ok ? b.q.delta1 : 0.0; });
+    cell("delta2", [](const BridgeSample& b) { return b.ok ? b.q.delta2 : 0.0; });
+    os << "      </CellData>\n      <Cells>\n"
+          "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+    for (const BridgeSample& b : bridges)
+      os << in.first[b.pair] << ' ' << in.second[b.pair] << '\n';
+    os << "        </DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" "
+          "format=\"ascii\">\n";
+    for (std::size_t k = 0; k < nb; ++k) os << 2 * (k + 1) << '\n';
+    os << "        </DataArray>\n        <DataArray type=\"UInt8\" Name=\"types\" "
+          "format=\"ascii\">\n";
+    for (std::size_t k = 0; k < nb; ++k) os << "3\n";  // VTK_LINE
+    os << "        </DataArray>\n      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n"
+          "</VTKFile>\n";
+  });
 }
 
 void write_box_vtu(const std::filesystem::path& path, const Box& box) {
-  std::ofstream os(path);
-  if (!os) throw std::runtime_error("cannot write " + path.string());
-  const double x0 = box.walls[0].position, x1 = box.walls[1].position;
-  const double y0 = box.walls[2].position, y1 = box.walls[3].position;
-  const double z0 = box.walls[4].position, z1 = box.walls[5].position;
-  os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
-        "byte_order=\"LittleEndian\">\n  <UnstructuredGrid>\n    <Piece NumberOfPoints=\"8\" "
-        "NumberOfCells=\"1\">\n      <Points>\n        <DataArray type=\"Float64\" "
-        "NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (const auto& [x, y, z] :
-       {std::array{x0, y0, z0}, std::array{x1, y0, z0}, std::array{x1, y1, z0},
-        std::array{x0, y1, z0}, std::array{x0, y0, z1}, std::array{x1, y0, z1},
-        std::array{x1, y1, z1}, std::array{x0, y1, z1}})
-    os << fmt::format("{:.9g} {:.9g} {:.9g}\n", x, y, z);
-  os << "        </DataArray>\n      </Points>\n      <CellData>\n"
-        "        <DataArray type=\"Float64\" Name=\"wall_stress\" NumberOfComponents=\"3\" "
-        "format=\"ascii\">\n"
-     << fmt::format("{:.9g} {:.9g} {:.9g}\n", box.wall_stress(0), box.wall_stress(1),
-                    box.wall_stress(2))
-     << "        </DataArray>\n      </CellData>\n      <Cells>\n"
-        "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">0 1 2 3 4 5 6 "
-        "7</DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" "
-        "format=\"ascii\">8</DataArray>\n        <DataArray type=\"UInt8\" Name=\"types\" "
-        "format=\"ascii\">12</DataArray>\n      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n"
-        "</VTKFile>\n";
+  write_file_atomically(path, [&](std::ostream& os) {
+    const double x0 = box.walls[0].position, x1 = box.walls[1].position;
+    const double y0 = box.walls[2].position, y1 = box.walls[3].position;
+    const double z0 = box.walls[4].position, z1 = box.walls[5].position;
+    os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
+          "byte_order=\"LittleEndian\">\n  <UnstructuredGrid>\n    <Piece NumberOfPoints=\"8\" "
+          "NumberOfCells=\"1\">\n      <Points>\n        <DataArray type=\"Float64\" "
+          "NumberOfComponents=\"3\" format=\"ascii\">\n";
+    for (const auto& [x, y, z] :
+         {std::array{x0, y0, z0}, std::array{x1, y0, z0}, std::array{x1, y1, z0},
+          std::array{x0, y1, z0}, std::array{x0, y0, z1}, std::array{x1, y0, z1},
+          std::array{x1, y1, z1}, std::array{x0, y1, z1}})
+      os << fmt::format("{:.9g} {:.9g} {:.9g}\n", x, y, z);
+    os << "        </DataArray>\n      </Points>\n      <CellData>\n"
+          "        <DataArray type=\"Float64\" Name=\"wall_stress\" NumberOfComponents=\"3\" "
+          "format=\"ascii\">\n"
+       << fmt::format("{:.9g} {:.9g} {:.9g}\n", box.wall_stress(0), box.wall_stress(1),
+                      box.wall_stress(2))
+       << "        </DataArray>\n      </CellData>\n      <Cells>\n"
+          "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">0 1 2 3 4 5 6 "
+          "7</DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" "
+          "format=\"ascii\">8</DataArray>\n        <DataArray type=\"UInt8\" Name=\"types\" "
+          "format=\"ascii\">12</DataArray>\n      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n"
+          "</VTKFile>\n";
+  });
 }
 
 std::string snapshot_name(std::int64_t index, bool box) {
@@ -321,19 +371,20 @@ std::string bridges_snapshot_name(std::int64_t index) {
 
 void write_pvd(const std::filesystem::path& path, const std::vector<SnapshotEntry>& entries,
                bool bridges) {
-  std::ofstream os(path);
-  if (!os) throw std::runtime_error("cannot write " + path.string());
-  os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
-  for (const auto& e : entries) {
-    os << fmt::format("    <DataSet timestep=\"{}\" part=\"0\" file=\"{}\"/>\n", e.time,
-                      snapshot_name(e.index, false));
-    os << fmt::format("    <DataSet timestep=\"{}\" part=\"1\" file=\"{}\"/>\n", e.time,
-                      snapshot_name(e.index, true));
-    if (bridges)
-      os << fmt::format("    <DataSet timestep=\"{}\" part=\"2\" file=\"{}\"/>\n", e.time,
-                        bridges_snapshot_name(e.index));
-  }
-  os << "  </Collection>\n</VTKFile>\n";
+  write_file_atomically(path, [&](std::ostream& os) {
+    os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  "
+          "<Collection>\n";
+    for (const auto& e : entries) {
+      os << fmt::format("    <DataSet timestep=\"{}\" part=\"0\" file=\"{}\"/>\n", e.time,
+                        snapshot_name(e.index, false));
+      os << fmt::format("    <DataSet timestep=\"{}\" part=\"1\" file=\"{}\"/>\n", e.time,
+                        snapshot_name(e.index, true));
+      if (bridges)
+        os << fmt::format("    <DataSet timestep=\"{}\" part=\"2\" file=\"{}\"/>\n", e.time,
+                          bridges_snapshot_name(e.index));
+    }
+    os << "  </Collection>\n</VTKFile>\n";
+  });
 }
 
 }  // namespace dem

@@ -10,29 +10,29 @@
 #include <limits>
 #include <numbers>
 
+#include "binary_io.hpp"
 #include "dem/generate.hpp"
 #include "dem/measure.hpp"
+#include "dem/memory_check.hpp"
+#include "dem/output_file.hpp"
+#include "dem/output_lock.hpp"
 
 namespace dem {
+
+using binary::get;
+using binary::put;
 
 namespace {
 double wall_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// Version 1 checkpoints (dry engine) had no capillary fields; version 2 adds them.
+// Version 1 checkpoints (dry engine) had no capillary fields; version 2 adds them; version 3
+// records the series file's length at the checkpoint (a restart cuts the file back to it) and
+// ends with the XXH3-64 digest of all the bytes before it (binary_io.hpp).
 constexpr char kCheckpointMagicV1[8] = {'D', 'E', 'M', 'C', 'H', 'K', 'P', 'T'};
-constexpr char kCheckpointMagic[8] = {'D', 'E', 'M', 'C', 'H', 'K', 'P', '2'};
-
-template <class T>
-void put(std::ostream& os, const T& v) {
-  os.write(reinterpret_cast<const char*>(&v), sizeof(T));
-}
-template <class T>
-void get(std::istream& is, T& v) {
-  is.read(reinterpret_cast<char*>(&v), sizeof(T));
-  if (!is) throw std::runtime_error("checkpoint truncated");
-}
+constexpr char kCheckpointMagicV2[8] = {'D', 'E', 'M', 'C', 'H', 'K', 'P', '2'};
+constexpr char kCheckpointMagic[8] = {'D', 'E', 'M', 'C', 'H', 'K', 'P', '3'};
 
 // Safety factor on the largest interpolated rupture distance: the margin must exceed every
 // pair's D_rupt, and max_rupture_distance() samples the rupture surface (smooth) on a grid.
@@ -56,22 +56,6 @@ Numerics scene_numerics(const Scene& sc, const Particles& pa, const ContactLaw& 
   nu.servo_gain = sc.servo_gain;
   nu.threads = sc.threads;
   return nu;
-}
-
-// Writes a binary file through `write(os)` to path.tmp, then renames it into place: a run
-// killed while it writes leaves no truncated file behind (campaign scripts take a state file
-// as "done", a restart trusts its checkpoint).
-template <class Write>
-void write_file_atomically(const std::filesystem::path& path, Write write) {
-  const auto tmp = path.string() + ".tmp";
-  {
-    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
-    if (!os) throw std::runtime_error("cannot write " + tmp);
-    write(os);
-    os.flush();
-    if (!os) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
 }
 
 void write_state_file(const std::filesystem::path& path, const Simulation& sim) {
@@ -112,11 +96,27 @@ Simulation load_named(std::istream& in, const std::string& path) {
 }
 }  // namespace
 
-Simulation make_simulation(const Scene& scene, const std::string& state_override) {
+Simulation make_simulation(const Scene& scene, const std::string& state_override,
+                           bool check_memory_first) {
   const std::string state = state_override.empty() ? scene.state_file : state_override;
+  // Pairs are listed up to the skin plus the margin (fractions of D_min); the estimate counts
+  // them in mean diameters. A wet run's margin, known once its table is open, is checked again.
+  const double d_ratio =
+      2.0 * scene.cloud.diameter_min / (scene.cloud.diameter_min + scene.cloud.diameter_max);
+  const double reach = (scene.verlet_skin + scene.interaction_margin) * d_ratio;
   if (!state.empty()) {
     std::ifstream in(state, std::ios::binary);
     if (!in) throw std::runtime_error("cannot open state file " + state);
+    if (check_memory_first) {
+      std::uint64_t spheres = 0;
+      try {
+        spheres = Simulation::peek_sphere_count(in);
+      } catch (const std::exception& e) {
+        throw std::runtime_error("cannot read state file '" + state + "': " + e.what());
+      }
+      check_memory(estimate_memory(spheres, scene.verlet_skin + scene.interaction_margin, false),
+                   "the state " + state);
+    }
     Simulation sim = load_named(in, state);
     // The scene's material applies to the saved packing (masses follow the scene density).
     Particles& pa = sim.mutable_particles();
@@ -128,6 +128,9 @@ Simulation make_simulation(const Scene& scene, const std::string& state_override
     sim.configure(scene.law, scene_numerics(scene, pa, scene.law));
     return sim;
   }
+  if (check_memory_first)
+    check_memory(estimate_memory(scene.cloud.count, reach, false),
+                 fmt::format("the scene's sample of {} spheres", scene.cloud.count));
   Box box;
   Particles pa;
   try {
@@ -140,46 +143,74 @@ Simulation make_simulation(const Scene& scene, const std::string& state_override
   return Simulation(std::move(pa), box, scene.law, nu);
 }
 
+namespace {
+// The protocol state of a checkpoint (every version), after its magic and scene hash.
+void read_protocol(std::istream& in, ProtocolState& proto, bool with_capillary) {
+  get(in, proto.stage);
+  get(in, proto.stage_step);
+  get(in, proto.reference_length);
+  get(in, proto.last_strain);
+  get(in, proto.last_stress);
+  get(in, proto.last_elastic_energy);
+  get(in, proto.last_row_step);
+  std::uint64_t ns = 0;
+  get(in, ns);
+  if (ns > 100000000) throw std::runtime_error("checkpoint corrupt");
+  proto.snapshots.resize(ns);
+  for (auto& e : proto.snapshots) {
+    get(in, e.time);
+    get(in, e.index);
+  }
+  if (with_capillary) {
+    std::uint8_t on = 0;
+    get(in, on);
+    proto.capillary_on = on != 0;
+    get(in, proto.capillary_origin);
+  }
+}
+}  // namespace
+
+void Runner::read_checkpoint_(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot open checkpoint " + path);
+  try {
+    const std::uint64_t size = binary::remaining_bytes(in);
+    char magic[8];
+    in.read(magic, 8);
+    const bool v3 = in && std::memcmp(magic, kCheckpointMagic, 8) == 0;
+    const bool v2 = in && std::memcmp(magic, kCheckpointMagicV2, 8) == 0;
+    if (!in || (!v3 && !v2 && std::memcmp(magic, kCheckpointMagicV1, 8) != 0))
+      throw std::runtime_error("not a dem checkpoint");
+    if (v3) {
+      in.seekg(0);
+      binary::verify_seal(in, size);
+      in.seekg(8);
+    }
+    std::uint64_t hash = 0;
+    get(in, hash);
+    if (hash != scene_hash_) throw std::runtime_error("it was written by a different scene file");
+    read_protocol(in, proto_, v3 || v2);
+    if (v3) {
+      get(in, restart_series_bytes_);
+      get(in, restart_series_rows_);
+    }
+    const auto state_bytes =
+        size - static_cast<std::uint64_t>(in.tellg()) - (v3 ? sizeof(std::uint64_t) : 0);
+    sim_ = Simulation::load(in, state_bytes);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("cannot restart from checkpoint '" + path + "': " + e.what());
+  }
+}
+
 Runner::Runner(Scene scene, RunOptions options)
     : scene_(std::move(scene)), opt_(std::move(options)), series_(default_series_columns()) {
   scene_hash_ = fnv1a(scene_.text);
+  // Before anything is written there (a wet scene may generate its table into it).
+  if (opt_.write_files) lock_ = std::make_unique<OutputLock>(opt_.output_dir);
   if (!opt_.restart_file.empty()) {
-    std::ifstream in(opt_.restart_file, std::ios::binary);
-    if (!in) throw std::runtime_error("cannot open checkpoint " + opt_.restart_file);
-    char magic[8];
-    in.read(magic, 8);
-    const bool v2 = in && std::memcmp(magic, kCheckpointMagic, 8) == 0;
-    if (!in || (!v2 && std::memcmp(magic, kCheckpointMagicV1, 8) != 0))
-      throw std::runtime_error(opt_.restart_file + " is not a dem checkpoint");
-    std::uint64_t hash = 0;
-    get(in, hash);
-    if (hash != scene_hash_)
-      throw std::runtime_error("checkpoint " + opt_.restart_file +
-                               " was written by a different scene file");
-    get(in, proto_.stage);
-    get(in, proto_.stage_step);
-    get(in, proto_.reference_length);
-    get(in, proto_.last_strain);
-    get(in, proto_.last_stress);
-    get(in, proto_.last_elastic_energy);
-    get(in, proto_.last_row_step);
-    std::uint64_t ns = 0;
-    get(in, ns);
-    if (ns > 100000000) throw std::runtime_error("checkpoint corrupt");
-    proto_.snapshots.resize(ns);
-    for (auto& e : proto_.snapshots) {
-      get(in, e.time);
-      get(in, e.index);
-    }
-    if (v2) {
-      std::uint8_t on = 0;
-      get(in, on);
-      proto_.capillary_on = on != 0;
-      get(in, proto_.capillary_origin);
-    }
-    sim_ = load_named(in, opt_.restart_file);
+    read_checkpoint_(opt_.restart_file);
   } else {
-    sim_ = make_simulation(scene_, opt_.from_state);
+    sim_ = make_simulation(scene_, opt_.from_state, opt_.check_memory);
     sim_.reset_capillary_counters();  // a run from a saved state counts its own events
     for (int a = 0; a < 3; ++a) proto_.reference_length[a] = sim_.box().length(a);
   }
@@ -194,6 +225,14 @@ Runner::Runner(Scene scene, RunOptions options)
       nu.interaction_margin =
           std::max(nu.interaction_margin, kRuptureMarginFactor * wet_.rupture_distance_max);
       sim_.configure(sim_.law(), nu);
+      if (opt_.check_memory) {
+        // The lists are made on the first step: the wet margin lists more pairs.
+        const double d_mean = r_min + r_max;
+        check_memory(estimate_memory(sim_.particles().size(),
+                                     (nu.verlet_skin + nu.interaction_margin) / d_mean, true,
+                                     wet_.table->memory_bytes()),
+                     fmt::format("the wet scene's {} spheres", sim_.particles().size()));
+      }
       if (scene_.capillary_on_at(0)) {
         proto_.capillary_on = true;
         proto_.capillary_origin = sim_.time();
@@ -212,13 +251,26 @@ Runner::Runner(Scene scene, RunOptions options)
     std::filesystem::create_directories(opt_.output_dir / output_files::kSnapshots);
     if (scene_.capillary.enabled)
       for (SeriesColumn& c : capillary_series_columns()) series_.add_column(std::move(c));
-    series_.open(opt_.output_dir / output_files::kSeries,
-                 opt_.restart_file.empty() ? -1 : sim_.step_count());
+    const auto series_path = opt_.output_dir / output_files::kSeries;
+    if (opt_.restart_file.empty()) {
+      series_.open(series_path, -1);
+    } else if (restart_series_bytes_ > 0) {
+      series_.resume(series_path, restart_series_bytes_, restart_series_rows_);
+    } else {
+      series_.open(series_path, sim_.step_count());  // an older checkpoint: rows by step
+    }
   }
 }
 
-void Runner::save_checkpoint(const std::filesystem::path& path) const {
-  write_file_atomically(path, [&](std::ostream& os) {
+Runner::~Runner() = default;
+
+void Runner::save_checkpoint(const std::filesystem::path& path) {
+  // The series and the snapshots so far are on the disk before the checkpoint that counts
+  // them (snapshots are synced as they are written); a restart cuts the series back to here.
+  if (opt_.write_files) series_.sync();
+  write_file_atomically(path, [&](std::ostream& target) {
+    binary::SealingStream sealed(target);
+    std::ostream& os = sealed.stream();
     os.write(kCheckpointMagic, 8);
     put(os, scene_hash_);
     put(os, proto_.stage);
@@ -235,7 +287,10 @@ void Runner::save_checkpoint(const std::filesystem::path& path) const {
     }
     put<std::uint8_t>(os, proto_.capillary_on ? 1 : 0);
     put(os, proto_.capillary_origin);
+    put<std::uint64_t>(os, opt_.write_files ? series_.bytes() : 0);
+    put<std::uint64_t>(os, opt_.write_files ? series_.rows() : 0);
     sim_.save(os);
+    sealed.seal();
   });
 }
 
@@ -528,7 +583,7 @@ bool Runner::run() {
           ((scene_.checkpoint_every > 0 && step % scene_.checkpoint_every == 0) || stop))
         save_checkpoint(opt_.output_dir / output_files::kCheckpoint);
       if (stop) {
-        if (opt_.write_files) series_.flush();
+        if (opt_.write_files) series_.close();
         return false;
       }
       progress_(s, false);
@@ -536,7 +591,7 @@ bool Runner::run() {
     }
   }
   if (opt_.write_files) {
-    series_.flush();
+    series_.close();
     write_state_file(opt_.output_dir / output_files::kFinalState, sim_);
   }
   return all_met;

@@ -2,7 +2,8 @@
 # minute on two cores (small packings only; slow physics checks live in scripts/dem_*).
 function(pendular_dem_test name)
   add_executable(${name} ${name}.cpp test_util.hpp)
-  target_link_libraries(${name} PRIVATE ${ARGN} pendular_options GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${ARGN} pendular_options PkgConfig::XXHASH
+    GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE DEM_SCENE_DIR="${PROJECT_SOURCE_DIR}/dem/scenes"
     DEM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}" DEM_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixture"
     DEM_WET_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixture_wet")
@@ -16,6 +17,15 @@ gtest_discover_tests(dem_contact_law_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem.
 pendular_dem_test(dem_engine_test dem_engine)
 gtest_discover_tests(dem_engine_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem."
   PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+
+# State files, checked output files, the output-directory lock and the memory estimate.
+pendular_dem_test(dem_state_io_test dem_engine)
+gtest_discover_tests(dem_state_io_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem."
+  PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE LABELS reliability)
+pendular_dem_test(dem_output_file_test dem_app)
+gtest_discover_tests(dem_output_file_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem."
+  PROPERTIES FIXTURES_REQUIRED dem_small_packing ENVIRONMENT OMP_WAIT_POLICY=PASSIVE
+  LABELS reliability)
 
 # The protocol tests share one small packing, prepared once per CTest run through the CLI.
 add_test(NAME dem.prepare_small_packing
@@ -57,3 +67,29 @@ add_test(NAME dem.campaign_script
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.sh
     ${PROJECT_SOURCE_DIR}/scripts/dem_paper_campaign.sh
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# Reliability of runs (docs/reliability.md): kills and restarts, two runs into one output
+# directory, full disks (tmpfs mounts where permitted, /dev/full per stream), corrupt state and
+# checkpoint files, a scene too large for the memory. A few seconds each.
+set(reliability ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.py)
+function(pendular_reliability_test name)
+  add_test(NAME dem.reliability_${name} COMMAND python3 ${reliability} $<TARGET_FILE:dem> ${ARGN}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(dem.reliability_${name} PROPERTIES LABELS reliability
+    ENVIRONMENT OMP_WAIT_POLICY=PASSIVE SKIP_RETURN_CODE 77)
+endfunction()
+pendular_reliability_test(kill_restart_dry kill-restart ${CMAKE_CURRENT_SOURCE_DIR}/small_packing.toml
+  8 2000 5000)
+pendular_reliability_test(concurrent_output concurrent ${CMAKE_CURRENT_SOURCE_DIR}/small_packing.toml)
+pendular_reliability_test(full_disk_tmpfs full-disk-tmpfs
+  ${CMAKE_CURRENT_SOURCE_DIR}/small_packing.toml)
+pendular_reliability_test(full_disk_streams full-disk-streams)
+pendular_reliability_test(corrupt_files corrupt-files ${CMAKE_CURRENT_BINARY_DIR}/fixture/prep.state)
+set_tests_properties(dem.reliability_corrupt_files PROPERTIES FIXTURES_REQUIRED dem_small_packing)
+pendular_reliability_test(memory memory)
+if(TARGET bridgegen_core)
+  pendular_reliability_test(kill_restart_wet kill-restart ${CMAKE_CURRENT_SOURCE_DIR}/small_wet.toml
+    8 200 500)
+  set_tests_properties(dem.reliability_kill_restart_wet PROPERTIES
+    FIXTURES_REQUIRED "dem_small_packing;dem_wet_packing")
+endif()

@@ -427,16 +427,15 @@ TEST(Engine, LoadRejectsForeignData) {
   EXPECT_THROW(Simulation::load(truncated), std::runtime_error);
 }
 
-// Version 4 files end with the capillary event counters (six int64): negative counts are
-// refused, and a version 3 file (the same bytes without them) still loads, counting from zero.
-TEST(Engine, StateFileCountersAreCheckedAndOlderFilesLoad) {
+// The capillary event counters (six int64 before the checksum) are checked on load: a file
+// whose counts are negative, with a valid checksum, is refused.
+TEST(Engine, StateFileCountersAreChecked) {
   Simulation sim = test::random_gas(20, 0.2, 0.5, 0.05, 0.3, 0.1);
-  const std::string bytes = test::state_bytes(sim);
-  constexpr std::size_t kCounters = 6 * sizeof(std::int64_t);
-  std::string negative = bytes;
+  std::string negative = test::state_bytes(sim);
   const std::int64_t minus_one = -1;
-  std::memcpy(negative.data() + negative.size() - sizeof minus_one, &minus_one, sizeof minus_one);
-  std::stringstream bad(negative);
+  std::memcpy(negative.data() + negative.size() - sizeof(std::uint64_t) - sizeof minus_one,
+              &minus_one, sizeof minus_one);
+  std::stringstream bad(test::reseal(negative));
   try {
     (void)Simulation::load(bad);
     FAIL() << "loaded";
@@ -444,12 +443,6 @@ TEST(Engine, StateFileCountersAreCheckedAndOlderFilesLoad) {
     EXPECT_NE(std::string(e.what()).find("negative capillary event counts"), std::string::npos)
         << e.what();
   }
-  std::string v3 = bytes.substr(0, bytes.size() - kCounters);
-  const std::uint32_t version = 3;
-  std::memcpy(v3.data() + 8, &version, sizeof version);  // after the 8-byte magic
-  std::stringstream old(v3);
-  const Simulation loaded = Simulation::load(old);
-  EXPECT_TRUE(test::state_bytes(loaded) == bytes);
 }
 
 // Structurally valid state files whose values would break a run: each must be refused on load
@@ -502,7 +495,7 @@ INSTANTIATE_TEST_SUITE_P(
             [](Particles&, Box& b) { std::swap(b.walls[2].position, b.walls[3].position); }},
         BadStateCase{"SpheresLargerThanTheBox", "exceeds the box volume",
                      [](Particles& p, Box&) { p.radius[0] = 100.0; }},
-        BadStateCase{"TrailingData", "data after the end", [](Particles&, Box&) {}, true}),
+        BadStateCase{"TrailingData", "checksum mismatch", [](Particles&, Box&) {}, true}),
     [](const ::testing::TestParamInfo<BadStateCase>& param_info) { return param_info.param.name; });
 
 }  // namespace

@@ -2,6 +2,7 @@
 // Small fixtures shared by the dem tests.
 
 #include <unistd.h>
+#include <xxhash.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -75,6 +76,14 @@ inline std::string state_bytes(const Simulation& sim) {
   std::ostringstream os;
   sim.save(os);
   return os.str();
+}
+
+/// A sealed file (state or checkpoint) with its last 8 bytes replaced by the XXH3-64 digest of
+/// the ones before: edited bytes that pass the checksum, to reach the checks behind it.
+inline std::string reseal(std::string bytes) {
+  const std::uint64_t d = XXH3_64bits(bytes.data(), bytes.size() - sizeof d);
+  std::memcpy(bytes.data() + bytes.size() - sizeof d, &d, sizeof d);
+  return bytes;
 }
 
 /// Bitwise equality of the dynamic state (positions, velocities, spins).

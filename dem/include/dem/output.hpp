@@ -4,13 +4,14 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "dem/capillary_measure.hpp"
 #include "dem/measure.hpp"
+#include "dem/output_file.hpp"
 #include "dem/simulation.hpp"
 
 namespace dem {
@@ -38,21 +39,41 @@ std::vector<SeriesColumn> default_series_columns();
 std::vector<SeriesColumn> capillary_series_columns();
 
 /// CSV writer: header line of column names, then one row per call, full double precision.
+/// Every write is checked: a failure throws FileError naming the file and the OS error.
 class SeriesWriter {
  public:
   SeriesWriter(std::vector<SeriesColumn> columns) : columns_(std::move(columns)) {}
   void add_column(SeriesColumn column) { columns_.push_back(std::move(column)); }
   const std::vector<SeriesColumn>& columns() const { return columns_; }
-  /// Opens `path`; with keep_until_step >= 0, keeps the rows with step <= it (restart),
-  /// rewritten in these columns (matched by name; nan where the old file lacks one), and
-  /// appends after them, otherwise starts a new file.
+  /// Opens `path`; with keep_until_step >= 0, keeps the rows with step <= it (a restart from a
+  /// checkpoint that records no series length), rewritten in these columns (matched by name;
+  /// nan where the old file lacks one), and appends after them, otherwise starts a new file.
   void open(const std::filesystem::path& path, std::int64_t keep_until_step);
+  /// Restart: keeps the first `bytes` bytes of `path` (its header and `rows` rows, as a
+  /// checkpoint recorded them) and appends after them; whatever follows (rows written after
+  /// the checkpoint, a row cut by a kill) is dropped. A file with other columns (written by
+  /// another dem version) has the kept rows rewritten in these columns, as open() does. Throws
+  /// std::runtime_error if the file is shorter or its first `bytes` do not hold `rows` rows.
+  void resume(const std::filesystem::path& path, std::uint64_t bytes, std::uint64_t rows);
   void write(const SeriesContext& ctx);
-  void flush() { out_.flush(); }
+  void flush() { out_->flush(); }
+  /// flush() and fsync: the rows so far are on the disk (before a checkpoint records them).
+  void sync() { out_->sync(); }
+  /// Completes the file (flush and close, checked).
+  void close() { out_->close(); }
+  std::uint64_t bytes() const { return out_->size(); }  ///< file length once flushed
+  std::uint64_t rows() const { return rows_; }          ///< data rows (the header excluded)
 
  private:
+  std::string header_() const;
+  void create_(const std::filesystem::path& path, const std::vector<std::string>& kept);
+  /// The data rows of `in` (after its header line) rewritten in these columns.
+  std::vector<std::string> convert_rows_(std::istream& in, const std::string& header,
+                                         std::int64_t keep_until_step, std::uint64_t max_rows);
+
   std::vector<SeriesColumn> columns_;
-  std::ofstream out_;
+  std::unique_ptr<OutputFile> out_;
+  std::uint64_t rows_ = 0;
 };
 
 /// Particles as VTU points: radius, velocity, angular velocity, force, contact count.

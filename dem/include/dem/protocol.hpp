@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,8 @@ struct RunOptions {
   bool write_files = true;             ///< series, snapshots, final state (off in some tests)
   std::int64_t stop_after_steps = -1;  ///< >= 0: stop after this many steps of this run,
                                        ///< writing a checkpoint
+  bool check_memory = true;            ///< refuse a scene whose estimate exceeds the available
+                                       ///< memory (memory_check.hpp)
 };
 
 /// Protocol position and bookkeeping; saved in checkpoints so a restart is bit-identical.
@@ -41,23 +44,38 @@ struct ProtocolState {
 
 /// Builds the initial simulation of a scene (generated cloud or saved state), dry: bridges of
 /// a saved state are kept in its pair states until the Runner switches capillarity on or
-/// clears them. Throws SceneError / std::runtime_error.
-Simulation make_simulation(const Scene& scene, const std::string& state_override = "");
+/// clears them. With `check_memory_first`, a sample (or saved state) whose memory estimate
+/// exceeds the available memory is refused (MemoryError) before anything is allocated.
+/// Throws SceneError / std::runtime_error.
+Simulation make_simulation(const Scene& scene, const std::string& state_override = "",
+                           bool check_memory_first = true);
 
 /// Smallest and largest sphere radius (m).
 std::pair<double, double> radius_range(const Particles& particles);
 
+class OutputLock;
+
+/// Writes into options.output_dir, which it holds locked for its lifetime (output_lock.hpp):
+/// the series (series.csv), snapshots, checkpoints and the final state. Every write is checked
+/// (a failure throws FileError naming the file and the OS error); whole files are written
+/// atomically. A restart from a checkpoint cuts the series back to the length the checkpoint
+/// records and rewrites the snapshots after it, so that every output file of a run killed at
+/// any time and restarted is byte-identical to an uninterrupted run's.
 class Runner {
  public:
+  /// Throws OutputBusyError if another run holds the output directory, MemoryError if the
+  /// scene does not fit in memory (RunOptions::check_memory), SceneError / std::runtime_error.
   Runner(Scene scene, RunOptions options);
+  ~Runner();
   /// Runs all remaining stages. Returns true if every stage met its end criterion.
   bool run();
 
   const Simulation& simulation() const { return sim_; }
   const ProtocolState& protocol() const { return proto_; }
   SeriesWriter& series() { return series_; }
-  /// Checkpoint = protocol state + simulation state.
-  void save_checkpoint(const std::filesystem::path& path) const;
+  /// Checkpoint = protocol state + series length + simulation state, sealed by a checksum;
+  /// written atomically after the series is synced to the disk.
+  void save_checkpoint(const std::filesystem::path& path);
   /// Seconds spent in outputs (series, snapshots, checkpoints).
   double output_seconds() const { return output_seconds_; }
   /// The bridge table of a wet scene; null for a dry scene (which never opens a table).
@@ -76,7 +94,9 @@ class Runner {
   void switch_capillarity_(bool on);
   void update_suction_();
   void update_contact_targets_(const StageSpec& s);
+  void read_checkpoint_(const std::string& path);
 
+  std::unique_ptr<OutputLock> lock_;  // first: taken before, released after every write
   Scene scene_;
   RunOptions opt_;
   Simulation sim_;
@@ -84,6 +104,8 @@ class Runner {
   SeriesWriter series_;
   CapillarySetup wet_;
   std::uint64_t scene_hash_ = 0;
+  std::uint64_t restart_series_bytes_ = 0;  // series length and rows a checkpoint recorded
+  std::uint64_t restart_series_rows_ = 0;
   double output_seconds_ = 0.0;
   double last_progress_ = -1e300;
   double start_seconds_ = 0.0;

@@ -62,8 +62,9 @@ inline constexpr const char* kSnapshots = "snapshots";  ///< directory of the VT
 inline constexpr const char* kSnapshotIndex = "snapshots.pvd";
 inline constexpr const char* kCheckpoint = "checkpoint.state";
 inline constexpr const char* kFinalState = "final.state";
-inline constexpr std::array<const char*, 5> kAll = {kSeries, kSnapshots, kSnapshotIndex,
-                                                    kCheckpoint, kFinalState};
+inline constexpr const char* kLock = "run.lock";  ///< the running dem's PID (output_lock.hpp)
+inline constexpr std::array<const char*, 6> kAll = {kSeries,     kSnapshots,  kSnapshotIndex,
+                                                    kCheckpoint, kFinalState, kLock};
 }  // namespace output_files
 
 /// One point of the suction schedule.

@@ -141,11 +141,21 @@ class Simulation {
   void invalidate_neighbours() { need_rebuild_ = true; }
 
   /// Writes the complete state (particles, walls, lists with history and bridges, counters) in
-  /// a binary form; load() of it continues bit-identically (after set_capillarity() with the
-  /// same table and parameters for a wet state).
+  /// a binary form sealed by a checksum (XXH3-64 of all its bytes); load() of it continues
+  /// bit-identically (after set_capillarity() with the same table and parameters for a wet
+  /// state). Throws std::runtime_error if the stream fails (write_file_atomically names the file
+  /// and the OS error).
   void save(std::ostream& os) const;
-  /// Throws std::runtime_error on a malformed or incompatible stream.
+  /// Reads a state from the stream's position to its end (a seekable stream). The checksum is
+  /// verified before anything is parsed (files of older versions have none and are read
+  /// unchecked), then the values (validate_loaded_values_). Throws std::runtime_error on a
+  /// corrupt, malformed or incompatible stream.
   static Simulation load(std::istream& is);
+  /// Same, for a state that takes the next `size` bytes of the stream (inside a checkpoint).
+  static Simulation load(std::istream& is, std::uint64_t size);
+  /// The number of spheres a state file holds, from its header alone (nothing is allocated);
+  /// the stream is left where it was. Throws std::runtime_error if it is not a state file.
+  static std::uint64_t peek_sphere_count(std::istream& is);
 
  private:
   void rebuild_neighbours_();
