@@ -211,10 +211,12 @@ void SeriesWriter::resume(const std::filesystem::path& path, std::uint64_t bytes
                           std::uint64_t rows) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot restart: cannot open the series file " + path.string());
-  std::string kept(bytes, '\0');
-  in.read(kept.data(), static_cast<std::streamsize>(bytes));
+  std::error_code size_error;
+  const std::uintmax_t size = std::filesystem::file_size(path, size_error);
+  std::string kept(size_error || size < bytes ? 0 : bytes, '\0');
+  in.read(kept.data(), static_cast<std::streamsize>(kept.size()));
   const auto lines = static_cast<std::uint64_t>(std::count(kept.begin(), kept.end(), '\n'));
-  if (!in || lines != rows + 1 || kept.back() != '\n')
+  if (!in || kept.empty() || lines != rows + 1 || kept.back() != '\n')
     throw std::runtime_error(fmt::format(
         "cannot restart: the series file {} does not begin with the {} bytes ({} rows) its "
         "checkpoint records: it was shortened or replaced since",

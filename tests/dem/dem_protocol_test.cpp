@@ -1,6 +1,7 @@
 // Scenes, protocols and outputs: validation messages, the shipped scenes, wall stress against
 // the Love-Weber contact stress, the strain paths of Eq. 14, and checkpoint restarts.
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,6 +23,8 @@ namespace {
 namespace fs = std::filesystem;
 
 using test::read_file;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
 
 fs::path temp_dir(const std::string& name) {
   return test::temp_dir("dem_test_", name);
@@ -251,6 +254,46 @@ TEST_F(PreparedPacking, CheckpointRestartReproducesTheUninterruptedRun) {
   EXPECT_THROW(Runner(parse_scene(text + "\n# edited\n", "other"), opt), std::runtime_error);
   fs::remove_all(whole);
   fs::remove_all(split);
+}
+
+// A checkpoint is sealed like a state file (XXH3-64 of all its bytes): a flipped bit anywhere,
+// in the protocol fields, the series length or the state, is refused on restart.
+TEST(Checkpoint, EveryFlippedByteIsRefusedOnRestart) {
+  const std::string text =
+      "[sample]\ncount = 30\nseed = 3\n[output]\nseries_every = 10\nsnapshots = false\n"
+      "progress_seconds = 0\n[[stage]]\ntype = \"compress\"\npressure = 1e3\n";
+  const Scene scene = parse_scene(text, "flips");
+  const fs::path dir = temp_dir("checkpoint_flips");
+  RunOptions opt;
+  opt.progress = false;
+  opt.output_dir = dir;
+  opt.stop_after_steps = 60;
+  {
+    Runner r(scene, opt);
+    EXPECT_FALSE(r.run());
+  }
+  const std::string bytes = read_file(dir / "checkpoint.state");
+  ASSERT_GT(bytes.size(), 1000u);
+  opt.stop_after_steps = -1;
+  opt.write_files = false;  // reads the checkpoint only
+  opt.restart_file = (dir / "flipped.state").string();
+  int loaded = 0;
+  for (std::size_t at = 0; at < bytes.size() && loaded < 10; ++at) {
+    std::string flipped = bytes;
+    flipped[at] = static_cast<char>(flipped[at] ^ (1 << (at % 8)));  // every bit position
+    std::ofstream(opt.restart_file, std::ios::binary) << flipped;
+    try {
+      Runner r(scene, opt);
+      ADD_FAILURE() << "byte " << at << " flipped, the checkpoint loaded";
+      ++loaded;
+    } catch (const std::runtime_error& e) {
+      if (at == bytes.size() / 2)
+        EXPECT_THAT(e.what(), AllOf(HasSubstr("flipped.state"), HasSubstr("checksum mismatch")));
+    }
+  }
+  std::ofstream(opt.restart_file, std::ios::binary) << bytes;
+  EXPECT_NO_THROW(Runner(scene, opt));
+  fs::remove_all(dir);
 }
 
 TEST_F(PreparedPacking, SeriesHasDocumentedColumnsAndSnapshotsOpen) {
