@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "dem/capillary.hpp"
+#include "dem/output_file.hpp"
 #include "tables/table_file.hpp"
 
 #if DEM_WITH_BRIDGEGEN
@@ -288,17 +289,12 @@ constexpr AccuracyField kAccuracyFields[] = {
 }  // namespace
 
 void write_table_accuracy(const std::filesystem::path& path, const TableAccuracy& a) {
-  const std::filesystem::path tmp = path.string() + ".partial";
-  {
-    std::ofstream os(tmp);
-    if (!os) throw std::runtime_error("cannot write " + tmp.string());
+  write_file_atomically(path, [&](std::ostream& os) {
     os << "samples " << a.samples << "\nbelow_range " << a.below_range << "\nskipped " << a.skipped
        << '\n';
     for (const auto& f : kAccuracyFields)
       os << f.name << ' ' << fmt::format("{}", a.*f.value) << '\n';
-    if (!os) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  std::filesystem::rename(tmp, path);
+  });
 }
 
 TableAccuracy read_table_accuracy(const std::filesystem::path& path) {
