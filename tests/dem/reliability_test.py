@@ -202,8 +202,9 @@ def full_disk_tmpfs(dem, scene_path):
     """The output directory on tmpfs mounts too small for the run (in a private mount
     namespace): the run exits 1 naming the file it could not write, never 0."""
     if os.environ.get("RELIABILITY_IN_NAMESPACE") != "1":
-        if shutil.which("unshare") is None:
-            print("SKIP: no unshare")
+        if shutil.which("unshare") is None or subprocess.run(
+                ["unshare", "-m", "true"], capture_output=True).returncode != 0:
+            print("SKIP: cannot make a private mount namespace (unshare -m) here")
             sys.exit(SKIP)
         env = dict(os.environ, RELIABILITY_IN_NAMESPACE="1")
         r = subprocess.run(["unshare", "-m", "--propagation", "private", sys.executable,
