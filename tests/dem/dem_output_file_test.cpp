@@ -189,6 +189,9 @@ TEST(MemoryCheck, AvailableMemoryIsPositiveAndFollowsTheAddressSpaceLimit) {
   const auto available = available_memory();
   ASSERT_TRUE(available.has_value());
   EXPECT_GT(available->bytes, 0.0);
+#ifdef __SANITIZE_ADDRESS__
+  GTEST_SKIP() << "AddressSanitizer's shadow memory does not fit under a lowered RLIMIT_AS";
+#endif
   rlimit old{};
   ASSERT_EQ(::getrlimit(RLIMIT_AS, &old), 0);
   rlimit tight = old;

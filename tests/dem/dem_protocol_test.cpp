@@ -287,8 +287,9 @@ TEST(Checkpoint, EveryFlippedByteIsRefusedOnRestart) {
       ADD_FAILURE() << "byte " << at << " flipped, the checkpoint loaded";
       ++loaded;
     } catch (const std::runtime_error& e) {
-      if (at == bytes.size() / 2)
+      if (at == bytes.size() / 2) {
         EXPECT_THAT(e.what(), AllOf(HasSubstr("flipped.state"), HasSubstr("checksum mismatch")));
+      }
     }
   }
   std::ofstream(opt.restart_file, std::ios::binary) << bytes;
