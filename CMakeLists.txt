@@ -29,6 +29,9 @@ find_package(GSL REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
+# xxHash (Debian libxxhash-dev): the content digests of table files.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
 # Version and commit are baked into the tools and into every table they write.
 execute_process(COMMAND git rev-parse --short=12 HEAD

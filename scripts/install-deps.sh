@@ -5,9 +5,9 @@ set -euo pipefail
 packages=(
   cmake g++ make git pkg-config
   libsundials-dev libeigen3-dev libhdf5-dev libgsl-dev
-  libcli11-dev libfmt-dev libtomlplusplus-dev
+  libcli11-dev libfmt-dev libtomlplusplus-dev libxxhash-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-numpy python3-matplotlib
+  python3 python3-numpy python3-matplotlib python3-h5py
 )
 missing=()
 for p in "${packages[@]}"; do

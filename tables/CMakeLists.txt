@@ -4,11 +4,14 @@ target_include_directories(tables_fields INTERFACE include)
 
 # HDF5 table format and fast interpolation (README.md documents both).
 add_library(tables
+  src/atomic_file.cpp
   src/axis.cpp
   src/bridge_table.cpp
+  src/digest.cpp
   src/field_mask.cpp
   src/hdf5_util.cpp
   src/interpolator.cpp
+  src/self_check.cpp
   src/synthetic.cpp
   src/table_file.cpp
   src/table_set.cpp
@@ -16,7 +19,7 @@ add_library(tables
 target_include_directories(tables PUBLIC include PRIVATE src)
 target_link_libraries(tables
   PUBLIC tables_fields
-  PRIVATE HDF5::HDF5 pendular_options pendular_version)
+  PRIVATE HDF5::HDF5 PkgConfig::XXHASH pendular_options pendular_version)
 # sqrt as one instruction in the lookups (no errno branch); results are unchanged. No implicit
 # a*b + c fusion: the kernels write every FMA they use, so that the scalar and SIMD forms of a
 # computation (force alone vs all fields, exp of one lane vs of many) give the same bits.

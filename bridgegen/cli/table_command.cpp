@@ -325,8 +325,14 @@ std::string attribute_text(const tables::AttributeValue& value) {
 }
 
 void run_info(const std::string& path) {
-  const tables::TableSet set = tables::read_table_file(path);
+  tables::TableFileCheck check;
+  const tables::TableSet set = tables::read_table_file(path, &check);
   fmt::print("file: {}\n", path);
+  fmt::print("integrity: {} datasets match their content digests; physics self-check on {} "
+             "nodes: uUNSAT identity residual {:.2g}, contact-line force residual {:.2g}\n",
+             check.datasets_verified, check.nodes_self_checked, check.identity_max,
+             check.contact_force_max);
+  for (const std::string& note : check.notes) fmt::print("note: {}\n", note);
   fmt::print("generator: {} {} (commit {}), created {}\n", set.provenance.generator,
              set.provenance.generator_version, set.provenance.git_commit, set.provenance.created);
   for (const auto& [key, value] : set.attributes) fmt::print("  {}: {}\n", key, attribute_text(value));

@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <stdexcept>
 
+#include "bridgegen/bridge_geometry.hpp"
 #include "format_number.hpp"
 #include "tables/interpolator.hpp"
+#include "tables/stated_accuracy.hpp"
 #include "tables/table_file.hpp"
 
 namespace bridge {
@@ -93,6 +96,82 @@ tables::NodeStatus node_status(Status status) {
     default:
       return tables::NodeStatus::kSolverFailure;
   }
+}
+
+// Points where the stated accuracy is measured: cell centres in the mapped coordinates.
+constexpr int kAccuracyPoints = 64;
+
+double cell_centre(const tables::Axis& axis, int i) {
+  return axis.unmapped(0.5 * (axis.mapped(axis.value(i)) + axis.mapped(axis.value(i + 1))));
+}
+
+// The table's interpolation against exact solves at the centres of kAccuracyPoints cells from
+// a fixed sequence (the same cells for the same grid), written as the table's stated accuracy
+// (tables/stated_accuracy.hpp). Cells whose stencil touches a failed node are skipped.
+void state_accuracy(tables::BridgeTable& table, const SolverOptions& solver_options, int threads) {
+  const tables::Interpolator interpolator(table);
+  const int n_r = table.ratio_size(), n_s = table.suction_size(), n_w = table.w_size();
+  struct Point {
+    double r, s, w;
+  };
+  std::vector<Point> points;
+  std::uint64_t state = 0x2545f4914f6cdd1dULL;
+  auto next = [&state](int n) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<int>((state >> 33) % static_cast<std::uint64_t>(n));
+  };
+  for (int k = 0; k < kAccuracyPoints; ++k) {
+    const int i_r = next(n_r - 1), i_s = next(n_s - 1), i_w = next(n_w - 1);
+    points.push_back({cell_centre(table.ratio_axis(), i_r), cell_centre(table.suction_axis(), i_s),
+                      cell_centre(table.w_axis(), i_w)});
+  }
+  std::vector<double> force(points.size(), -1.0), volume(points.size(), -1.0),
+      identity(points.size(), -1.0);
+  const long n = static_cast<long>(points.size());
+#pragma omp parallel num_threads(threads)
+  {
+    BridgeSolver solver(solver_options);
+#pragma omp for schedule(dynamic, 1)
+    for (long k = 0; k < n; ++k) {
+      const Point& p = points[static_cast<std::size_t>(k)];
+      double d_rupt = 0.0;
+      if (interpolator.rupture_gap(p.r, p.s, d_rupt) != tables::LookupStatus::kOk) continue;
+      const double gap =
+          d_rupt - p.w * p.w * tables::gap_span(d_rupt, table.gap_min(), table.overlap_factor());
+      tables::BridgeQuantities q;
+      if (interpolator.lookup(p.r, p.s, gap, q) != tables::LookupStatus::kOk) continue;
+      const BridgeParams params{p.r, table.theta(), p.s};
+      const Rupture fold = solver.rupture(params);
+      if (fold.status != Status::kOk || !(gap < fold.gap)) continue;
+      const BridgeResult exact = solver.solve(params, gap, fold);
+      if (exact.status != Status::kOk) continue;
+      const auto i = static_cast<std::size_t>(k);
+      force[i] = std::abs(q.force - exact.quantities.force) / std::abs(exact.quantities.force);
+      volume[i] = std::abs(q.volume - exact.quantities.volume) / std::abs(exact.quantities.volume);
+      // The μUNSAT identity of the interpolated quantities, per F L (as dem measures it).
+      const double v = q.volume - tables::lens_volume(p.r, gap);
+      const double moment = q.force * (1.0 + p.r + gap);
+      const double axial = p.s * (v + q.mu_ssw_axial) + q.mu_snw_axial + q.mu_gamma_axial;
+      const double transverse =
+          p.s * (v + q.mu_ssw_transverse) + q.mu_snw_transverse + q.mu_gamma_transverse;
+      identity[i] = std::max(std::abs(axial - moment), std::abs(transverse)) / std::abs(moment);
+    }
+  }
+  int samples = 0;
+  double force_max = 0.0, volume_max = 0.0, identity_max = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!(force[i] >= 0.0 && volume[i] >= 0.0 && identity[i] >= 0.0)) continue;
+    ++samples;
+    force_max = std::max(force_max, force[i]);
+    volume_max = std::max(volume_max, volume[i]);
+    identity_max = std::max(identity_max, identity[i]);
+  }
+  if (samples == 0) return;  // no accuracy to state (e.g. every cell touches a failed node)
+  auto& attributes = table.attributes();
+  attributes[tables::kAccuracyForceAttribute] = force_max;
+  attributes[tables::kAccuracyVolumeAttribute] = volume_max;
+  attributes[tables::kAccuracyIdentityAttribute] = identity_max;
+  attributes[tables::kAccuracySamplesAttribute] = static_cast<double>(samples);
 }
 
 }  // namespace
@@ -260,6 +339,7 @@ tables::TableSet generate_tables(const TableOptions& options, const TableProgres
     attributes["theta_degrees"] = theta_deg;
     attributes["profiles_integrated"] = static_cast<double>(profiles);
     attributes[tables::kVolumeIncludesLensAttribute] = 1.0;
+    state_accuracy(table, options.solver, threads);
     set.add(std::move(table));
   }
   set.attributes["normalisation"] = std::string(

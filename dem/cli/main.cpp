@@ -134,6 +134,11 @@ int main(int argc, char** argv) {
             a.volume_p50, a.volume_p99, a.volume_max, a.tensor_p50, a.tensor_p99, a.tensor_max,
             a.identity_p50, a.identity_p99, a.identity_max, a.rupture_max);
         if (!accuracy_report.empty()) dem::write_table_accuracy(accuracy_report, a);
+        const std::string failed = dem::accuracy_failures(wet, a);
+        if (!failed.empty()) {
+          fmt::print(stderr, "dem: error: {}: {}\n", wet.table_path.string(), failed);
+          return 1;
+        }
       }
       return 0;
     } catch (const dem::SceneError& e) {

@@ -291,6 +291,19 @@ void Runner::write_row_() {
           "the scene's range, `dem tables SCENE` counts them) or the interaction margin does "
           "not fit the scene, and the results would be wrong",
           sim_.step_count(), k.lookup_errors, k.lost_on_rebuild, cm.failed_bridges));
+    // The μUNSAT identity holds exactly for bridges; interpolated ones break it by the table's
+    // error. Far above what the table states, its values are not what it claims.
+    if (cm.identity_residual > wet_.identity_limit)
+      throw std::runtime_error(fmt::format(
+          "by step {}: the uUNSAT identity residual of the bridges is {:.2e} (series column "
+          "cap_identity), above the {:.2e} that the table {} allows ({}): its values are not "
+          "those of bridges at its stated accuracy; check it with `dem tables SCENE --check "
+          "1000`, or generate it again",
+          sim_.step_count(), cm.identity_residual, wet_.identity_limit,
+          wet_.table_path.string(),
+          wet_.accuracy ? fmt::format("{:g} x its stated identity error {:.2e}",
+                                      tables::kAccuracyMargin, wet_.accuracy->identity_max)
+                        : std::string("it states no accuracy: the default limit")));
   }
 }
 

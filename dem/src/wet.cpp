@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "dem/capillary.hpp"
+#include "tables/stated_accuracy.hpp"
 #include "tables/table_file.hpp"
 
 #if DEM_WITH_BRIDGEGEN
@@ -171,22 +172,28 @@ CapillarySetup setup_capillarity(const CapillarySpec& spec, double radius_min, d
   const std::string name = spec.table.empty() ? "(generated) " + out.table_path.string()
                                               : "capillary.table = '" + spec.table + "'";
   tables::TableSet set;
+  tables::TableFileCheck check;
   if (std::filesystem::exists(out.table_path)) {
     ++g_table_files_opened;
-    set = tables::read_table_file(out.table_path);
+    set = tables::read_table_file(out.table_path, &check);
   } else {
 #if DEM_WITH_BRIDGEGEN
-    const auto t0 = std::chrono::steady_clock::now();
-    set = generate_slice(spec, out.range, verbose);
-    out.generate_seconds = seconds_since(t0);
-    out.generated = true;
     if (out.table_path.has_parent_path())
       std::filesystem::create_directories(out.table_path.parent_path());
     ++g_table_files_opened;
-    tables::write_table_file(out.table_path, set);
-    if (verbose)
-      fmt::print(stderr, "[dem] wrote {} ({:.1f} s)\n", out.table_path.string(),
-                 out.generate_seconds);
+    // Runs started together on one missing table generate it once: the first writes it, the
+    // others wait for it and read it (tables::read_or_generate_table_file).
+    const auto t0 = std::chrono::steady_clock::now();
+    set = tables::read_or_generate_table_file(
+        out.table_path, [&] { return generate_slice(spec, out.range, verbose); },
+        [](const std::string& message) { fmt::print(stderr, "[dem] {}\n", message); }, &check,
+        &out.generated);
+    if (out.generated) {
+      out.generate_seconds = seconds_since(t0);
+      if (verbose)
+        fmt::print(stderr, "[dem] wrote {} ({:.1f} s)\n", out.table_path.string(),
+                   out.generate_seconds);
+    }
 #else
     throw SceneError(fmt::format(
         "{}: the file does not exist and this dem was built without bridgegen, which generates "
@@ -194,6 +201,8 @@ CapillarySetup setup_capillarity(const CapillarySpec& spec, double radius_min, d
         name));
 #endif
   }
+  for (const std::string& note : check.notes)
+    fmt::print(stderr, "[dem] note: {}: {}\n", out.table_path.string(), note);
   const tables::BridgeTable* table = set.find(out.theta, 1e-6 * kDegree);
   if (!table) {
     std::string angles;
@@ -204,6 +213,9 @@ CapillarySetup setup_capillarity(const CapillarySpec& spec, double radius_min, d
                     spec.contact_angle, angles.empty() ? "none" : angles));
   }
   out.failed_nodes = table->failed_node_count();
+  out.accuracy = tables::stated_accuracy(*table);
+  out.identity_limit = out.accuracy ? tables::kAccuracyMargin * out.accuracy->identity_max
+                                    : kIdentityLimitWithoutStatedAccuracy;
   // The slice is a hair wider than the scene's range: the engine forms s = (u_c/γ) R1 and r in
   // other orders than capillary_range(), and an ulp outside would fail the extreme pairs.
   tables::SceneRange slice = out.range;
@@ -286,6 +298,33 @@ constexpr AccuracyField kAccuracyFields[] = {
     {"identity_max", &TableAccuracy::identity_max},
 };
 }  // namespace
+
+std::string accuracy_failures(const CapillarySetup& setup, const TableAccuracy& a) {
+  const double m = tables::kAccuracyMargin;
+  const double fallback = kIdentityLimitWithoutStatedAccuracy;
+  struct Limit {
+    const char* name;
+    double measured, stated;
+  };
+  const Limit limits[] = {
+      {"force", a.force_max, setup.accuracy ? setup.accuracy->force_max : -1.0},
+      {"volume", a.volume_max, setup.accuracy ? setup.accuracy->volume_max : -1.0},
+      {"identity", a.identity_max, setup.accuracy ? setup.accuracy->identity_max : -1.0},
+  };
+  std::string out;
+  for (const Limit& l : limits) {
+    const double limit = l.stated >= 0.0 ? m * l.stated : fallback;
+    if (l.measured <= limit) continue;  // NaN fails too
+    out += fmt::format("{}{} error {:.2e} is above {:.2e} ({})", out.empty() ? "" : "; ", l.name,
+                       l.measured, limit,
+                       l.stated >= 0.0 ? fmt::format("{:g} x the stated {:.2e}", m, l.stated)
+                                       : std::string("the table states no accuracy"));
+  }
+  if (!out.empty())
+    out += ": the table is less accurate than it states (a corrupted or altered file, or a "
+           "wrong generator)";
+  return out;
+}
 
 void write_table_accuracy(const std::filesystem::path& path, const TableAccuracy& a) {
   const std::filesystem::path tmp = path.string() + ".partial";

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "tables/self_check.hpp"
+
 namespace tables::synthetic {
 
 namespace {
@@ -60,6 +62,7 @@ BridgeQuantities quantities(double theta, double r, double s, double d) {
 
 BridgeTable make_table(const TableGrid& grid) {
   BridgeTable table(grid);
+  table.attributes()[kSyntheticAttribute] = 1.0;  // not bridges: no physics self-check
   for (int i = 0; i < table.ratio_size(); ++i) {
     const double r = table.ratio_axis().value(i);
     for (int j = 0; j < table.suction_size(); ++j) {

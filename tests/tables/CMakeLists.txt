@@ -11,7 +11,7 @@ add_executable(tables_test
 target_include_directories(tables_test PRIVATE ${PROJECT_SOURCE_DIR}/tables/src)
 target_compile_options(tables_test PRIVATE -ffp-contract=off)
 target_link_libraries(tables_test PRIVATE tables HDF5::HDF5 pendular_version pendular_options
-  GTest::gtest_main)
+  GTest::gmock GTest::gtest_main)
 # Named tables.* so that `ctest -R tables` runs them all.
 gtest_discover_tests(tables_test DISCOVERY_TIMEOUT 30 TEST_PREFIX "tables."
   PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")

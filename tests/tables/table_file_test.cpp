@@ -2,6 +2,7 @@
 
 #include "tables/table_file.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
@@ -169,7 +170,8 @@ TEST(TableFile, WriteRejectsBadInput) {
     write_table_file(dir.file("no/such/dir/t.h5"), sample_set());
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("H5Fcreate"), std::string::npos) << e.what();
+    EXPECT_THAT(e.what(), testing::HasSubstr("No such file or directory"));
+    EXPECT_THAT(e.what(), testing::HasSubstr("no/such/dir/t.h5"));
   }
 }
 

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "dem/model.hpp"
 #include "dem/scene.hpp"
 #include "tables/interpolator.hpp"
+#include "tables/stated_accuracy.hpp"
 
 namespace dem {
 
@@ -30,7 +32,17 @@ struct CapillarySetup {
   /// Largest relative difference between the engine's cached force (the GapCell's polynomial
   /// on a w interval) and the table's interpolant, over a fixed sample of the scene's range.
   double cell_fit_error = 0.0;
+  /// The accuracy the table states (tables/stated_accuracy.hpp), if it states one.
+  std::optional<tables::StatedAccuracy> accuracy;
+  /// Largest identity residual (CapillaryMeasurement::identity_residual) a run accepts:
+  /// tables::kAccuracyMargin × the stated per-bridge identity error (the packing's residual is
+  /// a weighted mean of the bridges' errors, within 3 × their maximum), or
+  /// kIdentityLimitWithoutStatedAccuracy. Above it the table's values are not what it says.
+  double identity_limit = 0.0;
 };
+
+/// identity_limit of a table that states no accuracy: 10 × the tables' accuracy target.
+inline constexpr double kIdentityLimitWithoutStatedAccuracy = 1e-3;
 
 /// Above this cell_fit_error (a tenth of the tables' 1e-5 accuracy target) setup_capillarity()
 /// refuses the table as too coarse in the gap for the engine's cached force. Generated tables
@@ -90,6 +102,11 @@ struct TableAccuracy {
 TableAccuracy measure_table_accuracy(const CapillarySetup& setup, const CapillarySpec& spec,
                                      double radius_min, double radius_max, int count,
                                      std::uint64_t seed = 1, int threads = 0);
+
+/// The errors of `a` above what the table of `setup` allows: tables::kAccuracyMargin × its
+/// stated force, volume and identity errors (kIdentityLimitWithoutStatedAccuracy for each when it
+/// states none), as one sentence; empty when all are within.
+std::string accuracy_failures(const CapillarySetup& setup, const TableAccuracy& a);
 
 /// Writes `a` as "name value" lines (one per member); read_table_accuracy() reads it back.
 void write_table_accuracy(const std::filesystem::path& path, const TableAccuracy& a);
