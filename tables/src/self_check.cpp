@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <numbers>
 #include <variant>
 #include <vector>
@@ -56,8 +57,10 @@ SelfCheck self_check(const BridgeTable& table) {
     // NaN counts as the worst residual of all.
     if (!(residual <= worst)) {
       worst = std::isnan(residual) ? INFINITY : residual;
+      char value[32];
+      std::snprintf(value, sizeof value, "%.3g", residual);
       out.worst = detail::concat(what, " at node (i_r, i_s, i_w) = (", n.r, ", ", n.s, ", ", n.w,
-                                 "): ", residual);
+                                 "): ", value);
     }
   };
   for (const NodeIndex& n : sample_nodes(table)) {

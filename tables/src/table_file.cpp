@@ -584,9 +584,11 @@ TableSet read_table_file(const std::filesystem::path& path, TableFileCheck* chec
       report.identity_max = std::max(report.identity_max, physics.identity);
       report.contact_force_max = std::max(report.contact_force_max, physics.contact_force);
       if (!physics.passed()) {
+        char tolerance[32];
+        std::snprintf(tolerance, sizeof tolerance, "%.3g", physics.tolerance);
         throw std::runtime_error(concat(
             "group '", group, "' fails the physics self-check: ", physics.worst,
-            " is above the tolerance ", physics.tolerance,
+            " is above the tolerance ", tolerance,
             " that the solver's bridges meet: the table's values are not those of bridges (a "
             "corrupted or altered file)"));
       }

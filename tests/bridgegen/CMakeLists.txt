@@ -30,3 +30,21 @@ if(TARGET dem)
       $<TARGET_FILE:dem> ${CMAKE_CURRENT_SOURCE_DIR}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
+
+# Table files under faults (docs/reliability.md "Tables"): full disk, unfinished files, writers
+# sharing a path, tables rewritten with h5py (Debian's python3-h5py, for the system python).
+add_library(enospc_shim MODULE enospc_shim.c)
+target_link_libraries(enospc_shim PRIVATE ${CMAKE_DL_LIBS})
+find_program(PENDULAR_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT PENDULAR_SYSTEM_PYTHON)
+  find_program(PENDULAR_SYSTEM_PYTHON NAMES python3)
+endif()
+foreach(case full_disk partial parallel tamper)
+  add_test(NAME bridgegen.table_reliability.${case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/table_reliability_test.sh ${case}
+      $<TARGET_FILE:bridgegen> $<TARGET_FILE:enospc_shim> ${PENDULAR_SYSTEM_PYTHON}
+      ${CMAKE_CURRENT_SOURCE_DIR}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(bridgegen.table_reliability.${case} PROPERTIES LABELS reliability
+    SKIP_RETURN_CODE 77)
+endforeach()

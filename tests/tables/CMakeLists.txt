@@ -31,3 +31,16 @@ add_executable(tables_alloc_test alloc_test.cpp)
 target_link_libraries(tables_alloc_test PRIVATE tables HDF5::HDF5 pendular_options
   GTest::gtest_main)
 gtest_discover_tests(tables_alloc_test DISCOVERY_TIMEOUT 30 TEST_PREFIX "tables.")
+
+# Reliability of table files (docs/reliability.md "Tables"): processes sharing a table path, killed
+# writers, unfinished files, corruption sweeps. The shared-path tests run twice: HDF5's own file
+# locking must not matter (clusters often turn it off).
+add_executable(tables_reliability_test table_reliability_test.cpp)
+target_include_directories(tables_reliability_test PRIVATE ${PROJECT_SOURCE_DIR}/tables/src)
+target_link_libraries(tables_reliability_test PRIVATE tables HDF5::HDF5 pendular_options
+  GTest::gmock GTest::gtest_main)
+gtest_discover_tests(tables_reliability_test DISCOVERY_TIMEOUT 30 TEST_PREFIX "tables.reliability."
+  PROPERTIES LABELS reliability)
+gtest_discover_tests(tables_reliability_test DISCOVERY_TIMEOUT 30
+  TEST_PREFIX "tables.reliability.no_hdf5_locking." TEST_FILTER "SharedTablePath.*:UnfinishedTable.*"
+  PROPERTIES LABELS reliability ENVIRONMENT HDF5_USE_FILE_LOCKING=FALSE)
