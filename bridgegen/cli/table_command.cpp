@@ -328,13 +328,13 @@ void run_info(const std::string& path) {
   tables::TableFileCheck check;
   const tables::TableSet set = tables::read_table_file(path, &check);
   fmt::print("file: {}\n", path);
+  fmt::print("generator: {} {} (commit {}), created {}\n", set.provenance.generator,
+             set.provenance.generator_version, set.provenance.git_commit, set.provenance.created);
   fmt::print("integrity: {} datasets match their content digests; physics self-check on {} "
              "nodes: uUNSAT identity residual {:.2g}, contact-line force residual {:.2g}\n",
              check.datasets_verified, check.nodes_self_checked, check.identity_max,
              check.contact_force_max);
   for (const std::string& note : check.notes) fmt::print("note: {}\n", note);
-  fmt::print("generator: {} {} (commit {}), created {}\n", set.provenance.generator,
-             set.provenance.generator_version, set.provenance.git_commit, set.provenance.created);
   for (const auto& [key, value] : set.attributes) fmt::print("  {}: {}\n", key, attribute_text(value));
   for (const tables::BridgeTable& table : set.tables()) {
     fmt::print("table theta = {} deg\n", format_double(table.theta() * 180.0 / kPi));

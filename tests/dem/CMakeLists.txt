@@ -57,3 +57,26 @@ add_test(NAME dem.campaign_script
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.sh
     ${PROJECT_SOURCE_DIR}/scripts/dem_paper_campaign.sh
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# The bridge table shared by runs, and its stated accuracy enforced (table_sharing_test.sh;
+# docs/reliability.md "Tables").
+if(TARGET bridgegen_core)
+  find_program(PENDULAR_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(NOT PENDULAR_SYSTEM_PYTHON)
+    find_program(PENDULAR_SYSTEM_PYTHON NAMES python3)
+  endif()
+  foreach(case shared accuracy)
+    add_test(NAME dem.table_sharing.${case}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/table_sharing_test.sh ${case} $<TARGET_FILE:dem>
+        ${PENDULAR_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(dem.table_sharing.${case} PROPERTIES LABELS reliability
+      SKIP_RETURN_CODE 77 FIXTURES_REQUIRED "dem_small_packing;dem_wet_packing")
+  endforeach()
+  add_test(NAME dem.table_sharing.shared_no_hdf5_locking
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/table_sharing_test.sh shared $<TARGET_FILE:dem>
+      ${PENDULAR_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(dem.table_sharing.shared_no_hdf5_locking PROPERTIES LABELS reliability
+    ENVIRONMENT HDF5_USE_FILE_LOCKING=FALSE FIXTURES_REQUIRED dem_small_packing)
+endif()
