@@ -95,7 +95,8 @@ Dataset open_dataset(hid_t loc, const std::string& name, std::string_view path);
 std::vector<std::string> link_names(hid_t group, std::string_view path);
 bool is_group(hid_t loc, const std::string& name, std::string_view path);
 
-// --- Datasets (row-major, chunked with a Fletcher-32 checksum). ---
+// --- Datasets (row-major, chunked with a Fletcher-32 checksum; writers add the content digest
+// attribute xxh3_64, digest.hpp). ---
 void write_doubles(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims,
                    const double* data, std::string_view path);
 void write_int8(hid_t loc, const std::string& name, const std::vector<hsize_t>& dims,
