@@ -64,7 +64,8 @@ void BM_DigestsOfAllDatasets(benchmark::State& state) {
   std::vector<std::vector<double>> fields;
   for (const tables::QuantityInfo& q : tables::kQuantities) {
     fields.emplace_back(table.node_count());
-    for (std::size_t i = 0; i < table.node_count(); ++i) fields.back()[i] = table.nodes()[i].*q.member;
+    for (std::size_t i = 0; i < table.node_count(); ++i)
+      fields.back()[i] = table.nodes()[i].*q.member;
   }
   std::size_t bytes = 0;
   for (const auto& field : fields) bytes += field.size() * sizeof(double);

@@ -206,7 +206,9 @@ void run_table(const TableArgs& args, const CLI::App& command) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   set.attributes["generation_seconds"] = seconds;
   set.attributes["generation_threads"] = static_cast<double>(options.threads);
-  tables::write_table_file(args.output, set);
+  tables::write_table_file(args.output, set, [](const std::string& message) {
+    fmt::print(stderr, "bridgegen table: {}\n", message);
+  });
   const TableReport r = report(set);
   fmt::print("wrote {}: {} table(s), {} nodes, {} failed, {} profiles, {:.1f} s on {} threads\n",
              args.output, set.size(), r.nodes, r.failed_nodes, r.profiles, seconds,
@@ -330,10 +332,11 @@ void run_info(const std::string& path) {
   fmt::print("file: {}\n", path);
   fmt::print("generator: {} {} (commit {}), created {}\n", set.provenance.generator,
              set.provenance.generator_version, set.provenance.git_commit, set.provenance.created);
-  fmt::print("integrity: {} datasets match their content digests; physics self-check on {} "
-             "nodes: uUNSAT identity residual {:.2g}, contact-line force residual {:.2g}\n",
-             check.datasets_verified, check.nodes_self_checked, check.identity_max,
-             check.contact_force_max);
+  fmt::print(
+      "integrity: {} datasets match their content digests; physics self-check on {} "
+      "nodes: uUNSAT identity residual {:.2g}, contact-line force residual {:.2g}\n",
+      check.datasets_verified, check.nodes_self_checked, check.identity_max,
+      check.contact_force_max);
   for (const std::string& note : check.notes) fmt::print("note: {}\n", note);
   for (const auto& [key, value] : set.attributes) fmt::print("  {}: {}\n", key, attribute_text(value));
   for (const tables::BridgeTable& table : set.tables()) {

@@ -299,8 +299,7 @@ void Runner::write_row_() {
           "cap_identity), above the {:.2e} that the table {} allows ({}): its values are not "
           "those of bridges at its stated accuracy; check it with `dem tables SCENE --check "
           "1000`, or generate it again",
-          sim_.step_count(), cm.identity_residual, wet_.identity_limit,
-          wet_.table_path.string(),
+          sim_.step_count(), cm.identity_residual, wet_.identity_limit, wet_.table_path.string(),
           wet_.accuracy ? fmt::format("{:g} x its stated identity error {:.2e}",
                                       tables::kAccuracyMargin, wet_.accuracy->identity_max)
                         : std::string("it states no accuracy: the default limit")));

@@ -321,8 +321,9 @@ std::string accuracy_failures(const CapillarySetup& setup, const TableAccuracy& 
                                        : std::string("the table states no accuracy"));
   }
   if (!out.empty())
-    out += ": the table is less accurate than it states (a corrupted or altered file, or a "
-           "wrong generator)";
+    out +=
+        ": the table is less accurate than it states (a corrupted or altered file, or a "
+        "wrong generator)";
   return out;
 }
 

@@ -73,7 +73,8 @@ void write_all(int fd, std::span<const std::byte> bytes, const std::filesystem::
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n < 0) throw std::runtime_error(concat("cannot write '", file.string(), "': ", os_error(errno)));
+    if (n < 0)
+      throw std::runtime_error(concat("cannot write '", file.string(), "': ", os_error(errno)));
     done += static_cast<std::size_t>(n);
   }
 }
@@ -94,7 +95,8 @@ bool is_partial_name(const std::filesystem::path& path) {
   if (tail.empty()) return true;  // <name>.partial
   // .<pid>.<hex>
   const std::size_t dot = tail.find('.', 1);
-  if (tail[0] != '.' || dot == std::string::npos || dot == 1 || dot + 1 == tail.size()) return false;
+  if (tail[0] != '.' || dot == std::string::npos || dot == 1 || dot + 1 == tail.size())
+    return false;
   return tail.find_first_not_of("0123456789", 1) == dot &&
          tail.find_first_not_of("0123456789abcdef", dot + 1) == std::string::npos;
 }

@@ -57,8 +57,9 @@ void write_dataset(hid_t loc, const std::string& name, const std::vector<hsize_t
       "H5Dcreate2", path);
   check(H5Dwrite(dataset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "H5Dwrite",
         path);
-  const std::span<const std::byte> bytes(static_cast<const std::byte*>(data),
-                                         static_cast<std::size_t>(element_count(dims)) * element_size);
+  const std::span<const std::byte> bytes(
+      static_cast<const std::byte*>(data),
+      static_cast<std::size_t>(element_count(dims)) * element_size);
   write_attribute(dataset.get(), detail::kDigestAttribute,
                   std::string_view(detail::digest_text(bytes)), path);
 }

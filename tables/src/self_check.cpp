@@ -80,8 +80,7 @@ SelfCheck self_check(const BridgeTable& table) {
         std::max({std::abs(moment), s * std::abs(volume), s * std::abs(q.mu_ssw_axial),
                   std::abs(q.mu_snw_axial), std::abs(q.mu_gamma_axial),
                   std::abs(q.mu_gamma_transverse), 1e-300});
-    const double identity =
-        std::max(std::abs(axial - moment), std::abs(transverse)) / scale;
+    const double identity = std::max(std::abs(axial - moment), std::abs(transverse)) / scale;
     out.identity = std::isnan(identity) ? INFINITY : std::max(out.identity, identity);
     record(identity, n, "uUNSAT identity residual");
 
@@ -95,8 +94,9 @@ SelfCheck self_check(const BridgeTable& table) {
           std::max({std::abs(q.force), std::abs(tension), std::abs(pressure), 1e-300});
       const double residual = std::abs(tension + pressure - q.force) / line_scale;
       out.contact_force = std::isnan(residual) ? INFINITY : std::max(out.contact_force, residual);
-      record(residual, n, k == 0 ? "force at contact line 1 against the force"
-                                 : "force at contact line 2 against the force");
+      record(residual, n,
+             k == 0 ? "force at contact line 1 against the force"
+                    : "force at contact line 2 against the force");
     }
   }
   return out;

@@ -12,8 +12,8 @@
 #include <optional>
 #include <pendular/version.hpp>
 #include <set>
-#include <stdexcept>
 #include <span>
+#include <stdexcept>
 #include <system_error>
 
 #include "atomic_file.hpp"
@@ -70,8 +70,8 @@ class DigestCheck {
   void finish() const {
     if (!mismatch_.empty()) {
       throw std::runtime_error(concat(
-          "dataset '", mismatch_, "' does not match its content digest (",
-          detail::kDigestAttribute, "): the data were corrupted or modified after generation"));
+          "dataset '", mismatch_, "' does not match its content digest (", detail::kDigestAttribute,
+          "): the data were corrupted or modified after generation"));
     }
     if (!missing_.empty()) {
       throw std::runtime_error(concat("dataset '", missing_, "' has no content digest (",
@@ -365,11 +365,9 @@ std::vector<std::byte> file_image(const TableSet& set, const std::string& name) 
     // giving wrong numbers. Readable by HDF5 >= 1.10 (any current h5py).
     h5::check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_LATEST),
               "H5Pset_libver_bounds", name);
-    h5::check(H5Pset_fapl_core(fapl.get(), std::size_t{1} << 20, false), "H5Pset_fapl_core",
-              name);
-    H5FD_file_image_callbacks_t callbacks = {image_malloc, image_memcpy, image_realloc,
-                                             image_free,   udata_copy,   udata_free,
-                                             &capture};
+    h5::check(H5Pset_fapl_core(fapl.get(), std::size_t{1} << 20, false), "H5Pset_fapl_core", name);
+    H5FD_file_image_callbacks_t callbacks = {image_malloc, image_memcpy, image_realloc, image_free,
+                                             udata_copy,   udata_free,   &capture};
     h5::check(H5Pset_file_image_callbacks(fapl.get(), &callbacks), "H5Pset_file_image_callbacks",
               name);
     h5::File file(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), "H5Fcreate",
@@ -396,8 +394,8 @@ std::vector<std::byte> file_image(const TableSet& set, const std::string& name) 
     file.close("H5Fclose", name);
   }
   if (capture.failed) {
-    throw std::runtime_error(concat("could not keep the in-memory image of '", name,
-                                    "' (out of memory)"));
+    throw std::runtime_error(
+        concat("could not keep the in-memory image of '", name, "' (out of memory)"));
   }
   // The driver's buffer is rounded up to its increment: the file ends at the end-of-file
   // address of the superblock (version 2 or 3 with 8-byte addresses, as H5F_LIBVER_V110 writes:
@@ -471,8 +469,9 @@ TableSet read_or_generate_table_file(const std::filesystem::path& path,
   }
   if (std::filesystem::exists(path, error)) {
     if (say) {
-      say(concat("using ", path.string(), waited ? ", written by the process waited for"
-                                                 : ", written by another process meanwhile"));
+      say(concat("using ", path.string(),
+                 waited ? ", written by the process waited for"
+                        : ", written by another process meanwhile"));
     }
     lock.reset();
     return read_table_file(path, check);
@@ -519,8 +518,7 @@ TableSet read_table_file(const std::filesystem::path& path, TableFileCheck* chec
               file_text);
     h5::File file;
     try {
-      file = h5::File(H5Fopen(file_text.c_str(), H5F_ACC_RDONLY, fapl.get()), "H5Fopen",
-                      file_text);
+      file = h5::File(H5Fopen(file_text.c_str(), H5F_ACC_RDONLY, fapl.get()), "H5Fopen", file_text);
     } catch (const std::runtime_error& e) {
       // HDF5 marks a file open for writing in its superblock; a writer that died leaves the mark.
       if (std::string_view(e.what()).find("already open for write") == std::string_view::npos)
@@ -574,8 +572,8 @@ TableSet read_table_file(const std::filesystem::path& path, TableFileCheck* chec
       const std::string group = concat("/", table_group_name(table.theta()));
       const auto synthetic = table.attributes().find(kSyntheticAttribute);
       if (synthetic != table.attributes().end()) {
-        report.notes.push_back(concat("group '", group,
-                                      "' is a synthetic stand-in (attribute ", kSyntheticAttribute,
+        report.notes.push_back(concat("group '", group, "' is a synthetic stand-in (attribute ",
+                                      kSyntheticAttribute,
                                       "), not bridges: no physics self-check"));
         continue;
       }

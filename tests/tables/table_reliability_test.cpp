@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <string_view>
 #include <thread>
 
 #include "atomic_file.hpp"
@@ -26,11 +27,21 @@ using test::RawFile;
 using test::ScratchDir;
 using testing::HasSubstr;
 
-const char* const kFields[] = {"delta1",       "delta2",         "force",
-                               "volume",       "area_nw",        "area_sw1",
-                               "area_sw2",     "neck_radius",    "rupture_gap",
-                               "mu_ssw_axial", "mu_ssw_transverse", "mu_snw_axial",
-                               "mu_snw_transverse", "mu_gamma_axial", "mu_gamma_transverse"};
+const char* const kFields[] = {"delta1",
+                               "delta2",
+                               "force",
+                               "volume",
+                               "area_nw",
+                               "area_sw1",
+                               "area_sw2",
+                               "neck_radius",
+                               "rupture_gap",
+                               "mu_ssw_axial",
+                               "mu_ssw_transverse",
+                               "mu_snw_axial",
+                               "mu_snw_transverse",
+                               "mu_gamma_axial",
+                               "mu_gamma_transverse"};
 
 TableSet small_set(double theta = 0.3) {
   TableSet set;
@@ -153,8 +164,8 @@ TEST(SharedTablePath, KilledWriterBlocksNobody) {
   // What a writer killed in the middle of its write leaves.
   test::write_bytes(dir.file("t.h5.partial.12345.abcdef"), {'\x89', 'H', 'D', 'F'});
   bool generated = false;
-  const TableSet set =
-      read_or_generate_table_file(path, [] { return small_set(); }, {}, nullptr, &generated);
+  const TableSet set = read_or_generate_table_file(
+      path, [] { return small_set(); }, {}, nullptr, &generated);
   EXPECT_TRUE(generated);
   EXPECT_TRUE(set == small_set());
   EXPECT_EQ(count_partials(dir.file("")), 0);
@@ -185,9 +196,8 @@ TEST(UnfinishedTable, FileLeftOpenForWriteSaysWhatItIs) {
     return false;
   });
   EXPECT_EQ(wait_exit_code(writer), 128 + SIGKILL);
-  EXPECT_THAT([&] { read_table_file(path); },
-              testing::ThrowsMessage<std::runtime_error>(
-                  HasSubstr("an unfinished or abandoned table generation")));
+  EXPECT_THAT([&] { read_table_file(path); }, testing::ThrowsMessage<std::runtime_error>(HasSubstr(
+                                                  "an unfinished or abandoned table generation")));
 }
 
 // A full disk: the write fails with the OS error and leaves neither the table nor a temporary
@@ -227,6 +237,10 @@ void flip_word(std::vector<char>& bytes, std::size_t at) {
   bytes[at + 1] = static_cast<char>(~bytes[at + 1]);
 }
 
+void PrintTo(const Flip& flip, std::ostream* os) {
+  *os << flip.name;
+}
+
 class CorruptionSweep : public testing::TestWithParam<Flip> {};
 
 TEST_P(CorruptionSweep, EveryChangeInADatasetIsRefused) {
@@ -244,7 +258,7 @@ TEST_P(CorruptionSweep, EveryChangeInADatasetIsRefused) {
     for (const char* field : kFields) chunks.push_back(raw.first_chunk(g + "/quantities/" + field));
   }
   const std::vector<char> bytes = test::read_bytes(good);
-  int refused = 0;
+  int refused = 0, by_digest = 0;
   for (const auto& [address, size] : chunks) {
     // 24 positions per chunk, the Fletcher-32 checksum at its end included, and every 16-bit
     // word of zeros (where 00 00 -> FF FF defeats Fletcher-32).
@@ -256,9 +270,14 @@ TEST_P(CorruptionSweep, EveryChangeInADatasetIsRefused) {
       std::vector<char> damaged = bytes;
       GetParam().apply(damaged, at);
       test::write_bytes(bad, damaged);
-      EXPECT_THROW(read_table_file(bad), std::runtime_error)
-          << "changed byte " << at << " in the chunk at " << address << " read";
-      ++refused;
+      try {
+        read_table_file(bad);
+        ADD_FAILURE() << "changed byte " << at << " in the chunk at " << address << " read";
+      } catch (const std::runtime_error& e) {
+        ++refused;
+        // Changes that passed Fletcher-32: only the digest saw them.
+        by_digest += std::string_view(e.what()).find("content digest") != std::string_view::npos;
+      }
     }
   }
   // Elsewhere (headers, indexes, free space): refused, or the data are unchanged.
@@ -276,12 +295,13 @@ TEST_P(CorruptionSweep, EveryChangeInADatasetIsRefused) {
     }
   }
   RecordProperty("refused", refused);
+  RecordProperty("refused_by_digest_only", by_digest);
   RecordProperty("harmless", harmless);
 }
 
 INSTANTIATE_TEST_SUITE_P(Flips, CorruptionSweep,
                          testing::Values(Flip{"Bit", flip_bit}, Flip{"Word", flip_word}),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& tp) { return std::string(tp.param.name); });
 
 // Older files have no digests: they still read, with a note.
 TEST(Digests, FileWithoutDigestsReadsWithANote) {

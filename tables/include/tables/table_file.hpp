@@ -36,8 +36,8 @@ void write_table_file(const std::filesystem::path& path, const TableSet& set,
 
 /// What read_table_file verified beyond the structure.
 struct TableFileCheck {
-  int datasets_verified = 0;   ///< datasets whose content digest matched
-  int nodes_self_checked = 0;  ///< nodes of the physics self-check (self_check.hpp)
+  int datasets_verified = 0;       ///< datasets whose content digest matched
+  int nodes_self_checked = 0;      ///< nodes of the physics self-check (self_check.hpp)
   double identity_max = 0.0;       ///< its largest μUNSAT identity residual, over all tables
   double contact_force_max = 0.0;  ///< its largest contact-line force residual
   /// What could not be verified: no digests (files of older versions), synthetic tables.
