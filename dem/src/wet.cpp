@@ -301,19 +301,21 @@ constexpr AccuracyField kAccuracyFields[] = {
 
 std::string accuracy_failures(const CapillarySetup& setup, const TableAccuracy& a) {
   const double m = tables::kAccuracyMargin;
-  const double fallback = kIdentityLimitWithoutStatedAccuracy;
   struct Limit {
     const char* name;
-    double measured, stated;
+    double measured, stated, fallback;
   };
   const Limit limits[] = {
-      {"force", a.force_max, setup.accuracy ? setup.accuracy->force_max : -1.0},
-      {"volume", a.volume_max, setup.accuracy ? setup.accuracy->volume_max : -1.0},
-      {"identity", a.identity_max, setup.accuracy ? setup.accuracy->identity_max : -1.0},
+      {"force", a.force_max, setup.accuracy ? setup.accuracy->force_max : -1.0,
+       kErrorLimitWithoutStatedAccuracy},
+      {"volume", a.volume_max, setup.accuracy ? setup.accuracy->volume_max : -1.0,
+       kErrorLimitWithoutStatedAccuracy},
+      {"identity", a.identity_max, setup.accuracy ? setup.accuracy->identity_max : -1.0,
+       kIdentityLimitWithoutStatedAccuracy},
   };
   std::string out;
   for (const Limit& l : limits) {
-    const double limit = l.stated >= 0.0 ? m * l.stated : fallback;
+    const double limit = l.stated >= 0.0 ? m * l.stated : l.fallback;
     if (l.measured <= limit) continue;  // NaN fails too
     out += fmt::format("{}{} error {:.2e} is above {:.2e} ({})", out.empty() ? "" : "; ", l.name,
                        l.measured, limit,

@@ -76,14 +76,15 @@ tamper)
   "$python" "$here/tamper_table.py" "$work/old.h5" none --drop-digests || fail "h5py"
   "$bridgegen" info "$work/old.h5" >"$work/out" || fail "a table without digests is refused"
   grep -q "no content digests" "$work/out" || fail "no note on the missing digests"
+  "$python" "$here/tamper_table.py" "$work/good.h5" all || fail "h5py"
   for mode in force_x2 force_negated volume_x2 rupture_gap_x2; do
-    for drop in "" --drop-digests; do
-      cp "$work/good.h5" "$work/bad.h5"
-      "$python" "$here/tamper_table.py" "$work/bad.h5" $mode $drop || fail "h5py $mode"
-      "$bridgegen" info "$work/bad.h5" >/dev/null 2>"$work/err" && fail "$mode $drop was accepted"
+    for drop in "" .nodigests; do
+      bad="$work/good.h5.$mode$drop.h5"
+      [ -f "$bad" ] || fail "no $bad"
+      "$bridgegen" info "$bad" >/dev/null 2>"$work/err" && fail "$mode$drop was accepted"
       expected="does not match its content digest"
       [ -n "$drop" ] && expected="fails the physics self-check"
-      grep -q "$expected" "$work/err" || fail "$mode $drop: $(cat "$work/err")"
+      grep -q "$expected" "$work/err" || fail "$mode$drop: $(cat "$work/err")"
       echo "$mode ${drop:-(digests kept)}: $(sed 's/.*: group/group/' "$work/err" | cut -c1-150)"
     done
   done

@@ -6,15 +6,30 @@ MODE: force_x2, force_negated, volume_x2, rupture_gap_x2 (rupture_surface and
 quantities/rupture_gap both, so that they stay consistent), accuracy_tiny (the stated
 accuracy attributes set to 1e-15), none. --drop-digests removes every content digest, so that
 the file looks like one written before digests existed.
+MODE "all" leaves FILE alone and writes FILE.<mode>.h5 and FILE.<mode>.nodigests.h5 for the
+four value changes (one Python start-up for all of them).
 """
+import shutil
 import sys
 
 import h5py
 
+VALUE_MODES = ("force_x2", "force_negated", "volume_x2", "rupture_gap_x2")
+
 
 def main():
     path, mode = sys.argv[1], sys.argv[2]
-    drop = "--drop-digests" in sys.argv[3:]
+    if mode == "all":
+        for m in VALUE_MODES:
+            for drop in (False, True):
+                copy = f"{path}.{m}{'.nodigests' if drop else ''}.h5"
+                shutil.copyfile(path, copy)
+                tamper(copy, m, drop)
+        return
+    tamper(path, mode, "--drop-digests" in sys.argv[3:])
+
+
+def tamper(path, mode, drop):
     with h5py.File(path, "r+") as f:
         for name, group in f.items():
             if not name.startswith("theta_"):

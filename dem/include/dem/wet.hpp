@@ -43,6 +43,9 @@ struct CapillarySetup {
 
 /// identity_limit of a table that states no accuracy: 10 × the tables' accuracy target.
 inline constexpr double kIdentityLimitWithoutStatedAccuracy = 1e-3;
+/// The force and volume errors accuracy_failures() accepts from a table that states no accuracy:
+/// above those of every preset (the coarse one's volume reaches 1.7e-3).
+inline constexpr double kErrorLimitWithoutStatedAccuracy = 1e-2;
 
 /// Above this cell_fit_error (a tenth of the tables' 1e-5 accuracy target) setup_capillarity()
 /// refuses the table as too coarse in the gap for the engine's cached force. Generated tables
@@ -104,8 +107,9 @@ TableAccuracy measure_table_accuracy(const CapillarySetup& setup, const Capillar
                                      std::uint64_t seed = 1, int threads = 0);
 
 /// The errors of `a` above what the table of `setup` allows: tables::kAccuracyMargin × its
-/// stated force, volume and identity errors (kIdentityLimitWithoutStatedAccuracy for each when it
-/// states none), as one sentence; empty when all are within.
+/// stated force, volume and identity errors (kErrorLimitWithoutStatedAccuracy and
+/// kIdentityLimitWithoutStatedAccuracy when it states none), as one sentence; empty when all are
+/// within.
 std::string accuracy_failures(const CapillarySetup& setup, const TableAccuracy& a);
 
 /// Writes `a` as "name value" lines (one per member); read_table_accuracy() reads it back.
