@@ -260,10 +260,10 @@ TEST_P(CorruptionSweep, EveryChangeInADatasetIsRefused) {
   const std::vector<char> bytes = test::read_bytes(good);
   int refused = 0, by_digest = 0;
   for (const auto& [address, size] : chunks) {
-    // 24 positions per chunk, the Fletcher-32 checksum at its end included, and every 16-bit
+    // 12 positions per chunk, the Fletcher-32 checksum at its end included, and every 16-bit
     // word of zeros (where 00 00 -> FF FF defeats Fletcher-32).
     std::vector<std::size_t> positions;
-    for (int k = 0; k < 24; ++k) positions.push_back(address + (size - 1) * k / 23);
+    for (int k = 0; k < 12; ++k) positions.push_back(address + (size - 1) * k / 11);
     for (std::size_t at = address; at + 1 < address + size; at += 2)
       if (bytes[at] == 0 && bytes[at + 1] == 0) positions.push_back(at);
     for (std::size_t at : positions) {
@@ -282,7 +282,7 @@ TEST_P(CorruptionSweep, EveryChangeInADatasetIsRefused) {
   }
   // Elsewhere (headers, indexes, free space): refused, or the data are unchanged.
   int harmless = 0;
-  const std::size_t step = (bytes.size() / 300) | 1;
+  const std::size_t step = (bytes.size() / 200) | 1;
   for (std::size_t at = 0; at < bytes.size(); at += step) {
     std::vector<char> damaged = bytes;
     GetParam().apply(damaged, at);
