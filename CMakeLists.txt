@@ -40,6 +40,10 @@ if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
 endif()
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 2.6 CONFIG)
+# xxHash (Debian libxxhash-dev): the content digests of table files and the checksums of state
+# files and checkpoints.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
 # Version and commit are baked into the tools and into every table they write.
 execute_process(COMMAND git rev-parse --short=12 HEAD

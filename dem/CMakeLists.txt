@@ -1,8 +1,5 @@
 # dem: the DEM engine with capillary bridges. See dem/README.md.
 find_package(tomlplusplus REQUIRED)
-# xxHash (Debian's libxxhash-dev): the checksum that seals state files and checkpoints.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET GLOBAL libxxhash)
 
 # Engine: particles, walls, contact law, capillary bridges, neighbour search, integration,
 # measurements. Bridges are looked up in tables:: interpolators.

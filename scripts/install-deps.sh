@@ -7,7 +7,7 @@ packages=(
   libsundials-dev libeigen3-dev libhdf5-dev libgsl-dev
   libcli11-dev libfmt-dev libtomlplusplus-dev libxxhash-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-numpy python3-matplotlib
+  python3 python3-numpy python3-matplotlib python3-h5py
   python3-dev python3-pybind11 pybind11-dev python3-pytest
 )
 missing=()
