@@ -25,6 +25,12 @@ target_include_directories(bridgegen_tables PUBLIC include)
 target_link_libraries(bridgegen_tables PUBLIC bridgegen_core tables
   PRIVATE pendular_options OpenMP::OpenMP_CXX)
 
+# Capillary files for Yade's capillary law, from the exact solver.
+add_library(bridgegen_yade src/yade_export.cpp)
+target_include_directories(bridgegen_yade PUBLIC include PRIVATE src)
+target_link_libraries(bridgegen_yade PUBLIC bridgegen_core
+  PRIVATE pendular_options fmt::fmt OpenMP::OpenMP_CXX)
+
 # The command-line tool; main stays thin, subcommands live in cli/.
 add_executable(bridgegen
   cli/main.cpp
@@ -34,10 +40,11 @@ add_executable(bridgegen
   cli/table_command.cpp
   cli/references_command.cpp
   cli/table_bench_command.cpp
+  cli/export_yade_command.cpp
   cli/io.cpp
 )
 target_include_directories(bridgegen PRIVATE cli)
-target_link_libraries(bridgegen PRIVATE bridgegen_core bridgegen_tables pendular_options pendular_version
+target_link_libraries(bridgegen PRIVATE bridgegen_core bridgegen_tables bridgegen_yade pendular_options pendular_version
   CLI11::CLI11 fmt::fmt OpenMP::OpenMP_CXX)
 
 # `bridgegen table --scene`: the slice a DEM scene needs, derived by dem's own code (dem_app:

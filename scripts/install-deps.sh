@@ -8,6 +8,9 @@ packages=(
   libcli11-dev libfmt-dev libtomlplusplus-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-matplotlib
+  # Yade (about 1 GB installed with its dependencies): the capillary-file test runs its
+  # capillary law on files from `bridgegen export-yade`; the test skips without it.
+  yade
 )
 missing=()
 for p in "${packages[@]}"; do

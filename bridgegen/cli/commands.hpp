@@ -13,6 +13,7 @@ void register_bench_command(CLI::App& app);
 void register_table_commands(CLI::App& app);
 void register_references_command(CLI::App& app);
 void register_table_bench_command(CLI::App& app);
+void register_export_yade_command(CLI::App& app);
 
 /// --rel-tol, --abs-tol and friends, validated when the solver is built.
 void add_solver_options(CLI::App& command, SolverOptions& options);

@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
   bridge::cli::register_references_command(app);
   bridge::cli::register_bench_command(app);
   bridge::cli::register_table_bench_command(app);
+  bridge::cli::register_export_yade_command(app);
   bridge::cli::require_decimal_numbers(app);
   try {
     app.parse(argc, argv);

@@ -30,3 +30,12 @@ if(TARGET dem)
       $<TARGET_FILE:dem> ${CMAKE_CURRENT_SOURCE_DIR}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
+
+# Yade capillary files: the library (yade_export_test.cpp), and Yade's own capillary law on
+# exported files (yade_capillary_test.sh, skipped when the Debian package yade is absent).
+pendular_bridgegen_test(yade_export_test bridgegen_yade GTest::gmock)
+add_test(NAME bridgegen.yade_capillary
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/yade_capillary_test.sh $<TARGET_FILE:bridgegen>
+    ${CMAKE_CURRENT_SOURCE_DIR}
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(bridgegen.yade_capillary PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)

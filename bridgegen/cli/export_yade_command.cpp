@@ -1,0 +1,130 @@
+// `bridgegen export-yade`: capillary files for Yade's Law2_ScGeom_CapillaryPhys_Capillarity,
+// solved exactly on the grid of Yade's own generator.
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+#include "bridgegen/yade_export.hpp"
+#include "commands.hpp"
+#include "io.hpp"
+
+namespace bridge::cli {
+
+namespace {
+
+// A one-line progress indicator on stderr: redrawn in place on a terminal, one line per 10 %
+// otherwise, so that logs stay short.
+class ExportProgress {
+ public:
+  ExportProgress()
+      : tty_(isatty(fileno(stderr)) != 0), start_(std::chrono::steady_clock::now()) {}
+
+  void update(long done, long total) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const int percent = static_cast<int>(100 * done / std::max(total, 1L));
+    const bool redraw = tty_ ? elapsed - last_ >= 0.2 || done == total
+                             : percent / 10 != last_percent_ / 10 || done == total;
+    if (!redraw) return;
+    last_ = elapsed;
+    last_percent_ = percent;
+    const double eta = done > 0 ? elapsed * static_cast<double>(total - done) / done : 0.0;
+    constexpr int kWidth = 30;
+    const int filled = static_cast<int>(kWidth * done / std::max(total, 1L));
+    fmt::print(stderr, "{}bridgegen export-yade [{}{}] {:3d}% {}/{} families  {:.0f}s  ETA {:.0f}s{}",
+               tty_ ? "\r" : "", std::string(filled, '#'), std::string(kWidth - filled, '.'),
+               percent, done, total, elapsed, eta, tty_ ? (done == total ? "\n" : "") : "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  bool tty_;
+  std::chrono::steady_clock::time_point start_;
+  double last_ = -1.0;
+  int last_percent_ = -100;
+};
+
+struct ExportArgs {
+  double theta = 0.0;
+  std::string ratios;
+  std::string output;
+  YadeExportOptions options;
+  int threads = 0;
+  bool quiet = false;
+};
+
+void run_export(const ExportArgs& args) {
+  YadeExportOptions options = args.options;
+  options.theta_deg = args.theta;
+  if (!args.ratios.empty()) options.ratios = parse_number_list(args.ratios, "--ratios");
+  options.threads = resolve_threads(args.threads);
+  options.validate();
+
+  ExportProgress bar;
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<YadeFile> files =
+      export_yade(options, [&](long done, long total) {
+        if (!args.quiet) bar.update(done, total);
+      });
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto paths = write_yade_files(files, args.output, options.suffix);
+  long rows = 0, failed = 0;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const YadeFile& f = files[i];
+    rows += f.rows;
+    failed += f.failed;
+    fmt::print(
+        "wrote {}: r = {}, {} distances in [0, {:.6g}] R2, pressures up to {:.6g} (contact "
+        "filling angle {:.3g} deg), {} rows, {} failed\n",
+        paths[i].string(), format_double(f.grid.ratio), f.blocks.size(),
+        f.grid.rupture_distance, f.grid.max_pressure, f.grid.contact_filling_angle, f.rows,
+        f.failed);
+  }
+  fmt::print("theta = {} deg: {} files, {} rows, {} failed, {:.1f} s on {} threads\n",
+             format_double(options.theta_deg), files.size(), rows, failed, seconds,
+             options.threads);
+}
+
+}  // namespace
+
+void register_export_yade_command(CLI::App& app) {
+  auto args = std::make_shared<ExportArgs>();
+  CLI::App* command = app.add_subcommand(
+      "export-yade",
+      "Write capillary files for Yade's Law2_ScGeom_CapillaryPhys_Capillarity (files "
+      "M(r=...), dimensionless with the larger radius R2), solved exactly on the grid of "
+      "Yade's generator");
+  command->add_option("--theta", args->theta, "contact angle [degrees], [0, 80]")->required();
+  command->add_option("--ratios", args->ratios,
+                      "radius ratios R2/R1, comma-separated and increasing (default: Yade's "
+                      "set 1,1.1,1.25,1.5,1.75,2,3,4,5,10, the files its law loads)");
+  command->add_option("--output,-o", args->output, "directory to write the files into")
+      ->required();
+  command->add_option("--distances", args->options.distances,
+                      "distance blocks per file, uniform from 0 to the rupture distance at "
+                      "zero pressure, [2, 100000]")
+      ->capture_default_str();
+  command->add_option("--pressures", args->options.pressures,
+                      "pressures per distance at most (0, then geometric), [3, 100000]")
+      ->capture_default_str();
+  command->add_option("--first-pressure", args->options.first_pressure,
+                      "second pressure of the geometric sequence, u_c R2/gamma, (0, 1]")
+      ->capture_default_str();
+  command->add_option("--contact-filling-angle", args->options.contact_filling_angle,
+                      "the largest pressure is the first whose contact bridge has at most this "
+                      "mean filling angle [degrees], (0, 45]")
+      ->capture_default_str();
+  command->add_option("--suffix", args->options.suffix,
+                      "appended to every file name (Yade's suffCapFiles)");
+  command->add_option("--threads", args->threads, "OpenMP threads, 0 = all cores")
+      ->capture_default_str();
+  command->add_flag("--quiet,-q", args->quiet, "no progress bar");
+  add_solver_options(*command, args->options.solver);
+  command->callback([args] { run_export(*args); });
+}
+
+}  // namespace bridge::cli
