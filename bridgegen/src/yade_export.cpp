@@ -74,8 +74,8 @@ void YadeExportOptions::validate() const {
     }
     if (i > 0 && !(ratios[i] > ratios[i - 1])) {
       throw std::invalid_argument(
-          fmt::format("ratios must increase strictly (Yade interpolates between consecutive "
-                      "files): {} follows {}",
+          fmt::format("ratios = {} follows {}: the ratios must increase strictly (Yade "
+                      "interpolates between consecutive files)",
                       detail::shortest(ratios[i]), detail::shortest(ratios[i - 1])));
     }
   }
