@@ -19,8 +19,7 @@ namespace {
 // otherwise, so that logs stay short.
 class ExportProgress {
  public:
-  ExportProgress()
-      : tty_(isatty(fileno(stderr)) != 0), start_(std::chrono::steady_clock::now()) {}
+  ExportProgress() : tty_(isatty(fileno(stderr)) != 0), start_(std::chrono::steady_clock::now()) {}
 
   void update(long done, long total) {
     const double elapsed =
@@ -34,7 +33,8 @@ class ExportProgress {
     const double eta = done > 0 ? elapsed * static_cast<double>(total - done) / done : 0.0;
     constexpr int kWidth = 30;
     const int filled = static_cast<int>(kWidth * done / std::max(total, 1L));
-    fmt::print(stderr, "{}bridgegen export-yade [{}{}] {:3d}% {}/{} families  {:.0f}s  ETA {:.0f}s{}",
+    fmt::print(stderr,
+               "{}bridgegen export-yade [{}{}] {:3d}% {}/{} families  {:.0f}s  ETA {:.0f}s{}",
                tty_ ? "\r" : "", std::string(filled, '#'), std::string(kWidth - filled, '.'),
                percent, done, total, elapsed, eta, tty_ ? (done == total ? "\n" : "") : "\n");
     std::fflush(stderr);
@@ -65,10 +65,9 @@ void run_export(const ExportArgs& args) {
 
   ExportProgress bar;
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<YadeFile> files =
-      export_yade(options, [&](long done, long total) {
-        if (!args.quiet) bar.update(done, total);
-      });
+  const std::vector<YadeFile> files = export_yade(options, [&](long done, long total) {
+    if (!args.quiet) bar.update(done, total);
+  });
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const auto paths = write_yade_files(files, args.output, options.suffix);
@@ -80,9 +79,8 @@ void run_export(const ExportArgs& args) {
     fmt::print(
         "wrote {}: r = {}, {} distances in [0, {:.6g}] R2, pressures up to {:.6g} (contact "
         "filling angle {:.3g} deg), {} rows, {} failed\n",
-        paths[i].string(), format_double(f.grid.ratio), f.blocks.size(),
-        f.grid.rupture_distance, f.grid.max_pressure, f.grid.contact_filling_angle, f.rows,
-        f.failed);
+        paths[i].string(), format_double(f.grid.ratio), f.blocks.size(), f.grid.rupture_distance,
+        f.grid.max_pressure, f.grid.contact_filling_angle, f.rows, f.failed);
   }
   fmt::print("theta = {} deg: {} files, {} rows, {} failed, {:.1f} s on {} threads\n",
              format_double(options.theta_deg), files.size(), rows, failed, seconds,
@@ -102,21 +100,24 @@ void register_export_yade_command(CLI::App& app) {
   command->add_option("--ratios", args->ratios,
                       "radius ratios R2/R1, comma-separated and increasing (default: Yade's "
                       "set 1,1.1,1.25,1.5,1.75,2,3,4,5,10, the files its law loads)");
-  command->add_option("--output,-o", args->output, "directory to write the files into")
-      ->required();
-  command->add_option("--distances", args->options.distances,
-                      "distance blocks per file, uniform from 0 to the rupture distance at "
-                      "zero pressure, [2, 100000]")
+  command->add_option("--output,-o", args->output, "directory to write the files into")->required();
+  command
+      ->add_option("--distances", args->options.distances,
+                   "distance blocks per file, uniform from 0 to the rupture distance at "
+                   "zero pressure, [2, 100000]")
       ->capture_default_str();
-  command->add_option("--pressures", args->options.pressures,
-                      "pressures per distance at most (0, then geometric), [3, 100000]")
+  command
+      ->add_option("--pressures", args->options.pressures,
+                   "pressures per distance at most (0, then geometric), [3, 100000]")
       ->capture_default_str();
-  command->add_option("--first-pressure", args->options.first_pressure,
-                      "second pressure of the geometric sequence, u_c R2/gamma, (0, 1]")
+  command
+      ->add_option("--first-pressure", args->options.first_pressure,
+                   "second pressure of the geometric sequence, u_c R2/gamma, (0, 1]")
       ->capture_default_str();
-  command->add_option("--contact-filling-angle", args->options.contact_filling_angle,
-                      "the largest pressure is the first whose contact bridge has at most this "
-                      "mean filling angle [degrees], (0, 45]")
+  command
+      ->add_option("--contact-filling-angle", args->options.contact_filling_angle,
+                   "the largest pressure is the first whose contact bridge has at most this "
+                   "mean filling angle [degrees], (0, 45]")
       ->capture_default_str();
   command->add_option("--suffix", args->options.suffix,
                       "appended to every file name (Yade's suffCapFiles)");

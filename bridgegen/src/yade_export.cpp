@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 #include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +12,6 @@
 #include <numbers>
 #include <stdexcept>
 #include <system_error>
-#include <unistd.h>
 
 #include "format_number.hpp"
 
@@ -125,9 +125,9 @@ YadeGrid yade_grid(double ratio, const YadeExportOptions& options, BridgeSolver&
 
   const Rupture fold = solver.rupture({ratio, theta, 0.0});
   if (fold.status != Status::kOk) {
-    throw std::runtime_error(fmt::format("r = {}, theta = {}: no rupture found at zero pressure: {}",
-                                         detail::shortest(ratio),
-                                         detail::shortest(options.theta_deg), fold.reason));
+    throw std::runtime_error(
+        fmt::format("r = {}, theta = {}: no rupture found at zero pressure: {}",
+                    detail::shortest(ratio), detail::shortest(options.theta_deg), fold.reason));
   }
   grid.rupture_distance = fold.gap / ratio;
   grid.distances.resize(static_cast<std::size_t>(options.distances));
@@ -290,8 +290,8 @@ void write_yade_file(const YadeFile& file, std::ostream& out) {
   for (const std::vector<YadeRow>& block : file.blocks) {
     fmt::print(out, "{}\t0\t0\t0\t0\t0\t0\t0\n", block.size());
     for (const YadeRow& r : block) {
-      fmt::print(out, "{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\n", r.distance, r.pressure, r.volume,
-                 r.force, r.delta1, r.delta2, r.nn11, r.nn33);
+      fmt::print(out, "{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\n", r.distance, r.pressure, r.volume, r.force,
+                 r.delta1, r.delta2, r.nn11, r.nn33);
     }
   }
 }

@@ -57,7 +57,9 @@ struct MaxDistanceCase {
   double ratio;
   double generator_value;
 };
-void PrintTo(const MaxDistanceCase& c, std::ostream* os) { *os << "r = " << c.ratio; }
+void PrintTo(const MaxDistanceCase& c, std::ostream* os) {
+  *os << "r = " << c.ratio;
+}
 class YadeMaxDistance : public testing::TestWithParam<MaxDistanceCase> {};
 
 TEST_P(YadeMaxDistance, MatchesTheGeneratorsRuptureAtZeroPressure) {
@@ -97,7 +99,9 @@ TEST(YadeGrid, IsTheGeneratorsGrid) {
 
 class YadeExport : public testing::Test {
  protected:
-  static void SetUpTestSuite() { files_ = new std::vector<YadeFile>(export_yade(small_options(30.0))); }
+  static void SetUpTestSuite() {
+    files_ = new std::vector<YadeFile>(export_yade(small_options(30.0)));
+  }
   static void TearDownTestSuite() {
     delete files_;
     files_ = nullptr;
@@ -215,7 +219,9 @@ struct BadOption {
   void (*apply)(YadeExportOptions&);
   const char* message;
 };
-void PrintTo(const BadOption& b, std::ostream* os) { *os << b.name; }
+void PrintTo(const BadOption& b, std::ostream* os) {
+  *os << b.name;
+}
 class YadeExportOptionsTest : public testing::TestWithParam<BadOption> {};
 
 TEST_P(YadeExportOptionsTest, RefusesNamingTheOption) {
@@ -229,15 +235,19 @@ INSTANTIATE_TEST_SUITE_P(
     testing::Values(
         BadOption{"ThetaAbove80", [](YadeExportOptions& o) { o.theta_deg = 81; }, "theta = 81"},
         BadOption{"ThetaNaN", [](YadeExportOptions& o) { o.theta_deg = NAN; }, "theta = nan"},
-        BadOption{"RatioBelow1", [](YadeExportOptions& o) { o.ratios = {0.5, 1}; },
+        BadOption{"RatioBelow1",
+                  [](YadeExportOptions& o) {
+                    o.ratios = {0.5, 1};
+                  },
                   "ratios = 0.5"},
-        BadOption{"RatiosNotIncreasing", [](YadeExportOptions& o) { o.ratios = {1, 2, 2}; },
+        BadOption{"RatiosNotIncreasing",
+                  [](YadeExportOptions& o) {
+                    o.ratios = {1, 2, 2};
+                  },
                   "increase strictly"},
         BadOption{"NoRatio", [](YadeExportOptions& o) { o.ratios = {}; }, "ratios is empty"},
-        BadOption{"OneDistance", [](YadeExportOptions& o) { o.distances = 1; },
-                  "distances = 1"},
-        BadOption{"TwoPressures", [](YadeExportOptions& o) { o.pressures = 2; },
-                  "pressures = 2"},
+        BadOption{"OneDistance", [](YadeExportOptions& o) { o.distances = 1; }, "distances = 1"},
+        BadOption{"TwoPressures", [](YadeExportOptions& o) { o.pressures = 2; }, "pressures = 2"},
         BadOption{"FirstPressureZero", [](YadeExportOptions& o) { o.first_pressure = 0; },
                   "first_pressure = 0"},
         BadOption{"FillingAngle90", [](YadeExportOptions& o) { o.contact_filling_angle = 90; },

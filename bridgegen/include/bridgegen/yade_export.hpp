@@ -39,15 +39,15 @@ inline constexpr std::array<double, 10> kYadeRatios{1.0, 1.1, 1.25, 1.5, 1.75,
 struct YadeExportOptions {
   double theta_deg = 0.0;  ///< contact angle [degrees], [0, 80]
   std::vector<double> ratios{kYadeRatios.begin(), kYadeRatios.end()};  ///< R2/R1, increasing
-  int distances = 80;          ///< distance blocks per file (nValDist), [2, 100000]
-  int pressures = 350;         ///< pressures per distance at most (nValUc), [3, 100000]
+  int distances = 80;             ///< distance blocks per file (nValDist), [2, 100000]
+  int pressures = 350;            ///< pressures per distance at most (nValUc), [3, 100000]
   double first_pressure = 0.002;  ///< second pressure of the geometric sequence, u_c R2/γ
   /// Largest pressure: the first of the generator's sequence (its initial guess, then ×1.2,
   /// rounded down) whose contact bridge has a mean filling angle at most this [degrees].
   double contact_filling_angle = 0.7;
-  std::string suffix;          ///< appended to each file name (Yade's suffCapFiles)
+  std::string suffix;  ///< appended to each file name (Yade's suffCapFiles)
   SolverOptions solver;
-  int threads = 0;             ///< 0: all cores
+  int threads = 0;  ///< 0: all cores
 
   /// Throws std::invalid_argument naming the option and its allowed range.
   void validate() const;
@@ -73,11 +73,11 @@ YadeRow to_yade_row(const tables::BridgeQuantities& quantities, double ratio, do
 /// The axes of one file.
 struct YadeGrid {
   double ratio = 1.0;
-  double rupture_distance = 0;    ///< D_max: rupture at zero pressure, /R2
-  double max_pressure = 0;        ///< last pressure, u_c R2/γ
+  double rupture_distance = 0;       ///< D_max: rupture at zero pressure, /R2
+  double max_pressure = 0;           ///< last pressure, u_c R2/γ
   double contact_filling_angle = 0;  ///< mean filling angle of the contact bridge there [deg]
-  std::vector<double> distances;  ///< D/R2, uniform in [0, D_max]
-  std::vector<double> pressures;  ///< u_c R2/γ: 0, first_pressure, ..., max_pressure
+  std::vector<double> distances;     ///< D/R2, uniform in [0, D_max]
+  std::vector<double> pressures;     ///< u_c R2/γ: 0, first_pressure, ..., max_pressure
 };
 
 /// The grid of ratio `ratio` (one rupture search and a few contact solves).
