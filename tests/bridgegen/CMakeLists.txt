@@ -31,9 +31,16 @@ if(TARGET dem)
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
 
-# Yade capillary files: the library (yade_export_test.cpp), and Yade's own capillary law on
-# exported files (yade_capillary_test.sh, skipped when the Debian package yade is absent).
+# Yade capillary files: the library (yade_export_test.cpp), the command line
+# (export_yade_cli_test.cpp), and Yade's own capillary law on exported files
+# (yade_capillary_test.sh, skipped when the Debian package yade is absent).
 pendular_bridgegen_test(yade_export_test bridgegen_yade GTest::gmock)
+add_executable(export_yade_cli_test export_yade_cli_test.cpp)
+target_link_libraries(export_yade_cli_test PRIVATE pendular_options GTest::gtest_main)
+target_compile_definitions(export_yade_cli_test PRIVATE BRIDGEGEN_EXE="$<TARGET_FILE:bridgegen>")
+add_dependencies(export_yade_cli_test bridgegen)
+gtest_discover_tests(export_yade_cli_test DISCOVERY_TIMEOUT 60
+  TEST_PREFIX "bridgegen.cli.export_yade." WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME bridgegen.yade_capillary
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/yade_capillary_test.sh $<TARGET_FILE:bridgegen>
     ${CMAKE_CURRENT_SOURCE_DIR}

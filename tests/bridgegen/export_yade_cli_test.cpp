@@ -1,0 +1,142 @@
+// `bridgegen export-yade` on the command line (CTest bridgegen.cli.export_yade.*): bad values
+// exit with 2 before any work and name the option and its range; a run writes the named files
+// and nothing else.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// One scratch directory per test process (CTest runs them two at a time), removed at exit.
+struct ScratchDir {
+  ScratchDir() : path(fs::current_path() / "export_yade_scratch" / std::to_string(getpid())) {
+    fs::create_directories(path);
+    std::ofstream(path / "a_file") << "not a directory\n";
+  }
+  ~ScratchDir() {
+    std::error_code ignored;
+    fs::remove_all(path, ignored);
+  }
+  fs::path path;
+};
+
+const fs::path& scratch() {
+  static const ScratchDir dir;
+  return dir.path;
+}
+
+Outcome run(const std::vector<std::string>& args) {
+  const fs::path& dir = scratch();
+  const fs::path out = dir / "stdout.txt";
+  const fs::path err = dir / "stderr.txt";
+  std::string command = "cd '" + dir.string() + "' && timeout 300 '" BRIDGEGEN_EXE "' export-yade";
+  for (const std::string& arg : args) command += " '" + arg + "'";
+  command += " > '" + out.string() + "' 2> '" + err.string() + "'";
+  const int status = std::system(command.c_str());
+  Outcome result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  result.out = read_file(out);
+  result.err = read_file(err);
+  return result;
+}
+
+struct BadInput {
+  const char* name;
+  std::vector<std::string> args;
+  std::string message;  // must appear on stderr
+};
+void PrintTo(const BadInput& c, std::ostream* os) {
+  *os << c.name;
+}
+
+class ExportYadeBadInput : public testing::TestWithParam<BadInput> {};
+
+TEST_P(ExportYadeBadInput, ExitsWithTwoNamingTheOption) {
+  std::vector<std::string> args = {"--output", "out"};
+  args.insert(args.end(), GetParam().args.begin(), GetParam().args.end());
+  const Outcome r = run(args);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(GetParam().message), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(scratch() / "out"));  // refused before any work
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Options, ExportYadeBadInput,
+    testing::Values(
+        BadInput{
+            "ThetaAbove80", {"--theta", "90"}, "--theta = 90 is outside the allowed range [0, 80]"},
+        BadInput{"ThetaNaN", {"--theta", "nan"}, "--theta = nan is outside"},
+        BadInput{"ThetaMissing", {}, "--theta is required"},
+        BadInput{"RatiosDecreasing",
+                 {"--theta", "0", "--ratios", "1,2,1.5"},
+                 "--ratios = 1.5 follows 2: the ratios must increase strictly"},
+        BadInput{"RatioBelow1",
+                 {"--theta", "0", "--ratios", "0.5"},
+                 "--ratios = 0.5 is outside the allowed range [1, 1000]"},
+        BadInput{"RatiosEmptyItem", {"--theta", "0", "--ratios", "1,"}, "--ratios: item 2"},
+        BadInput{"OneDistance",
+                 {"--theta", "0", "--distances", "1"},
+                 "--distances = 1 is outside the allowed range [2, 100000]"},
+        BadInput{"TwoPressures",
+                 {"--theta", "0", "--pressures", "2"},
+                 "--pressures = 2 is outside the allowed range [3, 100000]"},
+        BadInput{"FirstPressureZero",
+                 {"--theta", "0", "--first-pressure", "0"},
+                 "--first-pressure = 0 is outside the allowed range (0, 1]"},
+        BadInput{"FillingAngle50",
+                 {"--theta", "0", "--contact-filling-angle", "50"},
+                 "--contact-filling-angle = 50 is outside the allowed range (0, 45]"},
+        BadInput{"SuffixWithSlash", {"--theta", "0", "--suffix", "a/b"}, "must not contain '/'"},
+        BadInput{"ThreadsHuge",
+                 {"--theta", "0", "--threads", "100000"},
+                 "--threads = 100000 is outside the allowed range [0, 1024]"}),
+    [](const testing::TestParamInfo<BadInput>& p) { return p.param.name; });
+
+TEST(ExportYade, WritesTheNamedFilesOnly) {
+  const Outcome r = run({"--theta", "20", "--ratios", "1.5", "--distances", "4", "--pressures", "5",
+                         "--suffix", "_t20", "--output", "small", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;  // --quiet: no progress bar
+  const fs::path file = scratch() / "small" / "M(r=1.5)_t20";
+  std::ifstream in(file);
+  double ratio = 0;
+  int blocks = 0;
+  in >> ratio >> blocks;
+  EXPECT_EQ(ratio, 1.5);
+  EXPECT_EQ(blocks, 4);
+  EXPECT_EQ(std::distance(fs::directory_iterator(scratch() / "small"), fs::directory_iterator()),
+            1);
+  EXPECT_NE(r.out.find("1 files"), std::string::npos) << r.out;
+}
+
+TEST(ExportYade, AnOutputThatIsAFileIsARunTimeFailure) {
+  const Outcome r = run({"--theta", "0", "--ratios", "1", "--distances", "3", "--pressures", "3",
+                         "--output", "a_file", "--quiet"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("cannot create directory 'a_file'"), std::string::npos) << r.err;
+}
+
+}  // namespace
