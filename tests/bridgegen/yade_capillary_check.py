@@ -20,6 +20,8 @@
 #   rupture when the pressure is a node;
 # - Yade's own regression point (R1 = R2 = 1, u_c = 1, gamma = 1, D = 0.1, theta = 0) agrees with
 #   the values of Yade's check script within its stated 1e-3 accuracy.
+# Reported, not asserted: the error at r = 1.35, between two files, where Yade's linear
+# interpolation in r adds to it.
 import csv
 import math
 import os
@@ -248,6 +250,28 @@ for theta in FILES:
                 tv = [rel(r["table_volume"], r["exact_volume"]) for r in sel]
                 print("       table (bridgegen query):  %12.3g %10.3g  %14.3g %10.3g" %
                       (np.median(tf), max(tf), np.median(tv), max(tv)))
+
+# Between two files (r = 1.35, between 1.25 and 1.5) Yade also interpolates linearly in r, each
+# file at its own D/R2 grid: measured and reported (not asserted: it is Yade's scheme, not the
+# files, that sets this error), up to 0.9 of the rupture distance.
+print("\nBetween ratio files (r = 1.35), points up to 0.9 of the rupture distance:")
+print("theta  P      points  force: median   max        volume: median   max   "
+      "rupture D/R2: bridgegen  Yade")
+for theta, directory in FILES.items():
+    for p in (1.0, 5.0, 50.0, 300.0):
+        ratio = 1.35
+        d_rupt = exact([(ratio, theta, p, 0.0)])[0][2]
+        samples = np.linspace(0.0, 1.2 * d_rupt, 49)
+        yade = yade_stretch(directory, ratio, p, samples)
+        ex = exact([(ratio, theta, p, d) for d in samples])
+        sel = [(y, e) for d, y, e in zip(samples, yade, ex)
+               if d <= d_rupt - 0.1 * d_rupt and not math.isnan(y[0]) and not math.isnan(e[0])]
+        ef = [rel(y[0], e[0]) for y, e in sel]
+        ev = [rel(y[1], e[1]) for y, e in sel]
+        dead = [d for d, y in zip(samples, yade) if math.isnan(y[0])]
+        print("%5g  %-5g  %6d  %12.3g %10.3g  %14.3g %10.3g   %10.4g  %10.4g" %
+              (theta, p, len(sel), np.median(ef), max(ef), np.median(ev), max(ev), d_rupt,
+               dead[0] if dead else math.inf))
 
 # Yade's regression point (checkCapillaryEngineStandalone.py, its own data set): V = 0.223176,
 # F = 3.976278 for R1 = R2 = 1, u_c = 1, gamma = 1, D = 0.1, theta = 0.
