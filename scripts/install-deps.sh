@@ -9,6 +9,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-matplotlib python3-h5py
   python3-dev python3-pybind11 pybind11-dev python3-pytest
+  # Yade (about 1 GB installed with its dependencies): the capillary-file test runs its
+  # capillary law on files from `bridgegen export-yade`; the test skips without it.
+  yade
 )
 missing=()
 for p in "${packages[@]}"; do
