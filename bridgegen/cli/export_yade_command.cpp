@@ -1,12 +1,11 @@
 // `bridgegen export-yade`: capillary files for Yade's Law2_ScGeom_CapillaryPhys_Capillarity,
 // solved exactly on the grid of Yade's own generator.
 #include <fmt/core.h>
-#include <unistd.h>
 
 #include <chrono>
-#include <cstdio>
 #include <string>
 
+#include "bridgegen/progress_bar.hpp"
 #include "bridgegen/yade_export.hpp"
 #include "commands.hpp"
 #include "io.hpp"
@@ -14,38 +13,6 @@
 namespace bridge::cli {
 
 namespace {
-
-// A one-line progress indicator on stderr: redrawn in place on a terminal, one line per 10 %
-// otherwise, so that logs stay short.
-class ExportProgress {
- public:
-  ExportProgress() : tty_(isatty(fileno(stderr)) != 0), start_(std::chrono::steady_clock::now()) {}
-
-  void update(long done, long total) {
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const int percent = static_cast<int>(100 * done / std::max(total, 1L));
-    const bool redraw = tty_ ? elapsed - last_ >= 0.2 || done == total
-                             : percent / 10 != last_percent_ / 10 || done == total;
-    if (!redraw) return;
-    last_ = elapsed;
-    last_percent_ = percent;
-    const double eta = done > 0 ? elapsed * static_cast<double>(total - done) / done : 0.0;
-    constexpr int kWidth = 30;
-    const int filled = static_cast<int>(kWidth * done / std::max(total, 1L));
-    fmt::print(stderr,
-               "{}bridgegen export-yade [{}{}] {:3d}% {}/{} families  {:.0f}s  ETA {:.0f}s{}",
-               tty_ ? "\r" : "", std::string(filled, '#'), std::string(kWidth - filled, '.'),
-               percent, done, total, elapsed, eta, tty_ ? (done == total ? "\n" : "") : "\n");
-    std::fflush(stderr);
-  }
-
- private:
-  bool tty_;
-  std::chrono::steady_clock::time_point start_;
-  double last_ = -1.0;
-  int last_percent_ = -100;
-};
 
 struct ExportArgs {
   double theta = 0.0;
@@ -63,7 +30,7 @@ void run_export(const ExportArgs& args) {
   options.threads = resolve_threads(args.threads);
   options.validate();
 
-  ExportProgress bar;
+  ProgressBar bar("bridgegen export-yade");
   const auto start = std::chrono::steady_clock::now();
   const std::vector<YadeFile> files = export_yade(options, [&](long done, long total) {
     if (!args.quiet) bar.update(done, total);
