@@ -19,10 +19,8 @@ import sys
 # Pages written on other branches at the same time as the index that links them: a missing one
 # is reported but does not fail. Empty this set once they are all merged.
 PENDING = {
-    "docs/reliability.md",
     "docs/dependencies.md",
     "docs/lammps.md",
-    "docs/yade.md",
     "docs/paper/README.md",
 }
 
