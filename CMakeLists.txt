@@ -66,9 +66,9 @@ endif()
 if(PENDULAR_WITH_DEM)
   add_subdirectory(dem)
 endif()
-# The Python module needs bridgegen and Debian's python3 with pybind11 and numpy.
+# The Python module needs bridgegen, dem and Debian's python3 with pybind11 and numpy.
 option(PENDULAR_WITH_PYTHON "Build the Python module python/ (pybind11)" ON)
-if(PENDULAR_WITH_PYTHON AND PENDULAR_WITH_BRIDGEGEN AND pybind11_FOUND)
+if(PENDULAR_WITH_PYTHON AND PENDULAR_WITH_BRIDGEGEN AND PENDULAR_WITH_DEM AND pybind11_FOUND)
   add_subdirectory(python)
 endif()
 

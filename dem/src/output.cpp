@@ -242,6 +242,13 @@ void SeriesWriter::resume(const std::filesystem::path& path, std::uint64_t bytes
   create_(path, convert_rows_(old, old_header, -1, rows));
 }
 
+std::vector<double> SeriesWriter::values(const SeriesContext& ctx) const {
+  std::vector<double> out;
+  out.reserve(columns_.size());
+  for (const SeriesColumn& c : columns_) out.push_back(c.value(ctx));
+  return out;
+}
+
 void SeriesWriter::write(const SeriesContext& ctx) {
   std::string row;
   for (std::size_t k = 0; k < columns_.size(); ++k) {

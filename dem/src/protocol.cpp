@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 
 #include "binary_io.hpp"
 #include "dem/generate.hpp"
@@ -247,10 +248,10 @@ Runner::Runner(Scene scene, RunOptions options)
   } else {
     sim_.clear_capillarity();  // a wet saved state loaded by a dry scene: no bridges
   }
+  if (scene_.capillary.enabled)
+    for (SeriesColumn& c : capillary_series_columns()) series_.add_column(std::move(c));
   if (opt_.write_files) {
     std::filesystem::create_directories(opt_.output_dir / output_files::kSnapshots);
-    if (scene_.capillary.enabled)
-      for (SeriesColumn& c : capillary_series_columns()) series_.add_column(std::move(c));
     const auto series_path = opt_.output_dir / output_files::kSeries;
     if (opt_.restart_file.empty()) {
       series_.open(series_path, -1);
@@ -311,6 +312,43 @@ std::vector<BridgeSample> Runner::evaluate_bridges() const {
   return b;
 }
 
+std::vector<double> Runner::current_row() const {
+  const Measurement m = measure(sim_);
+  CapillaryMeasurement cm;
+  SeriesContext ctx{sim_, m, static_cast<int>(proto_.stage), strain_(),
+                    std::numeric_limits<double>::quiet_NaN()};
+  if (scene_.capillary.enabled) {
+    cm = measure_capillary(sim_, m, evaluate_bridges());
+    ctx.cap = &cm;
+  }
+  return series_.values(ctx);
+}
+
+void Runner::set_suction(double suction) {
+  constexpr double kMaxSuction = 1e8;  // Pa, as the scene's capillary.suction
+  if (!scene_.capillary.enabled)
+    throw std::invalid_argument("set_suction: the scene is dry (it has no [capillary] section)");
+  if (!(std::isfinite(suction) && suction >= 0.0 && suction <= kMaxSuction))
+    throw std::invalid_argument(fmt::format(
+        "suction = {:g} is out of range; allowed [0, {:g}] Pa", suction, kMaxSuction));
+  if (wet_.table) {
+    // s = u_c R1/γ over the pair sizes of the packing, against the slice the table holds.
+    const auto [r_min, r_max] = radius_range(sim_.particles());
+    const double gamma = scene_.capillary.surface_tension;
+    const tables::SceneRange held = wet_.table->range();
+    const double s_min = suction * r_min / gamma, s_max = suction * r_max / gamma;
+    if (s_min < held.suction_min || s_max > held.suction_max)
+      throw std::invalid_argument(fmt::format(
+          "suction = {:g} Pa needs s = u_c R1/gamma in [{:.6g}, {:.6g}], outside the table's "
+          "[{:.6g}, {:.6g}]: allowed [{:.6g}, {:.6g}] Pa (a scene whose capillary.suction "
+          "schedule spans the suctions to be set gets a table that covers them)",
+          suction, s_min, s_max, held.suction_min, held.suction_max,
+          held.suction_min * gamma / r_min, held.suction_max * gamma / r_max));
+  }
+  scene_.capillary.suction = {{0.0, suction}};
+  if (proto_.capillary_on) sim_.set_suction(suction);
+}
+
 void Runner::write_row_() {
   const double t0 = wall_seconds();
   const Measurement m = measure(sim_);
@@ -330,6 +368,7 @@ void Runner::write_row_() {
       ctx.lambda = std::abs((work - (m.elastic_energy - proto_.last_elastic_energy)) / work);
   }
   if (opt_.write_files) series_.write(ctx);
+  if (opt_.keep_rows) rows_.push_back(series_.values(ctx));
   proto_.last_strain = ctx.strain;
   proto_.last_stress = m.wall_stress;
   proto_.last_elastic_energy = m.elastic_energy;
@@ -618,6 +657,7 @@ bool Runner::run() {
       progress_(s, false);
       if (done) break;
     }
+    if (opt_.stop_at_stage_end && !finished()) return all_met;
   }
   if (opt_.write_files) {
     series_.close();

@@ -13,14 +13,18 @@ status names ("ok", "no_bridge", ...); a quantity that does not exist at a point
 values raise ValueError naming the parameter, the element and the allowed range.
 """
 import csv
+import math
 import pathlib
+import tempfile
 
 import numpy as np
 
 from . import _core
 
 __all__ = ["solve", "family", "rupture_gap", "generate_table", "Table", "read_series",
-           "FIELDS"]
+           "Simulation", "SceneError", "FIELDS"]
+
+SceneError = _core.SceneError  #: a scene that dem refuses (a ValueError)
 
 FIELDS = tuple(_core.field_names)  #: the bridge quantities, in the project's order
 
@@ -138,3 +142,100 @@ def read_series(path):
                 raise ValueError(f"{path}:{line}: {len(row)} values, the header has {len(names)}")
             rows.append(tuple(float(v) for v in row))
     return np.array(rows, dtype=[(n, np.float64) for n in names])
+
+
+def _toml_value(value):
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    if isinstance(value, (float, np.floating)):
+        v = float(value)
+        return "inf" if v == math.inf else "-inf" if v == -math.inf else "nan" if v != v else repr(v)
+    if isinstance(value, str):
+        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    raise ValueError(f"scene value {value!r}: allowed numbers, booleans, strings and lists")
+
+
+def scene_text(scene):
+    """The TOML text of a scene given as a dict: {"material": {...}, "sample": {...}, ...,
+    "stage": [{...}, ...]}; a nested dict is a sub-table ([capillary.generate])."""
+    lines = []
+
+    def table(name, body):
+        scalars = {k: v for k, v in body.items() if not isinstance(v, dict)}
+        lines.append(f"[{name}]")
+        lines.extend(f"{k} = {_toml_value(v)}" for k, v in scalars.items())
+        for k, v in body.items():
+            if isinstance(v, dict):
+                table(f"{name}.{k}", v)
+
+    for name, body in scene.items():
+        if name == "stage":
+            for st in body:
+                lines.append("[[stage]]")
+                lines.extend(f"{k} = {_toml_value(v)}" for k, v in st.items())
+        elif isinstance(body, dict):
+            table(name, body)
+        else:
+            raise ValueError(f"scene section {name!r} must be a dict (or 'stage': a list of dicts)")
+    return "\n".join(lines) + "\n"
+
+
+class Simulation:
+    """A dem scene (a TOML file, or a dict of its sections) run from Python, as `dem run` runs it,
+    in pieces: `run(steps)`, `run_stage()`, `run()` to the end; the state is read between pieces
+    and the suction can be changed (`set_suction`). No files are written but a generated table
+    and `save` stages, in `workdir` (a temporary directory by default).
+
+    positions, velocities, forces (n, 3) and radii (n,) are read-only copies of the state when
+    read (SI units); `bridges()` the bridges of the current state; `series_row()` the current
+    values of every series column; `series()` the rows written so far (every
+    output.series_every steps and at each stage end), as `read_series` gives a series.csv."""
+
+    def __init__(self, scene, *, workdir=None, threads=1, progress=False):
+        if isinstance(scene, dict):
+            text, source = scene_text(scene), "<dict>"
+        else:
+            path = pathlib.Path(scene)
+            text, source = path.read_text(), str(path)
+        self.workdir = pathlib.Path(workdir or tempfile.mkdtemp(prefix="pendular-dem-"))
+        self._s = _core.Simulation(text, source, str(self.workdir), int(threads), bool(progress))
+
+    def run(self, steps=None):
+        """Runs `steps` steps of the protocol (None: every remaining stage). Returns True when
+        every stage run so far met its end criterion."""
+        if steps is not None and int(steps) < 1:
+            raise ValueError(f"steps = {steps} is out of range; allowed [1, inf) or None")
+        return self._s.run(-1 if steps is None else int(steps), False)
+
+    def run_stage(self):
+        """Runs to the end of the current stage."""
+        return self._s.run(-1, True)
+
+    def set_suction(self, suction):
+        """Holds u_c = `suction` (Pa) from now on (the scene's table must cover it)."""
+        self._s.set_suction(float(suction))
+
+    def series_row(self):
+        return self._s.series_row()
+
+    def series(self):
+        names, values = self._s.series()
+        return np.rec.fromarrays(values.T, names=names) if len(values) else \
+            np.zeros(0, dtype=[(n, np.float64) for n in names])
+
+    def bridges(self):
+        return self._s.bridges()
+
+    finished = property(lambda self: self._s.finished)
+    stage = property(lambda self: self._s.stage)
+    stage_count = property(lambda self: self._s.stage_count)
+    step = property(lambda self: self._s.step)
+    time = property(lambda self: self._s.time)
+    positions = property(lambda self: self._s.positions)
+    velocities = property(lambda self: self._s.velocities)
+    forces = property(lambda self: self._s.forces)
+    radii = property(lambda self: self._s.radii)

@@ -409,6 +409,8 @@ class Table {
 
 }  // namespace
 
+void register_dem(py::module_& m);  // dem_bindings.cpp
+
 PYBIND11_MODULE(_core, m) {
   m.doc() = "The exact Laplace-Young bridge solver and the bridge tables (C++ core of pendular).";
   // std::invalid_argument is ValueError (pybind11's default); table read errors
@@ -430,6 +432,7 @@ PYBIND11_MODULE(_core, m) {
            py::arg("gap"), py::arg("fields"), py::arg("threads"))
       .def("force", &Table::force, py::arg("ratio"), py::arg("theta"), py::arg("suction"),
            py::arg("gap"), py::arg("threads"));
+  register_dem(m);
   m.attr("field_names") = [] {
     py::list l;
     for (const auto& info : tables::kQuantities) l.append(std::string(info.name));

@@ -56,6 +56,8 @@ class SeriesWriter {
   /// std::runtime_error if the file is shorter or its first `bytes` do not hold `rows` rows.
   void resume(const std::filesystem::path& path, std::uint64_t bytes, std::uint64_t rows);
   void write(const SeriesContext& ctx);
+  /// The values a row written for `ctx` holds, in column order (full precision).
+  std::vector<double> values(const SeriesContext& ctx) const;
   void flush() { out_->flush(); }
   /// flush() and fsync: the rows so far are on the disk (before a checkpoint records them).
   void sync() { out_->sync(); }

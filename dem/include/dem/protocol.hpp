@@ -26,6 +26,8 @@ struct RunOptions {
                                        ///< writing a checkpoint
   bool check_memory = true;            ///< refuse a scene whose estimate exceeds the available
                                        ///< memory (memory_check.hpp)
+  bool stop_at_stage_end = false;      ///< run() returns at the end of each stage (scripting)
+  bool keep_rows = false;              ///< keep every series row in memory (Runner::rows)
 };
 
 /// Protocol position and bookkeeping; saved in checkpoints so a restart is bit-identical.
@@ -83,6 +85,27 @@ class Runner {
   /// Output-step bridge quantities: table lookups, or exact solves (capillary.exact_outputs).
   std::vector<BridgeSample> evaluate_bridges() const;
 
+  // --- Scripting (the Python module): run in pieces and change the suction between them. ---
+
+  /// The next run() stops after `steps` steps of that call (< 0: no limit).
+  void set_stop_after_steps(std::int64_t steps) { opt_.stop_after_steps = steps; }
+  /// The next run() returns at the end of the stage it is in.
+  void set_stop_at_stage_end(bool stop) { opt_.stop_at_stage_end = stop; }
+  /// Every stage has run.
+  bool finished() const { return proto_.stage >= scene_.stages.size(); }
+  const Scene& scene() const { return scene_; }
+  /// Replaces the suction schedule by the constant u_c = `suction` (Pa), effective at once if
+  /// capillarity is on. Throws std::invalid_argument when the scene is dry, or when the table
+  /// does not cover the suctions u_c R/γ of the packing's sphere sizes.
+  void set_suction(double suction);
+  /// The series columns (the wet ones included in a wet scene) and the values of the rows kept
+  /// so far (RunOptions::keep_rows), in the order of the columns.
+  const std::vector<SeriesColumn>& columns() const { return series_.columns(); }
+  const std::vector<std::vector<double>>& rows() const { return rows_; }
+  /// The values of every column for the current state, as a row written now would hold them
+  /// (λ is NaN: it needs the previous row).
+  std::vector<double> current_row() const;
+
  private:
   void begin_stage_(const StageSpec& s);
   void apply_load_velocities_(const StageSpec& s);
@@ -107,6 +130,7 @@ class Runner {
   std::uint64_t restart_series_bytes_ = 0;  // series length and rows a checkpoint recorded
   std::uint64_t restart_series_rows_ = 0;
   double output_seconds_ = 0.0;
+  std::vector<std::vector<double>> rows_;  // RunOptions::keep_rows
   double last_progress_ = -1e300;
   double start_seconds_ = 0.0;
   std::int64_t start_step_ = 0;

@@ -1,0 +1,121 @@
+"""pendular.Simulation against `dem run` on the same scene, run whole and in pieces."""
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+import pendular
+
+from conftest import BUILD
+
+SOURCE = pathlib.Path(__file__).parents[1]
+PACKING = SOURCE / "dem" / "small_packing.toml"
+PREPARED = BUILD / "tests" / "dem" / "fixture" / "prep.state"
+
+
+@pytest.fixture(scope="module")
+def dem_exe():
+    exe = BUILD / "dem" / "dem"
+    if not exe.exists():
+        pytest.skip(f"no dem at {exe}")
+    return exe
+
+
+def same_bits(a, b):
+    assert a.dtype.names == b.dtype.names
+    for name in a.dtype.names:
+        assert np.array_equal(a[name], b[name], equal_nan=True), name
+
+
+def test_a_scene_run_from_python_gives_the_series_of_dem_run(dem_exe, tmp_path):
+    subprocess.run([str(dem_exe), "run", str(PACKING), "--output", str(tmp_path / "cli"), "-q",
+                    "-j1"], check=True, capture_output=True)
+    sim = pendular.Simulation(PACKING, workdir=tmp_path / "py", threads=1)
+    assert sim.run() is True and sim.finished
+    same_bits(sim.series(), pendular.read_series(tmp_path / "cli"))
+
+
+def test_a_run_in_pieces_is_the_run_in_one_go(tmp_path):
+    whole = pendular.Simulation(PACKING, workdir=tmp_path / "a")
+    whole.run()
+    pieces = pendular.Simulation(PACKING, workdir=tmp_path / "b")
+    stages = 0
+    while not pieces.finished:
+        pieces.run_stage()
+        stages += 1
+        if not pieces.finished:
+            pieces.run(steps=337)
+    assert stages >= 1
+    same_bits(whole.series(), pieces.series())
+    assert np.array_equal(whole.positions, pieces.positions)
+
+
+def test_state_arrays_are_read_only_copies_in_si_units(tmp_path):
+    sim = pendular.Simulation(PACKING, workdir=tmp_path)
+    sim.run(steps=10)
+    x = sim.positions
+    assert x.shape == (250, 3) and sim.radii.shape == (250,)
+    assert not x.flags.writeable
+    with pytest.raises(ValueError):
+        x[0, 0] = 1.0
+    assert 1e-6 < sim.radii.min() <= sim.radii.max() < 1e-4  # m
+    assert sim.step == 10
+    row = sim.series_row()
+    assert row["step"] == 10.0 and "p" in row
+
+
+WET = {
+    "material": {"friction": 0.5},
+    "sample": {"state": str(PREPARED)},
+    # The schedule spans the suctions set below: the generated table covers them.
+    "capillary": {"suction": [[0.0, 10e3], [1.0, 40e3]], "surface_tension": 0.073,
+                  "contact_angle": 10.0},
+    "output": {"series_every": 100, "progress_seconds": 0},
+    "stage": [{"type": "compress", "name": "wet", "capillary": True, "stress": "contact",
+               "pressure": 10e3, "max_strain_rate": 10.0, "max_steps": 100000}],
+}
+
+
+@pytest.fixture
+def wet_sim(tmp_path):
+    if not PREPARED.exists():
+        pytest.skip("the dem test fixture (dem.prepare_small_packing) has not run")
+    return pendular.Simulation(WET, workdir=tmp_path)
+
+
+def test_bridges_and_saturation_follow_the_suction_set_between_runs(wet_sim):
+    wet_sim.set_suction(10e3)
+    wet_sim.run(steps=300)
+    low = wet_sim.series_row()
+    b = wet_sim.bridges()
+    assert b["first"].size == low["n_bridges"] > 0
+    assert np.all(b["first"] != b["second"]) and np.all(np.isfinite(b["volume"]))
+    wet_sim.set_suction(40e3)
+    wet_sim.run(steps=300)
+    high = wet_sim.series_row()
+    assert high["suction"] == 40e3 and low["suction"] == 10e3
+    # Higher suction, smaller bridges (the Laplace pressure): less water at the same contacts.
+    assert high["saturation"] < low["saturation"]
+
+
+def test_a_suction_outside_the_table_is_refused_naming_the_range(wet_sim):
+    with pytest.raises(ValueError, match=r"suction = 1e\+06 Pa .* allowed"):
+        wet_sim.set_suction(1e6)
+    with pytest.raises(ValueError, match="suction = -1 is out of range"):
+        wet_sim.set_suction(-1.0)
+
+
+def test_a_dry_scene_has_no_suction(tmp_path):
+    sim = pendular.Simulation(PACKING, workdir=tmp_path)
+    with pytest.raises(ValueError, match="dry"):
+        sim.set_suction(1e3)
+
+
+def test_a_bad_scene_is_a_scene_error_naming_the_key(tmp_path):
+    with pytest.raises(pendular.SceneError, match="material.frictoin"):
+        pendular.Simulation({"material": {"frictoin": 0.3},
+                             "stage": [{"type": "save", "file": "x"}]}, workdir=tmp_path)
+    with pytest.raises(ValueError, match="steps = 0"):
+        pendular.Simulation(PACKING, workdir=tmp_path).run(steps=0)
