@@ -1,6 +1,6 @@
 # Analytical references: catenoid, toroidal approximation, Willett, Lian.
-add_library(bridgegen_analytic src/analytic.cpp)
-target_include_directories(bridgegen_analytic PUBLIC include)
+add_library(bridgegen_analytic src/analytic.cpp src/gsl_numerics.cpp)
+target_include_directories(bridgegen_analytic PUBLIC include PRIVATE src)
 target_link_libraries(bridgegen_analytic PUBLIC tables_fields PRIVATE pendular_options GSL::gsl)
 
 # The exact Laplace-Young solver (DOP853, and CVODES as the reference).
@@ -16,7 +16,7 @@ add_library(bridgegen_core
 target_include_directories(bridgegen_core PUBLIC include PRIVATE src)
 target_link_libraries(bridgegen_core
   PUBLIC tables_fields bridgegen_analytic
-  PRIVATE pendular_options SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared GSL::gsl
+  PRIVATE pendular_options SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
   OpenMP::OpenMP_CXX)
 
 # Table generation: exact solutions on the grids of tables/.

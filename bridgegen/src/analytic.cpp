@@ -1,10 +1,12 @@
 // Analytical reference models of a pendular bridge (see analytic.hpp for the
-// conventions). Root finding is plain safeguarded bisection / golden section on
-// closed-form functions: each evaluation costs a few transcendental calls, so
-// robustness matters more than the iteration count, and no GSL error handler
-// (abort by default) can be reached from here.
+// conventions). The numerics are GSL's (gsl_numerics.hpp): Brent's bracketing root finder for
+// the fold and the inverse problems, Brent's minimiser for the peak of the implied suction,
+// fixed Gauss-Legendre for the arc volume. GSL's abort handler is off; its return codes are
+// checked and reported.
 
 #include "bridgegen/analytic.hpp"
+
+#include "gsl_numerics.hpp"
 
 #include <algorithm>
 #include <array>
@@ -97,58 +99,15 @@ void check_search(const ToroidalSearch& search) {
 
 // ----- numerical helpers -----------------------------------------------------
 
-/// Root of f on [lo, hi] given sign(f(lo)) = sign_lo ≠ sign(f(hi)); bisects until the
-/// interval stops shrinking or is below tol. f must be continuous on the bracket.
-template <class F>
-double bisect(F&& f, double lo, double hi, bool positive_at_lo, double tol) {
-  for (int i = 0; i < 400 && hi - lo > tol; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    if (mid <= lo || mid >= hi) break;
-    if ((f(mid) > 0.0) == positive_at_lo) {
-      lo = mid;
-    } else {
-      hi = mid;
-    }
-  }
-  return 0.5 * (lo + hi);
-}
-
 /// sin(u)/u, accurate near 0 (used to keep nearly straight arcs well conditioned).
 double sinc(double u) {
   if (std::abs(u) < 1e-4) return 1.0 - u * u / 6.0;
   return std::sin(u) / u;
 }
 
-/// Nodes and weights of n-point Gauss-Legendre on [-1, 1] (Newton on P_n).
-template <int N>
-struct GaussLegendre {
-  std::array<double, N> nodes{};
-  std::array<double, N> weights{};
-  GaussLegendre() {
-    for (int i = 0; i < N; ++i) {
-      double x = std::cos(kPi * (i + 0.75) / (N + 0.5));  // Tricomi's initial guess
-      double dp = 0.0;
-      for (int iter = 0; iter < 100; ++iter) {
-        double p0 = 1.0;
-        double p1 = x;
-        for (int k = 2; k <= N; ++k) {
-          const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-          p0 = p1;
-          p1 = p2;
-        }
-        dp = N * (x * p1 - p0) / (x * x - 1.0);
-        const double dx = p1 / dp;
-        x -= dx;
-        if (std::abs(dx) < 1e-16) break;
-      }
-      nodes[i] = x;
-      weights[i] = 2.0 / ((1.0 - x * x) * dp * dp);
-    }
-  }
-};
-
-const GaussLegendre<24>& gauss_legendre() {
-  static const GaussLegendre<24> rule;
+/// 24-point Gauss-Legendre, built once (GSL computes the nodes to full precision).
+const detail::GaussLegendreTable& gauss_legendre() {
+  static const detail::GaussLegendreTable rule(24);
   return rule;
 }
 
@@ -302,15 +261,11 @@ ToroidalBridge toroidal_geometry(double ratio, double theta, double gap, double 
 /// ∫ π y² dx along the arc = ∫_0^S π y² cos φ dσ: the integrand is entire in σ and
 /// the tangent turns by less than ~π, so 24-point Gauss-Legendre is exact to rounding.
 double arc_volume(const ToroidalBridge& b) {
-  const auto& rule = gauss_legendre();
-  const double half = 0.5 * b.arc_length;
-  double sum = 0.0;
-  for (std::size_t i = 0; i < rule.nodes.size(); ++i) {
-    const double sigma = half * (1.0 + rule.nodes[i]);
+  const auto integrand = [&b](double sigma) {
     const ArcPoint p = arc_point(b.x1, b.y1, b.phi1, b.arc_curvature, sigma);
-    sum += rule.weights[i] * p.y * p.y * std::cos(p.phi);
-  }
-  return kPi * half * sum;
+    return p.y * p.y * std::cos(p.phi);
+  };
+  return kPi * detail::integrate_fixed(integrand, 0.0, b.arc_length, gauss_legendre());
 }
 
 // ----- catenoid ----------------------------------------------------------------
@@ -318,6 +273,25 @@ double arc_volume(const ToroidalBridge& b) {
 /// U = (x_m − x1)/a = −ln tan((δ1+θ)/2) = asinh(−tan φ0) ≥ 0 for δ1 + θ ≤ π/2.
 double catenoid_u(double theta, double delta1) {
   return -std::log(std::tan(0.5 * (delta1 + theta)));
+}
+
+/// catenoid_gap without argument checks (for the root finders' callbacks, which must not throw).
+double catenoid_gap_of(double theta, double delta1) {
+  const double a = std::sin(delta1) * std::sin(delta1 + theta);
+  // 2 cos δ1 − 2 written as −4 sin²(δ1/2) to keep small bridges accurate.
+  return -4.0 * std::pow(std::sin(0.5 * delta1), 2) + 2.0 * a * catenoid_u(theta, delta1);
+}
+
+/// catenoid_gap_derivative without argument checks.
+double catenoid_gap_derivative_of(double theta, double delta1) {
+  // d/dδ1 [sin δ1 sin(δ1+θ)] = sin(2δ1+θ); d/dδ1 U = −1/sin(δ1+θ).
+  return -4.0 * std::sin(delta1) + 2.0 * std::sin(2.0 * delta1 + theta) * catenoid_u(theta, delta1);
+}
+
+void check_catenoid_delta1(double theta, double delta1) {
+  if (delta1 + theta > 0.5 * kPi * (1.0 + 1e-15)) {
+    throw std::invalid_argument(describe("delta1", delta1, "(0, pi/2 - theta] for the catenoid"));
+  }
 }
 
 }  // namespace
@@ -372,22 +346,15 @@ CatenoidBridge catenoid_from_filling_angle(double theta, double delta1) {
 double catenoid_gap(double theta, double delta1) {
   check_theta(theta);
   check_delta1(delta1);
-  if (delta1 + theta > 0.5 * kPi * (1.0 + 1e-15)) {
-    throw std::invalid_argument(describe("delta1", delta1, "(0, pi/2 - theta] for the catenoid"));
-  }
-  const double a = std::sin(delta1) * std::sin(delta1 + theta);
-  // 2 cos δ1 − 2 written as −4 sin²(δ1/2) to keep small bridges accurate.
-  return -4.0 * std::pow(std::sin(0.5 * delta1), 2) + 2.0 * a * catenoid_u(theta, delta1);
+  check_catenoid_delta1(theta, delta1);
+  return catenoid_gap_of(theta, delta1);
 }
 
 double catenoid_gap_derivative(double theta, double delta1) {
   check_theta(theta);
   check_delta1(delta1);
-  if (delta1 + theta > 0.5 * kPi * (1.0 + 1e-15)) {
-    throw std::invalid_argument(describe("delta1", delta1, "(0, pi/2 - theta] for the catenoid"));
-  }
-  // d/dδ1 [sin δ1 sin(δ1+θ)] = sin(2δ1+θ); d/dδ1 U = −1/sin(δ1+θ).
-  return -4.0 * std::sin(delta1) + 2.0 * std::sin(2.0 * delta1 + theta) * catenoid_u(theta, delta1);
+  check_catenoid_delta1(theta, delta1);
+  return catenoid_gap_derivative_of(theta, delta1);
 }
 
 CatenoidRupture catenoid_rupture(double theta) {
@@ -397,12 +364,20 @@ CatenoidRupture catenoid_rupture(double theta) {
   // d'(π/2 − θ) = −4 cos θ < 0: a sign change brackets the fold.
   double lo = 1e-10;
   double hi = 0.5 * kPi - theta;
-  const auto derivative = [theta](double delta1) { return catenoid_gap_derivative(theta, delta1); };
+  const auto derivative = [theta](double delta1) noexcept {
+    return catenoid_gap_derivative_of(theta, delta1);
+  };
   if (!(derivative(lo) > 0.0 && derivative(hi) < 0.0)) {
     rupture.reason = "d'(delta1) does not change sign on (0, pi/2 - theta)";
     return rupture;
   }
-  rupture.delta1 = bisect(derivative, lo, hi, true, 1e-16);
+  // Brent to a few ulps (SearchTolerance's default relative tolerance).
+  try {
+    rupture.delta1 = detail::find_root(derivative, lo, hi, {});
+  } catch (const detail::GslError& e) {
+    rupture.reason = std::string("fold of d(delta1): ") + e.what();
+    return rupture;
+  }
   const CatenoidBridge b = catenoid_from_filling_angle(theta, rupture.delta1);
   rupture.gap = b.gap;
   rupture.volume = b.volume;
@@ -436,9 +411,13 @@ CatenoidBridge catenoid_at_gap(double theta, double gap) {
     return none;
   }
   // d(δ1) decreases from d_rupt to gap_end on [δ_fold, π/2 − θ].
-  const double delta1 = bisect([&](double x) { return catenoid_gap(theta, x) - gap; },
-                               rupture.delta1, delta_end, true, 1e-16);
-  return catenoid_from_filling_angle(theta, delta1);
+  const auto excess = [theta, gap](double x) noexcept { return catenoid_gap_of(theta, x) - gap; };
+  try {
+    return catenoid_from_filling_angle(theta, detail::find_root(excess, rupture.delta1, delta_end, {}));
+  } catch (const detail::GslError& e) {
+    none.reason = std::string("filling angle at the gap: ") + e.what();
+    return none;
+  }
 }
 
 double catenoid_profile(const CatenoidBridge& bridge, double x) {
@@ -499,37 +478,25 @@ ToroidalBridge toroidal_at_suction(double ratio, double theta, double suction, d
     return none;
   }
 
-  // 2. Refine the maximum of s(δ1) by golden section between the valid neighbours.
+  // 2. Refine the maximum of s(δ1) by Brent's minimiser between the valid neighbours. Near a
+  // smooth maximum s varies as (δ1 − δ_peak)², so its position is only defined to ~sqrt(ε)
+  // relative (the value to ε): the position tolerance is 4 sqrt(ε) δ1 plus delta1_tol.
   double peak = delta[best];
   double peak_value = value[best];
   if (best > 0 && best + 1 < n && !std::isnan(value[best - 1]) && !std::isnan(value[best + 1])) {
-    double lo = delta[best - 1];
-    double hi = delta[best + 1];
-    const double ratio_g = 0.5 * (std::sqrt(5.0) - 1.0);
-    double c = hi - ratio_g * (hi - lo);
-    double d = lo + ratio_g * (hi - lo);
-    double fc = excess(c);
-    double fd = excess(d);
-    for (int i = 0; i < 200 && hi - lo > search.delta1_tol; ++i) {
-      if (fc > fd) {
-        hi = d;
-        d = c;
-        fd = fc;
-        c = hi - ratio_g * (hi - lo);
-        fc = excess(c);
-      } else {
-        lo = c;
-        c = d;
-        fc = fd;
-        d = lo + ratio_g * (hi - lo);
-        fd = excess(d);
+    detail::SearchTolerance tol;
+    tol.abs_tol = search.delta1_tol;
+    tol.rel_tol = 4.0 * std::sqrt(std::numeric_limits<double>::epsilon());
+    try {
+      const detail::Maximum max =
+          detail::find_maximum(excess, delta[best - 1], peak, delta[best + 1], tol);
+      if (max.value > peak_value) {
+        peak = max.x;
+        peak_value = max.value;
       }
-    }
-    const double mid = 0.5 * (lo + hi);
-    const double f_mid = excess(mid);
-    if (!std::isnan(f_mid) && f_mid > peak_value) {
-      peak = mid;
-      peak_value = f_mid;
+    } catch (const detail::GslError& e) {
+      none.reason = std::string("maximum of the implied suction: ") + e.what();
+      return none;
     }
   }
 
@@ -571,8 +538,15 @@ ToroidalBridge toroidal_at_suction(double ratio, double theta, double suction, d
     }
     hi = delta[i];
   }
-  const double root = bisect(excess, lo, hi, true, search.delta1_tol);
-  return toroidal_from_filling_angle(ratio, theta, gap, root);
+  detail::SearchTolerance tol;
+  tol.abs_tol = search.delta1_tol;
+  try {
+    const double root = detail::find_root(excess, lo, hi, tol);
+    return toroidal_from_filling_angle(ratio, theta, gap, root);
+  } catch (const detail::GslError& e) {
+    none.reason = std::string("stable-branch root: ") + e.what();
+    return none;
+  }
 }
 
 // ----- fits ------------------------------------------------------------------------

@@ -13,6 +13,9 @@ pendular_bridgegen_test(table_generator_test bridgegen_tables)
 # The integrator is private to bridgegen_core: its header is included directly.
 pendular_bridgegen_test(dop853_test pendular_options)
 target_include_directories(dop853_test PRIVATE ${PROJECT_SOURCE_DIR}/bridgegen/src)
+# So are the GSL wrappers of the analytic references.
+pendular_bridgegen_test(gsl_numerics_test bridgegen_analytic GSL::gsl GTest::gmock)
+target_include_directories(gsl_numerics_test PRIVATE ${PROJECT_SOURCE_DIR}/bridgegen/src)
 
 # The command line on bad input (cli_test.cpp runs the binary): exit codes and messages.
 add_executable(cli_test cli_test.cpp)
