@@ -29,6 +29,7 @@ find_package(GSL REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
 
 # Version and commit are baked into the tools and into every table they write.
 execute_process(COMMAND git rev-parse --short=12 HEAD
@@ -44,6 +45,7 @@ target_include_directories(pendular_version INTERFACE ${CMAKE_BINARY_DIR}/genera
 # Modules can be switched off to build one alone while developing it.
 option(PENDULAR_WITH_BRIDGEGEN "Build bridgegen/" ON)
 option(PENDULAR_WITH_DEM "Build dem/" ON)
+add_subdirectory(csv)
 add_subdirectory(tables)
 if(PENDULAR_WITH_BRIDGEGEN)
   add_subdirectory(bridgegen)

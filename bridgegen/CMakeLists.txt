@@ -35,10 +35,11 @@ add_executable(bridgegen
   cli/references_command.cpp
   cli/table_bench_command.cpp
   cli/io.cpp
+  cli/output_file.cpp
 )
 target_include_directories(bridgegen PRIVATE cli)
 target_link_libraries(bridgegen PRIVATE bridgegen_core bridgegen_tables pendular_options pendular_version
-  CLI11::CLI11 fmt::fmt OpenMP::OpenMP_CXX)
+  CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json pendular_csv OpenMP::OpenMP_CXX)
 
 # `bridgegen table --scene`: the slice a DEM scene needs, derived by dem's own code (dem_app:
 # scene parsing, the sample's radii, dem::capillary_range and dem::setup_capillarity). dem_app

@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   cmake g++ make git pkg-config
   libsundials-dev libeigen3-dev libhdf5-dev libgsl-dev
-  libcli11-dev libfmt-dev libtomlplusplus-dev
+  libcli11-dev libfmt-dev libtomlplusplus-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-matplotlib
 )

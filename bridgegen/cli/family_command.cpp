@@ -54,6 +54,7 @@ void run_family(const FamilyArgs& args) {
     }
     out << ',' << format_double(p.stats.force_drift) << '\n';
   }
+  output.close();
   // As for `solve`: rows of nothing but failures are not a family (the CSV stays, to inspect).
   const auto failed = [](const FamilyPoint& point) {
     return point.profile.status == Status::kSolverFailure;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -14,6 +15,8 @@
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
+
+#include "csv/csv_reader.hpp"
 
 namespace bridge::cli {
 
@@ -130,14 +133,6 @@ void require_decimal_numbers(CLI::App& app) {
   }
 }
 
-OutputFile::OutputFile(const std::string& path, const char* option) {
-  if (path.empty()) return;
-  file_ = std::make_unique<std::ofstream>(path);
-  if (!*file_) throw UsageError(std::string(option) + ": cannot write '" + path + "'");
-}
-
-std::ostream& OutputFile::stream() { return file_ ? *file_ : std::cout; }
-
 BatchPoint to_batch_point(const InputRow& row) {
   return {{row.ratio, row.theta_deg * std::numbers::pi / 180.0, row.suction}, row.gap};
 }
@@ -153,21 +148,11 @@ void validate_row(const InputRow& row) {
 
 namespace {
 
-std::string json_escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out += c;
-  }
-  return out;
+// JSON has no NaN/inf: a quantity that is not computed is null (as nlohmann::json writes a
+// non-finite double).
+nlohmann::ordered_json json_number(double value) {
+  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json();
 }
-
-// JSON has no NaN/inf; a quantity that is not computed is null.
-std::string json_number(double value) { return std::isfinite(value) ? format_double(value) : "null"; }
 
 }  // namespace
 
@@ -191,25 +176,27 @@ bool known(const ResultRecord& record, std::string_view name) {
 }  // namespace
 
 std::string to_json(const InputRow& row, const ResultRecord& record) {
-  std::string out = "{\n";
-  out += fmt::format("  \"ratio\": {},\n  \"theta\": {},\n  \"suction\": {},\n  \"gap\": {},\n",
-                     json_number(row.ratio), json_number(row.theta_deg),
-                     json_number(row.suction), json_number(row.gap));
-  out += fmt::format("  \"status\": \"{}\"", record.status);
-  if (!record.reason.empty()) out += fmt::format(",\n  \"reason\": \"{}\"", json_escape(record.reason));
+  nlohmann::ordered_json out;
+  out["ratio"] = json_number(row.ratio);
+  out["theta"] = json_number(row.theta_deg);
+  out["suction"] = json_number(row.suction);
+  out["gap"] = json_number(row.gap);
+  out["status"] = record.status;
+  if (!record.reason.empty()) out["reason"] = record.reason;
   for (const auto& info : tables::kQuantities) {
     const double value = record.quantities.*info.member;
-    out += fmt::format(",\n  \"{}\": {}", info.name,
-                       known(record, info.name) ? json_number(value) : "null");
+    out[std::string(info.name)] =
+        known(record, info.name) ? json_number(value) : nlohmann::ordered_json();
   }
   if (record.stats != nullptr) {
     const SolverStats& st = *record.stats;
-    out += fmt::format(
-        ",\n  \"stats\": {{\"profiles\": {}, \"steps\": {}, \"rhs_evals\": {}, \"force_drift\": {}}}",
-        st.profiles, st.steps, st.rhs_evals, json_number(st.force_drift));
+    out["stats"] = {{"profiles", st.profiles},
+                    {"steps", st.steps},
+                    {"rhs_evals", st.rhs_evals},
+                    {"force_drift", json_number(st.force_drift)}};
   }
-  out += "\n}";
-  return out;
+  // Invalid UTF-8 in a reason (a file name) is replaced, not an exception.
+  return out.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 void write_csv_header(std::ostream& out, bool with_stats) {
@@ -237,56 +224,44 @@ void write_csv_row(std::ostream& out, const InputRow& row, const ResultRecord& r
   out << ',' << reason << '\n';
 }
 
-namespace {
-
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream stream(line);
-  while (std::getline(stream, cell, ',')) {
-    const auto first = cell.find_first_not_of(" \t\r");
-    const auto last = cell.find_last_not_of(" \t\r");
-    cells.push_back(first == std::string::npos ? "" : cell.substr(first, last - first + 1));
-  }
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
-
-}  // namespace
-
 std::vector<InputRow> read_points_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw UsageError("--input: cannot open '" + path + "'");
-  std::string line;
-  if (!std::getline(in, line)) throw UsageError("--input: '" + path + "' is empty");
-  const std::vector<std::string> header = split_csv_line(line);
+  csv::Table table;
+  try {
+    table = csv::read_file(path);
+  } catch (const csv::ParseError& e) {
+    throw UsageError(std::string("--input: ") + e.what());
+  }
   const std::array<std::string, 4> names{"ratio", "theta", "suction", "gap"};
   std::array<std::size_t, 4> column{};
+  const std::vector<std::string>& header = table.header.fields;
   for (std::size_t k = 0; k < names.size(); ++k) {
     const auto it = std::find(header.begin(), header.end(), names[k]);
     if (it == header.end()) {
       throw UsageError("--input: '" + path + "' has no column '" + names[k] +
                        "' (needs ratio,theta,suction,gap; theta in degrees)");
     }
+    if (std::find(it + 1, header.end(), names[k]) != header.end()) {
+      throw UsageError("--input: '" + path + "' has two columns '" + names[k] + "'");
+    }
     column[k] = static_cast<std::size_t>(it - header.begin());
   }
   std::vector<InputRow> rows;
-  for (long line_number = 2; std::getline(in, line); ++line_number) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const std::vector<std::string> cells = split_csv_line(line);
+  rows.reserve(table.rows.size());
+  for (const csv::Record& record : table.rows) {
+    const std::string line = "--input: " + path + ":" + std::to_string(record.line) + ": ";
     std::array<double, 4> values{};
     for (std::size_t k = 0; k < names.size(); ++k) {
-      const std::string where = "--input: " + path + ":" + std::to_string(line_number) +
-                                ": column '" + names[k] + "'";
-      if (column[k] >= cells.size()) throw UsageError(where + " is missing");
+      const std::string where = line + "column '" + names[k] + "'";
+      const std::string& cell = record.fields[column[k]];
+      if (cell.empty()) throw UsageError(where + " is empty");
       // The command line's rules: stod alone would read "0x10" as 16.
-      values[k] = parse_number(cells[column[k]], where);
+      values[k] = parse_number(cell, where);
     }
     InputRow row{values[0], values[1], values[2], values[3]};
     try {
       validate_row(row);
     } catch (const std::invalid_argument& e) {
-      throw UsageError("--input: " + path + ":" + std::to_string(line_number) + ": " + e.what());
+      throw UsageError(line + e.what());
     }
     rows.push_back(row);
   }

@@ -2,14 +2,13 @@
 // Text formats of the bridgegen CLI: JSON objects and CSV rows of results,
 // and the CSV reader of batch inputs.
 
-#include <fstream>
 #include <iosfwd>
-#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "bridgegen/batch.hpp"
+#include "output_file.hpp"
 
 namespace CLI {
 class App;
@@ -52,17 +51,6 @@ void write_csv_row(std::ostream& out, const InputRow& row, const ResultRecord& r
 /// Reads columns ratio,theta,suction,gap (any order, extra columns ignored).
 /// Throws UsageError naming the file, line and column on any problem.
 std::vector<InputRow> read_points_csv(const std::string& path);
-
-/// A named output file, or standard output when the path is empty.
-class OutputFile {
- public:
-  /// Throws UsageError naming `option` when the file cannot be written.
-  OutputFile(const std::string& path, const char* option);
-  std::ostream& stream();
-
- private:
-  std::unique_ptr<std::ofstream> file_;
-};
 
 /// Shortest round-trip representation of a double.
 std::string format_double(double value);

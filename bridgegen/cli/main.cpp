@@ -65,6 +65,8 @@ int main(int argc, char** argv) {
   bridge::cli::require_decimal_numbers(app);
   try {
     app.parse(argc, argv);
+    // What a subcommand printed (a table's info, a bench) must have reached its destination.
+    bridge::cli::check_standard_output();
   } catch (const CLI::ParseError& e) {
     // Help and version (exit code 0) print as CLI11 prints them. Other parse errors (unknown or
     // missing options, bad values) get the prefix of bridgegen's own errors: app.exit() would

@@ -90,6 +90,7 @@ void run_references(const ReferencesArgs& args) {
                  format_double(params.suction), dropped, args.points, first_reason);
     }
   }
+  output.close();
   if (written == 0) throw std::runtime_error("no gap of any suction has an exact bridge");
 }
 

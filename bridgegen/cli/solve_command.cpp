@@ -81,6 +81,7 @@ void run_solve(const SolveArgs& args, const CLI::App& command) {
     write_csv_header(out, true);
     for (std::size_t i = 0; i < rows.size(); ++i)
       write_csv_row(out, rows[i], record_of(results[i]));
+    output.close();
     return;
   }
   validate_row(args.row);
@@ -95,6 +96,7 @@ void run_solve(const SolveArgs& args, const CLI::App& command) {
     write_csv_header(out, true);
     write_csv_row(out, args.row, record_of(result));
   }
+  output.close();
   if (result.status == Status::kSolverFailure) {
     throw std::runtime_error("solver failure: " + result.reason);
   }

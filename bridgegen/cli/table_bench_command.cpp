@@ -437,8 +437,8 @@ void run_table_bench(const TableBenchArgs& args) {
              "per solve.\n");
 
   if (!args.csv.empty()) {
-    std::ofstream out(args.csv);
-    if (!out) throw UsageError("--csv: cannot write '" + args.csv + "'");
+    OutputFile output(args.csv, "--csv");
+    std::ostream& out = output.stream();
     out << "method,subset,size_mb,generation_s,ns_force_random,ns_all_random,ns_force_coherent,"
            "ns_all_coherent,force_max,force_p99,force_rms,volume_max,volume_p99,volume_rms\n";
     for (const MethodRow& r : rows) {
@@ -452,6 +452,7 @@ void run_table_bench(const TableBenchArgs& args) {
             << format_double(r.volume[k].rms) << '\n';
       }
     }
+    output.close();
   }
 }
 

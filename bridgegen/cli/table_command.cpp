@@ -296,6 +296,7 @@ void run_query(const QueryArgs& args, const CLI::App& command) {
     for (const InputRow& row : rows) {
       write_csv_row(out, row, lookup_record(set, row, cache, status));
     }
+    output.close();
     return;
   }
   validate_row(args.row);
@@ -308,6 +309,7 @@ void run_query(const QueryArgs& args, const CLI::App& command) {
     write_csv_header(out, false);
     write_csv_row(out, args.row, record);
   }
+  output.close();
   // A point the table does not cover is a bad input, like solve's out-of-range parameters; a
   // failed node is the table's fault, like solve's solver_failure.
   if (status == tables::LookupStatus::kOutOfRange ||

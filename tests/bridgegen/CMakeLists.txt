@@ -33,3 +33,13 @@ if(TARGET dem)
       $<TARGET_FILE:dem> ${CMAKE_CURRENT_SOURCE_DIR}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
+
+# The command line's files: points files in users' dialects, full disks, JSON output.
+add_executable(cli_files_test cli_files_test.cpp)
+target_link_libraries(cli_files_test PRIVATE pendular_options nlohmann_json::nlohmann_json
+  GTest::gmock GTest::gtest_main)
+target_compile_definitions(cli_files_test PRIVATE BRIDGEGEN_EXE="$<TARGET_FILE:bridgegen>"
+  CSV_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/csv/data")
+add_dependencies(cli_files_test bridgegen)
+gtest_discover_tests(cli_files_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "bridgegen.cli_files."
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,0 +1,175 @@
+#include "output_file.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <stdexcept>
+#include <streambuf>
+
+#include "io.hpp"
+
+namespace bridge::cli {
+
+namespace {
+
+std::string reason(int error) { return std::strerror(error); }
+
+[[noreturn]] void write_failed(const std::string& path, int error) {
+  throw std::runtime_error("cannot write '" + path + "': " + reason(error));
+}
+
+}  // namespace
+
+/// A stream buffer on a file descriptor that keeps the first write error (errno) instead of
+/// losing it in a stream state bit; after an error every later write fails too.
+class OutputFile::Buffer : public std::streambuf {
+ public:
+  /// Writes to `fd`, and closes it at the end when `owned` (not standard output).
+  Buffer(int fd, bool owned) : fd_(fd), owned_(owned) {
+    setp(data_.data(), data_.data() + data_.size());
+  }
+  ~Buffer() override {
+    if (fd_ >= 0 && owned_) ::close(fd_);
+  }
+  Buffer(const Buffer&) = delete;
+  Buffer& operator=(const Buffer&) = delete;
+
+  int error() const { return error_; }
+  int fd() const { return fd_; }
+  /// Closes the descriptor; false (and error() set) if close reports a deferred write error.
+  bool close() {
+    const int fd = fd_;
+    fd_ = -1;
+    if (owned_ && ::close(fd) != 0 && error_ == 0) error_ = errno;
+    return error_ == 0;
+  }
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (!drain()) return traits_type::eof();
+    if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
+    *pptr() = traits_type::to_char_type(c);
+    pbump(1);
+    return c;
+  }
+  int sync() override { return drain() ? 0 : -1; }
+
+ private:
+  // Writes the buffered bytes, retrying short writes and interruptions.
+  bool drain() {
+    if (error_ != 0) return false;
+    const char* next = pbase();
+    while (next < pptr()) {
+      const ssize_t written = ::write(fd_, next, static_cast<std::size_t>(pptr() - next));
+      if (written < 0 && errno == EINTR) continue;
+      if (written <= 0) {
+        error_ = written < 0 ? errno : EIO;
+        return false;
+      }
+      next += written;
+    }
+    setp(data_.data(), data_.data() + data_.size());
+    return true;
+  }
+
+  int fd_;
+  bool owned_;
+  int error_ = 0;
+  std::array<char, 1 << 16> data_{};
+};
+
+OutputFile::OutputFile(const std::string& path, const char* option) : path_(path) {
+  if (path.empty()) {
+    // Standard output through the same checked buffer, after what the streams hold already.
+    check_standard_output();
+    buffer_ = std::make_unique<Buffer>(STDOUT_FILENO, false);
+    stream_ = std::make_unique<std::ostream>(buffer_.get());
+    return;
+  }
+  // A regular file (or a new one) is replaced atomically; a device, pipe or symbolic link is
+  // written in place.
+  struct stat info {};
+  const bool exists = ::lstat(path.c_str(), &info) == 0;
+  int fd = -1;
+  if (!exists || S_ISREG(info.st_mode)) {
+    for (int attempt = 0; fd < 0; ++attempt) {
+      temporary_ = attempt == 0 ? fmt::format("{}.partial.{}", path, ::getpid())
+                                : fmt::format("{}.partial.{}.{}", path, ::getpid(), attempt);
+      fd = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+      if (fd < 0 && (errno != EEXIST || attempt >= 100)) {
+        const int error = errno;
+        temporary_.clear();
+        throw UsageError(std::string(option) + ": cannot create '" + path + "': " + reason(error));
+      }
+    }
+  } else {
+    fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0) {
+      throw UsageError(std::string(option) + ": cannot write '" + path + "': " + reason(errno));
+    }
+  }
+  buffer_ = std::make_unique<Buffer>(fd, true);
+  stream_ = std::make_unique<std::ostream>(buffer_.get());
+}
+
+OutputFile::~OutputFile() {
+  if (closed_ || !buffer_) return;
+  if (path_.empty()) buffer_->pubsync();  // what was written so far, as any stream would
+  stream_.reset();
+  buffer_.reset();
+  if (!temporary_.empty()) ::unlink(temporary_.c_str());
+}
+
+std::ostream& OutputFile::stream() { return *stream_; }
+
+void OutputFile::close() {
+  if (closed_) return;
+  closed_ = true;
+  stream_->flush();
+  Buffer& buffer = *buffer_;
+  // Regular files reach the disk before they replace `path` (a crash leaves the old file or the
+  // new one); fsync of a device or pipe is not needed and may be refused.
+  if (buffer.error() == 0 && !temporary_.empty() && ::fsync(buffer.fd()) != 0) {
+    const int error = errno;
+    buffer.close();
+    ::unlink(temporary_.c_str());
+    write_failed(path_, error);
+  }
+  const bool ok = buffer.close();
+  const int error = buffer.error();
+  stream_.reset();
+  buffer_.reset();
+  if (!ok) {
+    if (!temporary_.empty()) ::unlink(temporary_.c_str());
+    if (path_.empty()) {
+      throw std::runtime_error("cannot write standard output: " + reason(error));
+    }
+    write_failed(path_, error);
+  }
+  if (!temporary_.empty() && std::rename(temporary_.c_str(), path_.c_str()) != 0) {
+    const int rename_error = errno;
+    ::unlink(temporary_.c_str());
+    throw std::runtime_error("cannot write '" + path_ + "': renaming '" + temporary_ +
+                             "' into place: " + reason(rename_error));
+  }
+}
+
+void check_standard_output() {
+  std::cout.flush();
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  const int error = errno;
+  if (!flushed || std::ferror(stdout) || !std::cout) {
+    throw std::runtime_error("cannot write standard output: " +
+                             (error != 0 ? reason(error) : std::string("the stream reports an error")));
+  }
+}
+
+}  // namespace bridge::cli
