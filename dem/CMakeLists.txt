@@ -4,9 +4,12 @@ find_package(tomlplusplus REQUIRED)
 # Engine: particles, walls, contact law, capillary bridges, neighbour search, integration,
 # measurements. Bridges are looked up in tables:: interpolators.
 add_library(dem_engine STATIC src/simulation.cpp src/measure.cpp src/capillary_measure.cpp
-  src/generate.cpp)
-target_include_directories(dem_engine PUBLIC include)
-target_link_libraries(dem_engine PUBLIC tables OpenMP::OpenMP_CXX PRIVATE pendular_options)
+  src/stress_invariants.cpp src/generate.cpp)
+target_include_directories(dem_engine PUBLIC include PRIVATE src)
+# Eigen for the tensor algebra of output steps (stress invariants, the μ and σ tensors); the
+# hot loops use vec3.hpp's fixed-size types.
+target_link_libraries(dem_engine PUBLIC tables OpenMP::OpenMP_CXX
+  PRIVATE pendular_options Eigen3::Eigen)
 # sqrt as one instruction (no errno branch); results are unchanged (IEEE sqrt is exact-rounded).
 # No implicit a*b + c fusion, whatever the target (the particle pass also has an AVX2 version):
 # the lane kernels must do the scalar kernels' roundings. Public, so that the tests and the

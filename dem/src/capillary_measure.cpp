@@ -5,35 +5,12 @@
 #include <numbers>
 
 #include "dem/capillary.hpp"
+#include "dem/stress_invariants.hpp"
+#include "tensor.hpp"
 
 namespace dem {
 
 namespace {
-
-void scale(Sym3& s, double f) {
-  s.xx *= f;
-  s.yy *= f;
-  s.zz *= f;
-  s.xy *= f;
-  s.xz *= f;
-  s.yz *= f;
-}
-
-double max_abs(const Sym3& s) {
-  return std::max({std::abs(s.xx), std::abs(s.yy), std::abs(s.zz), std::abs(s.xy), std::abs(s.xz),
-                   std::abs(s.yz)});
-}
-
-Sym3 minus(const Sym3& a, const Sym3& b) {
-  return {a.xx - b.xx, a.yy - b.yy, a.zz - b.zz, a.xy - b.xy, a.xz - b.xz, a.yz - b.yz};
-}
-
-double mean(const Sym3& s) {
-  return (s.xx + s.yy + s.zz) / 3.0;
-}
-double deviator(const Sym3& s) {
-  return s.xx - 0.5 * (s.yy + s.zz);
-}
 
 // Σ (Pa, compression positive) of the box: the normal components are the wall stresses (mean
 // force of the two opposite walls over the face area); the shear components, which the walls
@@ -118,8 +95,7 @@ Sym3 capillary_force_stress(const Simulation& sim) {
     const Vec3 l = pa.position[in.second[k]] - pa.position[in.first[k]];
     s.add_outer(l, l, st.bridge_force / norm(l));
   }
-  scale(s, -1.0 / sim.box().volume());
-  return s;
+  return to_sym3(to_matrix(s) * (-1.0 / sim.box().volume()));
 }
 
 CapillaryMeasurement measure_capillary(const Simulation& sim, const Measurement& m,
@@ -135,7 +111,8 @@ CapillaryMeasurement measure_capillary(const Simulation& sim, const Measurement&
   // T = t δ + (a - t) e1 ⊗ e1 with a, t the axial and transverse components of
   // u_c (μ_Vw + μ_Ssw) + γ (μ_Snw + μ_Γ). μ_Vw pairs the whole-cap μ_Ssw with V minus the
   // overlap lens (physics.md §2), so that the identity T = F L e1 ⊗ e1 holds for overlaps too.
-  Sym3 tensors, forces_eval;
+  Eigen::Matrix3d tensors = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d forces_eval = Eigen::Matrix3d::Zero();
   for (const BridgeSample& b : bridges) {
     ++c.bridges;
     c.separated_bridges += b.gap > 0.0;
@@ -152,27 +129,29 @@ CapillaryMeasurement measure_capillary(const Simulation& sim, const Measurement&
                          gamma * (q.mu_snw_axial + q.mu_gamma_axial) * r1_2;
     const double transverse = uc * (v_solid_free + q.mu_ssw_transverse * r1_3) +
                               gamma * (q.mu_snw_transverse + q.mu_gamma_transverse) * r1_2;
-    tensors.xx += transverse;
-    tensors.yy += transverse;
-    tensors.zz += transverse;
-    tensors.add_outer(b.direction, b.direction, axial - transverse);
+    const Eigen::Vector3d e1 = to_vector(b.direction);
+    const Eigen::Matrix3d axis = e1 * e1.transpose();
+    tensors += transverse * Eigen::Matrix3d::Identity() + (axial - transverse) * axis;
     // F L of the same evaluation (L at the evaluated gap; it is the current L unless the
     // overlap is deeper than tabulated).
     const double f = q.force * gamma * r1;
     const double l =
         (b.evaluated_gap == b.gap) ? b.distance : r1 * (1.0 + b.ratio + b.evaluated_gap);
-    forces_eval.add_outer(b.direction, b.direction, f * l);
+    forces_eval += (f * l) * axis;
   }
   const Sym3 forces_applied = capillary_force_stress(sim);
   const double inv_v = 1.0 / m.volume;
-  scale(tensors, -inv_v);
-  scale(forces_eval, -inv_v);
-  c.cap_stress = tensors;
+  tensors *= -inv_v;
+  forces_eval *= -inv_v;
+  c.cap_stress = to_sym3(tensors);
   c.cap_stress_forces = forces_applied;
-  c.p_cap = mean(tensors);
-  c.q_cap = deviator(tensors);
-  const double lw = max_abs(forces_eval);
-  c.identity_residual = lw > 0.0 ? max_abs(minus(tensors, forces_eval)) / lw : 0.0;
+  const StressInvariants cap_invariants = stress_invariants(c.cap_stress);
+  c.p_cap = cap_invariants.p;
+  c.q_cap = cap_invariants.q;
+  c.q_cap_mises = cap_invariants.q_mises;
+  c.principal_cap = cap_invariants.principal;
+  const double lw = forces_eval.cwiseAbs().maxCoeff();
+  c.identity_residual = lw > 0.0 ? (tensors - forces_eval).cwiseAbs().maxCoeff() / lw : 0.0;
 
   double solid = 0.0;
   for (double r : pa.radius) solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
@@ -180,14 +159,16 @@ CapillaryMeasurement measure_capillary(const Simulation& sim, const Measurement&
   // Eq. 6: V_w + V_n is the void volume.
   c.saturation = c.void_volume > 0.0 ? c.water_volume / c.void_volume : 0.0;
 
-  const Sym3 total = total_stress(sim, m);  // Σ - u_n δ with u_n = 0
-  c.contact_stress_eq5 = minus(total, tensors);
-  c.p_cont_eq5 = mean(c.contact_stress_eq5);
-  c.q_cont_eq5 = deviator(c.contact_stress_eq5);
+  const Eigen::Matrix3d total = to_matrix(total_stress(sim, m));  // Σ - u_n δ with u_n = 0
+  c.contact_stress_eq5 = to_sym3(total - tensors);
+  const StressInvariants eq5 = stress_invariants(c.contact_stress_eq5);
+  c.p_cont_eq5 = eq5.p;
+  c.q_cont_eq5 = eq5.q;
   const double ref = std::max({std::abs(m.p), std::abs(m.p_cont), std::abs(c.p_cap)});
   if (ref > 0.0) {
-    c.closure = max_abs(minus(minus(total, m.contact_stress), tensors)) / ref;
-    c.closure_forces = max_abs(minus(minus(total, m.contact_stress), forces_applied)) / ref;
+    const Eigen::Matrix3d unbalanced = total - to_matrix(m.contact_stress);
+    c.closure = (unbalanced - tensors).cwiseAbs().maxCoeff() / ref;
+    c.closure_forces = (unbalanced - to_matrix(forces_applied)).cwiseAbs().maxCoeff() / ref;
   }
   for (int a = 0; a < 3; ++a) c.bishop[a] = m.wall_stress[a] + uc * c.saturation;
   c.p_bishop = m.p + uc * c.saturation;

@@ -5,6 +5,9 @@
 #include <numbers>
 #include <vector>
 
+#include "dem/stress_invariants.hpp"
+#include "tensor.hpp"
+
 namespace dem {
 
 double unbalanced_force_ratio(const Simulation& sim) {
@@ -76,15 +79,13 @@ Measurement measure(const Simulation& sim) {
         st.normal_force * st.normal_force / kn + norm2(st.shear_force) / (law.stiffness_ratio * kn);
   }
   const double inv_v = 1.0 / m.volume;
-  s.xx *= inv_v;
-  s.yy *= inv_v;
-  s.zz *= inv_v;
-  s.xy *= inv_v;
-  s.xz *= inv_v;
-  s.yz *= inv_v;
+  s = to_sym3(to_matrix(s) * inv_v);
   m.contact_stress = s;
-  m.p_cont = (s.xx + s.yy + s.zz) / 3.0;
-  m.q_cont = s.xx - 0.5 * (s.yy + s.zz);
+  const StressInvariants inv = stress_invariants(s);
+  m.p_cont = inv.p;
+  m.q_cont = inv.q;
+  m.q_cont_mises = inv.q_mises;
+  m.principal_cont = inv.principal;
   m.elastic_energy = 0.5 * energy * inv_v;
 
   long long n0 = 0, n1 = 0;

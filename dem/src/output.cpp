@@ -46,6 +46,12 @@ std::vector<SeriesColumn> default_series_columns() {
   add("q", "Pa", "sigma11 - (sigma22 + sigma33)/2 (Eq. 20)", [](C x) { return x.m.q; });
   add("p_cont", "Pa", "mean contact stress (Eq. 17)", [](C x) { return x.m.p_cont; });
   add("q_cont", "Pa", "scont11 - (scont22 + scont33)/2 (Eq. 18)", [](C x) { return x.m.q_cont; });
+  add("q_cont_mises", "Pa", "sqrt(3 J2) of scont (frame independent)",
+      [](C x) { return x.m.q_cont_mises; });
+  add("scont_I", "Pa", "largest principal value of scont", [](C x) { return x.m.principal_cont[0]; });
+  add("scont_II", "Pa", "middle principal value of scont", [](C x) { return x.m.principal_cont[1]; });
+  add("scont_III", "Pa", "smallest principal value of scont",
+      [](C x) { return x.m.principal_cont[2]; });
   add("porosity", "-", "n = 1 - V_s/V (Eq. 11)", [](C x) { return x.m.porosity; });
   add("coordination", "-", "z_c without rattlers (Eq. 12)", [](C x) { return x.m.coordination; });
   add("coordination_walls", "-", "z_c with the spheres' wall contacts counted (Yade)",
@@ -112,6 +118,10 @@ std::vector<SeriesColumn> capillary_series_columns() {
         [k, sym](M m) { return sym(m.cap_stress_forces, k); });
   add("p_cap", "Pa", "mean of scap (Eq. 4)", [](M m) { return m.p_cap; });
   add("q_cap", "Pa", "scap11 - (scap22 + scap33)/2", [](M m) { return m.q_cap; });
+  add("q_cap_mises", "Pa", "sqrt(3 J2) of scap", [](M m) { return m.q_cap_mises; });
+  add("scap_I", "Pa", "largest principal value of scap", [](M m) { return m.principal_cap[0]; });
+  add("scap_II", "Pa", "middle principal value of scap", [](M m) { return m.principal_cap[1]; });
+  add("scap_III", "Pa", "smallest principal value of scap", [](M m) { return m.principal_cap[2]; });
   for (int k = 0; k < 6; ++k)
     add(std::string("scont_eq5_") + comp[k], "Pa",
         std::string("contact stress through Eq. 5, Sigma - scap, ") + comp[k],

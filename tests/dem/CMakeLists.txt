@@ -16,6 +16,8 @@ gtest_discover_tests(dem_contact_law_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem.
 pendular_dem_test(dem_engine_test dem_engine)
 gtest_discover_tests(dem_engine_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem."
   PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+pendular_dem_test(dem_stress_invariants_test dem_engine Eigen3::Eigen)
+gtest_discover_tests(dem_stress_invariants_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem.")
 
 # The protocol tests share one small packing, prepared once per CTest run through the CLI.
 add_test(NAME dem.prepare_small_packing

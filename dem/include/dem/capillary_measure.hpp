@@ -4,6 +4,7 @@
 // capillary forces (Love-Weber), σ^cont through Eq. 5, the closure of Eq. 2 and Bishop's stress.
 // Stresses are compression positive, u_n = 0 (gauge), Σ the wall stress (diagonal).
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -56,6 +57,8 @@ struct CapillaryMeasurement {
   Sym3 cap_stress;                  ///< Pa, σ^cap from the μ tensors, Eq. 4
   Sym3 cap_stress_forces;           ///< Pa, σ^cap as Love-Weber of the applied forces
   double p_cap = 0.0, q_cap = 0.0;  ///< Pa, invariants of σ^cap (Eq. 4)
+  double q_cap_mises = 0.0;         ///< Pa, sqrt(3 J2) of σ^cap
+  std::array<double, 3> principal_cap{};  ///< Pa, principal values of σ^cap, descending
   Sym3 contact_stress_eq5;          ///< Pa, σ^cont = Σ - u_n δ - σ^cap (Eq. 5)
   double p_cont_eq5 = 0.0, q_cont_eq5 = 0.0;
   /// max_ij |Σ - u_n δ - σ^cont(Eq. 3) - σ^cap(Eq. 4)|_ij / max(|p|, |p_cont|, |p_cap|)

@@ -16,6 +16,8 @@ struct Measurement {
   Sym3 contact_stress;                  ///< Pa, σ^cont, Eq. 3 (symmetric part)
   double p = 0.0, q = 0.0;              ///< Pa, (Σ11+Σ22+Σ33)/3 and Σ11 - (Σ22+Σ33)/2
   double p_cont = 0.0, q_cont = 0.0;    ///< Pa, same for σ^cont
+  double q_cont_mises = 0.0;            ///< Pa, sqrt(3 J2) of σ^cont
+  std::array<double, 3> principal_cont{};  ///< Pa, principal values of σ^cont, descending
   double porosity = 0.0;                ///< n = 1 - V_s / V (-), Eq. 11
   double coordination = 0.0;            ///< z_c (-), Eq. 12, sphere-sphere contacts only
   double coordination_walls = 0.0;      ///< z_c (-), Eq. 12 with each sphere's wall contacts
