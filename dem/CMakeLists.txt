@@ -33,7 +33,7 @@ endif()
 add_library(dem_app STATIC src/scene.cpp src/protocol.cpp src/output.cpp src/wet.cpp)
 target_include_directories(dem_app PUBLIC include)
 target_link_libraries(dem_app PUBLIC dem_engine PRIVATE tomlplusplus::tomlplusplus fmt::fmt
-  pendular_version pendular_options OpenMP::OpenMP_CXX)
+  pendular_options OpenMP::OpenMP_CXX)
 if(TARGET bridgegen_tables)
   target_link_libraries(dem_app PRIVATE bridgegen_tables)
   target_compile_definitions(dem_app PRIVATE DEM_WITH_BRIDGEGEN=1)

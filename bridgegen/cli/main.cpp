@@ -1,7 +1,10 @@
 // bridgegen: exact liquid bridges between two spheres, and the tables built from them.
 #include <fmt/core.h>
 
+#include <unistd.h>
+
 #include <cctype>
+#include <cstdio>
 #include <exception>
 #include <stdexcept>
 #include <string>
@@ -50,6 +53,11 @@ std::string with_option_names(const CLI::App& app, const std::string& message) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Help, info and bench text goes through C stdio, which keeps a write error's flag but not
+  // its errno once the buffer is dropped: a buffer larger than any of these texts defers the
+  // only write to check_standard_output's flush, which reports the reason. (Terminals stay
+  // line-buffered; --output files and stdout results have their own checked buffer.)
+  if (isatty(STDOUT_FILENO) == 0) std::setvbuf(stdout, nullptr, _IOFBF, std::size_t{1} << 20);
   CLI::App app{
       "bridgegen: axisymmetric Laplace-Young liquid bridges between two spheres\n"
       "(dimensionless with the smaller radius R1 and the surface tension gamma)"};
@@ -71,7 +79,16 @@ int main(int argc, char** argv) {
     // Help and version (exit code 0) print as CLI11 prints them. Other parse errors (unknown or
     // missing options, bad values) get the prefix of bridgegen's own errors: app.exit() would
     // print CLI11's bare message.
-    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) {
+      app.exit(e);
+      try {
+        bridge::cli::check_standard_output();
+      } catch (const std::exception& write_error) {
+        fmt::print(stderr, "bridgegen: failure: {}\n", write_error.what());
+        return 1;
+      }
+      return 0;
+    }
     fmt::print(stderr, "bridgegen: error: {}\nRun with --help for more information.\n", e.what());
     return 2;
   } catch (const bridge::cli::UsageError& e) {

@@ -162,8 +162,9 @@ void OutputFile::close() {
 }
 
 void check_standard_output() {
-  std::cout.flush();
+  // std::cout hands its text to stdio, whose flush does the write (and sets errno).
   errno = 0;
+  std::cout.flush();
   const bool flushed = std::fflush(stdout) == 0;
   const int error = errno;
   if (!flushed || std::ferror(stdout) || !std::cout) {

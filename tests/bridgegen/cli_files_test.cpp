@@ -188,6 +188,12 @@ INSTANTIATE_TEST_SUITE_P(
       return name;
     });
 
+TEST(CliFullDiskInfo, HelpOnDevFullExitsWithOne) {
+  const Outcome r = run({"--help"}, "/dev/full");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("cannot write standard output: No space left on device"));
+}
+
 TEST(CliFullDiskInfo, InfoOnDevFullExitsWithOne) {
   make_inputs();
   const Outcome r = run({"info", "query.h5"}, "/dev/full");
