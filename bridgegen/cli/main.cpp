@@ -1,6 +1,5 @@
 // bridgegen: exact liquid bridges between two spheres, and the tables built from them.
 #include <fmt/core.h>
-
 #include <unistd.h>
 
 #include <cctype>

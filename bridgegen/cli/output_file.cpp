@@ -1,8 +1,8 @@
 #include "output_file.hpp"
 
 #include <fcntl.h>
-#include <sys/stat.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <array>
@@ -19,7 +19,9 @@ namespace bridge::cli {
 
 namespace {
 
-std::string reason(int error) { return std::strerror(error); }
+std::string reason(int error) {
+  return std::strerror(error);
+}
 
 [[noreturn]] void write_failed(const std::string& path, int error) {
   throw std::runtime_error("cannot write '" + path + "': " + reason(error));
@@ -115,6 +117,14 @@ OutputFile::OutputFile(const std::string& path, const char* option) : path_(path
       throw UsageError(std::string(option) + ": cannot write '" + path + "': " + reason(errno));
     }
   }
+  // The replacement keeps the permissions of the file it replaces.
+  if (exists && !temporary_.empty() && ::fchmod(fd, info.st_mode & 07777) != 0) {
+    const int error = errno;
+    ::close(fd);
+    ::unlink(temporary_.c_str());
+    throw UsageError(std::string(option) + ": cannot give '" + temporary_ +
+                     "' the permissions of '" + path + "': " + reason(error));
+  }
   buffer_ = std::make_unique<Buffer>(fd, true);
   stream_ = std::make_unique<std::ostream>(buffer_.get());
 }
@@ -127,7 +137,9 @@ OutputFile::~OutputFile() {
   if (!temporary_.empty()) ::unlink(temporary_.c_str());
 }
 
-std::ostream& OutputFile::stream() { return *stream_; }
+std::ostream& OutputFile::stream() {
+  return *stream_;
+}
 
 void OutputFile::close() {
   if (closed_) return;
@@ -168,8 +180,9 @@ void check_standard_output() {
   const bool flushed = std::fflush(stdout) == 0;
   const int error = errno;
   if (!flushed || std::ferror(stdout) || !std::cout) {
-    throw std::runtime_error("cannot write standard output: " +
-                             (error != 0 ? reason(error) : std::string("the stream reports an error")));
+    throw std::runtime_error(
+        "cannot write standard output: " +
+        (error != 0 ? reason(error) : std::string("the stream reports an error")));
   }
 }
 

@@ -6,8 +6,6 @@
 
 #include "bridgegen/analytic.hpp"
 
-#include "gsl_numerics.hpp"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -17,6 +15,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "gsl_numerics.hpp"
 
 namespace bridge::analytic {
 
@@ -413,7 +413,8 @@ CatenoidBridge catenoid_at_gap(double theta, double gap) {
   // d(δ1) decreases from d_rupt to gap_end on [δ_fold, π/2 − θ].
   const auto excess = [theta, gap](double x) noexcept { return catenoid_gap_of(theta, x) - gap; };
   try {
-    return catenoid_from_filling_angle(theta, detail::find_root(excess, rupture.delta1, delta_end, {}));
+    return catenoid_from_filling_angle(theta,
+                                       detail::find_root(excess, rupture.delta1, delta_end, {}));
   } catch (const detail::GslError& e) {
     none.reason = std::string("filling angle at the gap: ") + e.what();
     return none;

@@ -13,8 +13,12 @@ std::string located(const std::string& path, long line, const std::string& probl
   return line > 0 ? path + ":" + std::to_string(line) + ": " + problem : path + ": " + problem;
 }
 
-bool is_blank(char c) { return c == ' ' || c == '\t'; }
-bool is_line_end(char c) { return c == '\n' || c == '\r'; }
+bool is_blank(char c) {
+  return c == ' ' || c == '\t';
+}
+bool is_line_end(char c) {
+  return c == '\n' || c == '\r';
+}
 
 // A cursor over the text that counts lines (LF, CRLF and a lone CR each end one).
 class Cursor {

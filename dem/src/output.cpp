@@ -48,8 +48,10 @@ std::vector<SeriesColumn> default_series_columns() {
   add("q_cont", "Pa", "scont11 - (scont22 + scont33)/2 (Eq. 18)", [](C x) { return x.m.q_cont; });
   add("q_cont_mises", "Pa", "sqrt(3 J2) of scont (frame independent)",
       [](C x) { return x.m.q_cont_mises; });
-  add("scont_I", "Pa", "largest principal value of scont", [](C x) { return x.m.principal_cont[0]; });
-  add("scont_II", "Pa", "middle principal value of scont", [](C x) { return x.m.principal_cont[1]; });
+  add("scont_I", "Pa", "largest principal value of scont",
+      [](C x) { return x.m.principal_cont[0]; });
+  add("scont_II", "Pa", "middle principal value of scont",
+      [](C x) { return x.m.principal_cont[1]; });
   add("scont_III", "Pa", "smallest principal value of scont",
       [](C x) { return x.m.principal_cont[2]; });
   add("porosity", "-", "n = 1 - V_s/V (Eq. 11)", [](C x) { return x.m.porosity; });

@@ -13,7 +13,9 @@ inline Eigen::Matrix3d to_matrix(const Sym3& s) {
   return m;
 }
 
-inline Eigen::Vector3d to_vector(const Vec3& v) { return {v.x, v.y, v.z}; }
+inline Eigen::Vector3d to_vector(const Vec3& v) {
+  return {v.x, v.y, v.z};
+}
 
 /// The symmetric part of m.
 inline Sym3 to_sym3(const Eigen::Matrix3d& m) {

@@ -65,8 +65,8 @@ Outcome run(const std::vector<std::string>& args, const std::string& stdout_path
   const fs::path err = scratch() / "stderr.txt";
   std::string command = "cd '" + scratch().string() + "' && timeout 300 '" BRIDGEGEN_EXE "'";
   for (const std::string& arg : args) command += " '" + arg + "'";
-  command += " > '" + (stdout_path.empty() ? out.string() : stdout_path) + "' 2> '" +
-             err.string() + "'";
+  command +=
+      " > '" + (stdout_path.empty() ? out.string() : stdout_path) + "' 2> '" + err.string() + "'";
   fs::remove(out);
   const int status = std::system(command.c_str());
   Outcome result;
@@ -76,8 +76,8 @@ Outcome run(const std::vector<std::string>& args, const std::string& stdout_path
   return result;
 }
 
-const std::vector<std::string> kSinglePoint{"--ratio", "1", "--theta", "10", "--suction", "1",
-                                            "--gap", "0.1"};
+const std::vector<std::string> kSinglePoint{"--ratio",   "1", "--theta", "10",
+                                            "--suction", "1", "--gap",   "0.1"};
 
 std::vector<std::string> with(std::vector<std::string> args, const std::vector<std::string>& more) {
   args.insert(args.end(), more.begin(), more.end());
@@ -168,21 +168,19 @@ TEST_P(CliFullDisk, OutputOnDevFullExitsWithOneNamingTheFile) {
 TEST_P(CliFullDisk, StandardOutputOnDevFullExitsWithOne) {
   const Outcome r = run(GetParam(), "/dev/full");
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_THAT(r.err,
-              HasSubstr("bridgegen: failure: cannot write standard output: No space left on "
-                        "device"));
+  EXPECT_THAT(r.err, HasSubstr("bridgegen: failure: cannot write standard output: No space left on "
+                               "device"));
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Cli, CliFullDisk,
-    testing::Values(
-        std::vector<std::string>{"family", "--ratio", "1", "--theta", "10", "--suction", "1"},
-        std::vector<std::string>{"solve", "--input", "pts.csv", "--threads", "1"},
-        with({"solve"}, kSinglePoint),
-        with({"solve", "--format", "csv"}, kSinglePoint),
-        std::vector<std::string>{"query", "--table", "query.h5", "--input", "pts.csv"},
-        with({"query", "--table", "query.h5"}, kSinglePoint),
-        std::vector<std::string>{"references", "--suction", "1", "--points", "4"}),
+    testing::Values(std::vector<std::string>{"family", "--ratio", "1", "--theta", "10", "--suction",
+                                             "1"},
+                    std::vector<std::string>{"solve", "--input", "pts.csv", "--threads", "1"},
+                    with({"solve"}, kSinglePoint), with({"solve", "--format", "csv"}, kSinglePoint),
+                    std::vector<std::string>{"query", "--table", "query.h5", "--input", "pts.csv"},
+                    with({"query", "--table", "query.h5"}, kSinglePoint),
+                    std::vector<std::string>{"references", "--suction", "1", "--points", "4"}),
     [](const testing::TestParamInfo<std::vector<std::string>>& param) {
       std::string name = param.param[0] + "_" + std::to_string(param.index);
       return name;
@@ -224,11 +222,10 @@ TEST_F(CliSmallFileSystem, FullFileSystemLeavesThePreviousFileAndNoPartial) {
   const fs::path target = dir_ / "family.csv";
   std::ofstream(target) << "previous\n";
   // 2000 profiles are ~700 kB of CSV.
-  const Outcome r = run({"family", "--ratio", "1", "--theta", "10", "--suction", "1",
-                         "--samples", "2000", "--output", target.string()});
+  const Outcome r = run({"family", "--ratio", "1", "--theta", "10", "--suction", "1", "--samples",
+                         "2000", "--output", target.string()});
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_THAT(r.err, HasSubstr("cannot write '" + target.string() +
-                               "': No space left on device"));
+  EXPECT_THAT(r.err, HasSubstr("cannot write '" + target.string() + "': No space left on device"));
   EXPECT_EQ(read_file(target), "previous\n");
   std::vector<std::string> left;
   for (const auto& entry : fs::directory_iterator(dir_)) left.push_back(entry.path().filename());
@@ -237,14 +234,28 @@ TEST_F(CliSmallFileSystem, FullFileSystemLeavesThePreviousFileAndNoPartial) {
 
 TEST_F(CliSmallFileSystem, OutputThatFitsIsWritten) {
   const fs::path target = dir_ / "family.csv";
-  const std::vector<std::string> family{"family", "--ratio", "1", "--theta", "10", "--suction",
-                                        "1", "--samples", "20"};
+  const std::vector<std::string> family{"family",    "--ratio", "1",         "--theta", "10",
+                                        "--suction", "1",       "--samples", "20"};
   const Outcome to_stdout = run(family);
   ASSERT_EQ(to_stdout.exit_code, 0) << to_stdout.err;
   const Outcome r = run(with(family, {"--output", target.string()}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(read_file(target), to_stdout.out);
   EXPECT_GT(to_stdout.out.size(), 1000u);
+}
+
+TEST(CliOutput, ReplacedFileKeepsItsPermissionsAndLeavesNoTemporary) {
+  const fs::path target = scratch() / "kept_mode.json";
+  std::ofstream(target) << "previous\n";
+  fs::permissions(target, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+  const Outcome r = run(with(with({"solve"}, kSinglePoint), {"--output", target.string()}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(read_file(target), HasSubstr("\"status\": \"ok\""));
+  EXPECT_EQ(fs::status(target).permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+  for (const auto& entry : fs::directory_iterator(scratch())) {
+    EXPECT_EQ(entry.path().string().find(".partial."), std::string::npos) << entry.path();
+  }
 }
 
 // --- JSON output reads back as JSON ---
@@ -278,8 +289,7 @@ TEST(CliJson, SingleSolveIsJsonWithTheCsvValues) {
 
 TEST(CliJson, UncomputedQuantitiesAreNull) {
   // Far beyond rupture: no bridge, so no force, but a known rupture gap.
-  const Outcome r =
-      run({"solve", "--ratio", "1", "--theta", "10", "--suction", "1", "--gap", "5"});
+  const Outcome r = run({"solve", "--ratio", "1", "--theta", "10", "--suction", "1", "--gap", "5"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json parsed = nlohmann::json::parse(r.out);
   EXPECT_EQ(parsed.at("status"), "no_bridge");

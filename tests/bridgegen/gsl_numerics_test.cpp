@@ -36,21 +36,20 @@ TEST_P(GslRootTest, BrentFindsTheRootToAFewUlps) {
 
 INSTANTIATE_TEST_SUITE_P(
     Gsl, GslRootTest,
-    testing::Values(RootCase{"SqrtTwo", [](double x) { return x * x - 2.0; }, 0.0, 2.0,
-                             std::numbers::sqrt2},
-                    RootCase{"CosineAtHalfPi", [](double x) { return std::cos(x); }, 1.0, 2.0,
-                             0.5 * std::numbers::pi},
-                    // Dottie number: cos x = x (a transcendental root, no closed form but a
-                    // well-known value).
-                    RootCase{"Dottie", [](double x) { return std::cos(x) - x; }, 0.0, 1.0,
-                             0.73908513321516064},
-                    RootCase{"ZeroAtTheLowerEnd", [](double x) { return x - 1.0; }, 1.0, 3.0,
-                             1.0}),
+    testing::Values(
+        RootCase{"SqrtTwo", [](double x) { return x * x - 2.0; }, 0.0, 2.0, std::numbers::sqrt2},
+        RootCase{"CosineAtHalfPi", [](double x) { return std::cos(x); }, 1.0, 2.0,
+                 0.5 * std::numbers::pi},
+        // Dottie number: cos x = x (a transcendental root, no closed form but a
+        // well-known value).
+        RootCase{"Dottie", [](double x) { return std::cos(x) - x; }, 0.0, 1.0, 0.73908513321516064},
+        RootCase{"ZeroAtTheLowerEnd", [](double x) { return x - 1.0; }, 1.0, 3.0, 1.0}),
     [](const testing::TestParamInfo<RootCase>& param) { return std::string(param.param.name); });
 
 TEST(GslRoot, BracketWithoutSignChangeIsAnErrorNamingTheCall) {
   EXPECT_THAT([] { find_root([](double x) { return x * x + 1.0; }, -1.0, 1.0, {}); },
-              ThrowsMessage<GslError>(HasSubstr("gsl_root_fsolver_set: invalid argument supplied by user")));
+              ThrowsMessage<GslError>(
+                  HasSubstr("gsl_root_fsolver_set: invalid argument supplied by user")));
 }
 
 TEST(GslRoot, NonFiniteValueIsAnErrorNotAnAbort) {
@@ -72,8 +71,7 @@ TEST(GslRoot, ExceptionOfTheCallableReachesTheCallerUnchanged) {
     };
     find_root(f, -1.0, 2.0, {});
   };
-  EXPECT_THAT(solve,
-              ThrowsMessage<std::domain_error>(HasSubstr("model undefined here")));
+  EXPECT_THAT(solve, ThrowsMessage<std::domain_error>(HasSubstr("model undefined here")));
 }
 
 TEST(GslRoot, IterationLimitIsAnError) {

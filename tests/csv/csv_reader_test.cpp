@@ -56,20 +56,19 @@ TEST_P(CsvDialectTest, ReadsThePointsAndTheQuotedLabel) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Csv, CsvDialectTest,
-    testing::Values(DialectCase{"pandas.csv", {2, 3}, true},
-                    DialectCase{"pandas_index.csv", {2, 3}, true},
-                    DialectCase{"pandas_crlf.csv", {2, 3}, true},
-                    DialectCase{"r_write_csv.csv", {2, 3}, true},
-                    DialectCase{"r_write_csv_no_rownames.csv", {2, 3}, true},
-                    DialectCase{"spreadsheet_csv_utf8.csv", {2, 3}, true},
-                    DialectCase{"spaces.csv", {2, 4}, false}),
-    [](const testing::TestParamInfo<DialectCase>& param) {
-      std::string name = param.param.file;
-      name = name.substr(0, name.find('.'));
-      return name;
-    });
+INSTANTIATE_TEST_SUITE_P(Csv, CsvDialectTest,
+                         testing::Values(DialectCase{"pandas.csv", {2, 3}, true},
+                                         DialectCase{"pandas_index.csv", {2, 3}, true},
+                                         DialectCase{"pandas_crlf.csv", {2, 3}, true},
+                                         DialectCase{"r_write_csv.csv", {2, 3}, true},
+                                         DialectCase{"r_write_csv_no_rownames.csv", {2, 3}, true},
+                                         DialectCase{"spreadsheet_csv_utf8.csv", {2, 3}, true},
+                                         DialectCase{"spaces.csv", {2, 4}, false}),
+                         [](const testing::TestParamInfo<DialectCase>& param) {
+                           std::string name = param.param.file;
+                           name = name.substr(0, name.find('.'));
+                           return name;
+                         });
 
 TEST(Csv, RWriteCsvRowNamesColumnHasAnEmptyName) {
   const Table table = read_file(kData + "/r_write_csv.csv");
@@ -132,10 +131,14 @@ TEST_P(CsvTextTest, FieldsAndLinesAreRead) {
 INSTANTIATE_TEST_SUITE_P(
     Csv, CsvTextTest,
     testing::Values(
-        TextCase{"LineBreakInsideQuotesCountsALine", "a,b\n\"x\ny\",1\n2,3\n",
-                 {{"x\ny", "1"}, {"2", "3"}}, {2, 4}},
-        TextCase{"CrlfInsideQuotesIsOneLineBreak", "a,b\r\n\"x\r\ny\",1\r\n2,3\r\n",
-                 {{"x\ny", "1"}, {"2", "3"}}, {2, 4}},
+        TextCase{"LineBreakInsideQuotesCountsALine",
+                 "a,b\n\"x\ny\",1\n2,3\n",
+                 {{"x\ny", "1"}, {"2", "3"}},
+                 {2, 4}},
+        TextCase{"CrlfInsideQuotesIsOneLineBreak",
+                 "a,b\r\n\"x\r\ny\",1\r\n2,3\r\n",
+                 {{"x\ny", "1"}, {"2", "3"}},
+                 {2, 4}},
         TextCase{"LoneCarriageReturnEndsALine", "a,b\r1,2\r3,4", {{"1", "2"}, {"3", "4"}}, {2, 3}},
         TextCase{"TrailingCommaIsAnEmptyLastField", "a,b\n1,\n", {{"1", ""}}, {2}},
         TextCase{"QuotedFieldKeepsItsSpaces", "a,b\n \" x \" , y \n", {{" x ", "y"}}, {2}},
@@ -151,10 +154,10 @@ TEST(Csv, QuotedEmptyLineIsARecordNotABlank) {
 }
 
 TEST(Csv, ErrorCarriesPathAndLine) {
-  EXPECT_THAT([] { parse("a,b\n1,2\n3\n", "points.csv"); },
-              testing::Throws<ParseError>(
-                  testing::AllOf(testing::Property(&ParseError::path, "points.csv"),
-                                 testing::Property(&ParseError::line, 3))));
+  EXPECT_THAT(
+      [] { parse("a,b\n1,2\n3\n", "points.csv"); },
+      testing::Throws<ParseError>(testing::AllOf(testing::Property(&ParseError::path, "points.csv"),
+                                                 testing::Property(&ParseError::line, 3))));
 }
 
 }  // namespace

@@ -2,8 +2,6 @@
 // under rotations of the frame (p, sqrt(3 J2) and the principal values are invariants; the
 // paper's q = σ11 − (σ22 + σ33)/2 is tied to the loading axis and is not).
 
-#include "dem/stress_invariants.hpp"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -11,6 +9,8 @@
 #include <cmath>
 #include <random>
 #include <string>
+
+#include "dem/stress_invariants.hpp"
 
 namespace dem {
 namespace {
@@ -46,15 +46,17 @@ INSTANTIATE_TEST_SUITE_P(
         // Isotropic: no deviator.
         InvariantCase{"Isotropic", {7e3, 7e3, 7e3, 0, 0, 0}, 7e3, 0, 0, {7e3, 7e3, 7e3}},
         // Triaxial compression along x: q = sqrt(3 J2) = σ1 − σ3.
-        InvariantCase{"Triaxial", {30e3, 10e3, 10e3, 0, 0, 0}, 50e3 / 3, 20e3, 20e3,
-                      {30e3, 10e3, 10e3}},
+        InvariantCase{
+            "Triaxial", {30e3, 10e3, 10e3, 0, 0, 0}, 50e3 / 3, 20e3, 20e3, {30e3, 10e3, 10e3}},
         // Pure shear τ in xz: eigenvalues ±τ and 0, J2 = τ².
-        InvariantCase{"PureShearXz", {0, 0, 0, 0, 4e3, 0}, 0, 0, std::sqrt(3.0) * 4e3,
-                      {4e3, 0, -4e3}},
+        InvariantCase{
+            "PureShearXz", {0, 0, 0, 0, 4e3, 0}, 0, 0, std::sqrt(3.0) * 4e3, {4e3, 0, -4e3}},
         // Tension is negative (compression positive): the order is by value; deviator
         // (-2, 3, -1), J2 = 7.
         InvariantCase{"MixedSigns", {-1, 4, 0, 0, 0, 0}, 1, -3, std::sqrt(21.0), {4, 0, -1}}),
-    [](const testing::TestParamInfo<InvariantCase>& param) { return std::string(param.param.name); });
+    [](const testing::TestParamInfo<InvariantCase>& param) {
+      return std::string(param.param.name);
+    });
 
 Sym3 rotate(const Sym3& s, const Eigen::Matrix3d& r) {
   Eigen::Matrix3d m;
