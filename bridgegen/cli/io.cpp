@@ -8,12 +8,9 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <iostream>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <ostream>
-#include <sstream>
 #include <stdexcept>
 
 #include "csv/csv_reader.hpp"
