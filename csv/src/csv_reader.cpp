@@ -147,7 +147,9 @@ Table parse(std::string_view text, const std::string& path) {
     if (record.fields.size() == 1 && record.fields[0].empty() && !any_quoted) continue;
     if (!have_header) {
       const std::string& only = record.fields[0];
-      if (record.fields.size() == 1 && only.find_first_of(";\t") != std::string::npos) {
+      // One unquoted field with semicolons or tabs: another separator, not one column.
+      if (record.fields.size() == 1 && !any_quoted &&
+          only.find_first_of(";\t") != std::string::npos) {
         throw ParseError(path, record.line,
                          "the header is one field '" + only +
                              "': fields must be separated by commas (not semicolons or tabs)");

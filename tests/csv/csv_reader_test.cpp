@@ -7,6 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <random>
 #include <string>
 #include <vector>
 
@@ -146,6 +147,59 @@ INSTANTIATE_TEST_SUITE_P(
         TextCase{"BlankLinesAreSkipped", "\n  \na,b\n\n1,2\n \t \n", {{"1", "2"}}, {5}},
         TextCase{"NoFinalLineEnd", "a,b\n1,2", {{"1", "2"}}, {2}}),
     [](const testing::TestParamInfo<TextCase>& param) { return std::string(param.param.name); });
+
+// RFC 4180 writer of the round trip below: a field is quoted when it must be (separator, quote,
+// line break, blanks at an end, empty) or at random otherwise.
+std::string write_field(const std::string& field, bool force_quotes) {
+  const bool needs = field.empty() || field.find_first_of(",\"\r\n") != std::string::npos ||
+                     field.front() == ' ' || field.back() == ' ' || field.front() == '\t' ||
+                     field.back() == '\t';
+  if (!needs && !force_quotes) return field;
+  std::string out = "\"";
+  for (char c : field) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+TEST(Csv, RandomTablesRoundTrip) {
+  std::mt19937 rng(7);
+  const std::string alphabet = "ab1.,\" \t\n";
+  const char* line_ends[] = {"\n", "\r\n", "\r"};
+  for (int trial = 0; trial < 200; ++trial) {
+    const int columns = 1 + static_cast<int>(rng() % 4);
+    const int rows = static_cast<int>(rng() % 5);
+    std::vector<std::vector<std::string>> table(rows + 1);
+    std::string text = rng() % 2 ? "\xEF\xBB\xBF" : "";
+    const std::string end = line_ends[rng() % 3];
+    for (auto& record : table) {
+      for (int k = 0; k < columns; ++k) {
+        std::string field;
+        for (int n = static_cast<int>(rng() % 6); n > 0; --n) field += alphabet[rng() % alphabet.size()];
+        record.push_back(field);
+        if (k > 0) text += ',';
+        // A lone field is always quoted: unquoted, a blank one would be a blank line.
+        text += write_field(field, columns == 1 || rng() % 4 == 0);
+      }
+      text += end;
+    }
+    const Table parsed = parse(text, "random.csv");
+    // Line breaks inside quotes are read as \n whatever the file's line end.
+    for (auto& record : table) {
+      for (std::string& field : record) {
+        std::string normal;
+        for (std::size_t i = 0; i < field.size(); ++i) {
+          if (field[i] == '\r' && i + 1 < field.size() && field[i + 1] == '\n') continue;
+          normal += field[i] == '\r' ? '\n' : field[i];
+        }
+        field = normal;
+      }
+    }
+    ASSERT_EQ(parsed.header.fields, table[0]) << "trial " << trial << ": " << text;
+    ASSERT_EQ(parsed.rows.size(), table.size() - 1) << "trial " << trial << ": " << text;
+    for (std::size_t r = 1; r < table.size(); ++r) {
+      EXPECT_EQ(parsed.rows[r - 1].fields, table[r]) << "trial " << trial << ": " << text;
+    }
+  }
+}
 
 TEST(Csv, QuotedEmptyLineIsARecordNotABlank) {
   // "" is one empty field: against a two-field header it is a ragged row, not a skipped line.
