@@ -173,7 +173,8 @@ TEST(Csv, RandomTablesRoundTrip) {
     for (auto& record : table) {
       for (int k = 0; k < columns; ++k) {
         std::string field;
-        for (int n = static_cast<int>(rng() % 6); n > 0; --n) field += alphabet[rng() % alphabet.size()];
+        for (int n = static_cast<int>(rng() % 6); n > 0; --n)
+          field += alphabet[rng() % alphabet.size()];
         record.push_back(field);
         if (k > 0) text += ',';
         // A lone field is always quoted: unquoted, a blank one would be a blank line.
