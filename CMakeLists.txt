@@ -44,6 +44,7 @@ find_package(pybind11 2.6 CONFIG)
 # files and checkpoints.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
 
 # Version and commit are baked into the tools and into every table they write.
 execute_process(COMMAND git rev-parse --short=12 HEAD
@@ -59,6 +60,7 @@ target_include_directories(pendular_version INTERFACE ${CMAKE_BINARY_DIR}/genera
 # Modules can be switched off to build one alone while developing it.
 option(PENDULAR_WITH_BRIDGEGEN "Build bridgegen/" ON)
 option(PENDULAR_WITH_DEM "Build dem/" ON)
+add_subdirectory(csv)
 add_subdirectory(tables)
 if(PENDULAR_WITH_BRIDGEGEN)
   add_subdirectory(bridgegen)

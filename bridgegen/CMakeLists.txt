@@ -1,6 +1,6 @@
 # Analytical references: catenoid, toroidal approximation, Willett, Lian.
-add_library(bridgegen_analytic src/analytic.cpp)
-target_include_directories(bridgegen_analytic PUBLIC include)
+add_library(bridgegen_analytic src/analytic.cpp src/gsl_numerics.cpp)
+target_include_directories(bridgegen_analytic PUBLIC include PRIVATE src)
 target_link_libraries(bridgegen_analytic PUBLIC tables_fields PRIVATE pendular_options GSL::gsl)
 
 # The exact Laplace-Young solver (DOP853, and CVODES as the reference).
@@ -17,7 +17,7 @@ add_library(bridgegen_core
 target_include_directories(bridgegen_core PUBLIC include PRIVATE src)
 target_link_libraries(bridgegen_core
   PUBLIC tables_fields bridgegen_analytic
-  PRIVATE pendular_options SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared GSL::gsl
+  PRIVATE pendular_options SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
   OpenMP::OpenMP_CXX fmt::fmt)
 
 # Table generation: exact solutions on the grids of tables/.
@@ -43,10 +43,11 @@ add_executable(bridgegen
   cli/table_bench_command.cpp
   cli/export_yade_command.cpp
   cli/io.cpp
+  cli/output_file.cpp
 )
 target_include_directories(bridgegen PRIVATE cli)
-target_link_libraries(bridgegen PRIVATE bridgegen_core bridgegen_tables bridgegen_yade pendular_options pendular_version
-  CLI11::CLI11 fmt::fmt OpenMP::OpenMP_CXX)
+target_link_libraries(bridgegen PRIVATE bridgegen_core bridgegen_tables bridgegen_yade pendular_options
+  pendular_version CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json pendular_csv OpenMP::OpenMP_CXX)
 
 # `bridgegen table --scene`: the slice a DEM scene needs, derived by dem's own code (dem_app:
 # scene parsing, the sample's radii, dem::capillary_range and dem::setup_capillarity). dem_app

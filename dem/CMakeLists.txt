@@ -4,14 +4,18 @@ find_package(tomlplusplus REQUIRED)
 # Engine: particles, walls, contact law, capillary bridges, neighbour search, integration,
 # measurements. Bridges are looked up in tables:: interpolators.
 # The Simulation class spans several files: construction, stepping and capillarity
-# (simulation.cpp), neighbour search (neighbours.cpp), the thread plan, the particle pass with one
-# translation unit per instruction set (particle_pass*.cpp), the walls and servo (walls.cpp).
-add_library(dem_engine STATIC src/simulation.cpp src/state_io.cpp src/binary_io.cpp src/neighbours.cpp src/thread_plan.cpp
-  src/particle_pass.cpp src/particle_pass_avx2.cpp src/particle_pass_avx512.cpp src/walls.cpp
-  src/measure.cpp src/capillary_measure.cpp src/menisci_overlaps.cpp src/generate.cpp)
-target_include_directories(dem_engine PUBLIC include)
+# (simulation.cpp), the state file (state_io.cpp), neighbour search (neighbours.cpp), the thread
+# plan, the particle pass with one translation unit per instruction set (particle_pass*.cpp), the
+# walls and servo (walls.cpp).
+add_library(dem_engine STATIC src/simulation.cpp src/state_io.cpp src/binary_io.cpp
+  src/neighbours.cpp src/thread_plan.cpp src/particle_pass.cpp src/particle_pass_avx2.cpp
+  src/particle_pass_avx512.cpp src/walls.cpp src/measure.cpp src/capillary_measure.cpp
+  src/stress_invariants.cpp src/menisci_overlaps.cpp src/generate.cpp)
+target_include_directories(dem_engine PUBLIC include PRIVATE src)
+# Eigen for the tensor algebra of output steps (stress invariants, the μ and σ tensors); the
+# hot loops use vec3.hpp's fixed-size types.
 target_link_libraries(dem_engine PUBLIC tables OpenMP::OpenMP_CXX PRIVATE fmt::fmt
-  pendular_options PkgConfig::XXHASH)
+  pendular_options PkgConfig::XXHASH Eigen3::Eigen)
 # sqrt as one instruction (no errno branch); results are unchanged (IEEE sqrt is exact-rounded).
 # No implicit a*b + c fusion, whatever the target (the particle pass also has an AVX2 version):
 # the lane kernels must do the scalar kernels' roundings. Public, so that the tests and the
@@ -36,7 +40,7 @@ add_library(dem_app STATIC src/scene.cpp src/protocol.cpp src/output.cpp src/wet
   src/output_file.cpp src/output_lock.cpp src/memory_check.cpp)
 target_include_directories(dem_app PUBLIC include)
 target_link_libraries(dem_app PUBLIC dem_engine PRIVATE tomlplusplus::tomlplusplus fmt::fmt
-  pendular_version pendular_options OpenMP::OpenMP_CXX)
+  pendular_options OpenMP::OpenMP_CXX)
 if(TARGET bridgegen_tables)
   target_link_libraries(dem_app PRIVATE bridgegen_tables)
   target_compile_definitions(dem_app PRIVATE DEM_WITH_BRIDGEGEN=1)

@@ -13,6 +13,9 @@ pendular_bridgegen_test(table_generator_test bridgegen_tables)
 # The integrator is private to bridgegen_core: its header is included directly.
 pendular_bridgegen_test(dop853_test pendular_options)
 target_include_directories(dop853_test PRIVATE ${PROJECT_SOURCE_DIR}/bridgegen/src)
+# So are the GSL wrappers of the analytic references.
+pendular_bridgegen_test(gsl_numerics_test bridgegen_analytic GSL::gsl GTest::gmock)
+target_include_directories(gsl_numerics_test PRIVATE ${PROJECT_SOURCE_DIR}/bridgegen/src)
 
 # The command line on bad input (cli_test.cpp runs the binary): exit codes and messages.
 add_executable(cli_test cli_test.cpp)
@@ -64,3 +67,13 @@ add_test(NAME bridgegen.yade_capillary
     ${CMAKE_CURRENT_SOURCE_DIR}
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(bridgegen.yade_capillary PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# The command line's files: points files in users' dialects, full disks, JSON output.
+add_executable(cli_files_test cli_files_test.cpp)
+target_link_libraries(cli_files_test PRIVATE pendular_options nlohmann_json::nlohmann_json
+  GTest::gmock GTest::gtest_main)
+target_compile_definitions(cli_files_test PRIVATE BRIDGEGEN_EXE="$<TARGET_FILE:bridgegen>"
+  CSV_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/csv/data")
+add_dependencies(cli_files_test bridgegen)
+gtest_discover_tests(cli_files_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "bridgegen.cli_files."
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

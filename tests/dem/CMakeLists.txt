@@ -19,6 +19,8 @@ gtest_discover_tests(dem_menisci_overlaps_test DISCOVERY_TIMEOUT 60 TEST_PREFIX 
 pendular_dem_test(dem_engine_test dem_engine)
 gtest_discover_tests(dem_engine_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem."
   PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+pendular_dem_test(dem_stress_invariants_test dem_engine Eigen3::Eigen)
+gtest_discover_tests(dem_stress_invariants_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem.")
 
 # State files, checked output files, the output-directory lock and the memory estimate.
 pendular_dem_test(dem_state_io_test dem_engine)
