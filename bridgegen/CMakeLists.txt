@@ -16,14 +16,14 @@ add_library(bridgegen_core
 target_include_directories(bridgegen_core PUBLIC include PRIVATE src)
 target_link_libraries(bridgegen_core
   PUBLIC tables_fields bridgegen_analytic
-  PRIVATE pendular_options SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared GSL::gsl
+  PRIVATE pendular_options SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared GSL::gsl fmt::fmt
   OpenMP::OpenMP_CXX)
 
-# Table generation: exact solutions on the grids of tables/.
-add_library(bridgegen_tables src/table_generator.cpp)
+# Table generation: exact solutions on the grids of tables/, and the slice a DEM scene needs.
+add_library(bridgegen_tables src/table_generator.cpp src/scene_slice.cpp)
 target_include_directories(bridgegen_tables PUBLIC include)
 target_link_libraries(bridgegen_tables PUBLIC bridgegen_core tables
-  PRIVATE pendular_options OpenMP::OpenMP_CXX)
+  PRIVATE pendular_options fmt::fmt OpenMP::OpenMP_CXX)
 
 # The command-line tool; main stays thin, subcommands live in cli/.
 add_executable(bridgegen
@@ -35,17 +35,9 @@ add_executable(bridgegen
   cli/references_command.cpp
   cli/table_bench_command.cpp
   cli/io.cpp
+  cli/options.cpp
 )
 target_include_directories(bridgegen PRIVATE cli)
 target_link_libraries(bridgegen PRIVATE bridgegen_core bridgegen_tables pendular_options pendular_version
   CLI11::CLI11 fmt::fmt OpenMP::OpenMP_CXX)
 
-# `bridgegen table --scene`: the slice a DEM scene needs, derived by dem's own code (dem_app:
-# scene parsing, the sample's radii, dem::capillary_range and dem::setup_capillarity). dem_app
-# depends on bridgegen_tables, never on this executable, so linking it here makes no cycle.
-if(PENDULAR_WITH_DEM)
-  target_link_libraries(bridgegen PRIVATE dem_app)
-  target_compile_definitions(bridgegen PRIVATE BRIDGEGEN_WITH_DEM=1)
-else()
-  target_compile_definitions(bridgegen PRIVATE BRIDGEGEN_WITH_DEM=0)
-endif()

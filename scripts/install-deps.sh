@@ -8,6 +8,7 @@ packages=(
   libcli11-dev libfmt-dev libtomlplusplus-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-matplotlib
+  clang-format-14 clang-tidy-14
 )
 missing=()
 for p in "${packages[@]}"; do

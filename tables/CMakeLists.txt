@@ -16,7 +16,7 @@ add_library(tables
 target_include_directories(tables PUBLIC include PRIVATE src)
 target_link_libraries(tables
   PUBLIC tables_fields
-  PRIVATE HDF5::HDF5 pendular_options pendular_version)
+  PRIVATE HDF5::HDF5 fmt::fmt pendular_options pendular_version)
 # sqrt as one instruction in the lookups (no errno branch); results are unchanged. No implicit
 # a*b + c fusion: the kernels write every FMA they use, so that the scalar and SIMD forms of a
 # computation (force alone vs all fields, exp of one lane vs of many) give the same bits.

@@ -1,10 +1,11 @@
 // `bridgegen bench`: cost per profile and per solve, error against tolerance,
 // and a stress sweep over the extremes of the domain. Prints plain tables.
-#include <fmt/core.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <random>
@@ -13,12 +14,13 @@
 #include "bridgegen/bridge_geometry.hpp"
 #include "commands.hpp"
 #include "io.hpp"
+#include "options.hpp"
 
 namespace bridge::cli {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using std::numbers::pi;
 using Clock = std::chrono::steady_clock;
 
 struct BenchArgs {
@@ -54,10 +56,10 @@ void timing_table(const BenchArgs& args) {
              "profiles");
   const BridgeParams cases[] = {{1, 0, 0},
                                 {1, 0, 1},
-                                {1, 10 * kPi / 180, 25},
-                                {5, 30 * kPi / 180, 100},
-                                {30, 60 * kPi / 180, 1e3},
-                                {100, 80 * kPi / 180, 1e4}};
+                                {1, 10 * pi / 180, 25},
+                                {5, 30 * pi / 180, 100},
+                                {30, 60 * pi / 180, 1e3},
+                                {100, 80 * pi / 180, 1e4}};
   for (const Integrator integrator : kIntegrators) {
     SolverOptions options;
     options.integrator = integrator;
@@ -77,7 +79,7 @@ void timing_table(const BenchArgs& args) {
           time_per_call_us(args.min_seconds, [&] { full = solver.solve(params, 0.5 * fold.gap); });
       fmt::print(
           "{:>7} {:>6g} {:>6.0f} {:>8g} | {:>10.1f} {:>8} | {:>12.1f} {:>12.1f} {:>12.1f} {:>9}\n",
-          to_string(integrator), params.ratio, params.theta * 180 / kPi, params.suction, profile_us,
+          to_string(integrator), params.ratio, params.theta * 180 / pi, params.suction, profile_us,
           profile.stats.steps, derivative_us, rupture_us, solve_us, full.stats.profiles);
     }
   }
@@ -87,7 +89,7 @@ void timing_table(const BenchArgs& args) {
 BridgeParams random_params(std::mt19937_64& rng, double suction_min) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const double ratio = std::exp(unit(rng) * std::log(100.0));
-  const double theta = unit(rng) * 80.0 * kPi / 180.0;
+  const double theta = unit(rng) * 80.0 * pi / 180.0;
   const double suction = suction_min * std::exp(unit(rng) * std::log(1e4 / suction_min));
   return {ratio, theta, suction};
 }
@@ -150,7 +152,7 @@ void accuracy_table(const BenchArgs& args) {
           return std::abs(a - b) / std::max(std::abs(b), 1e-300);
         };
         if (r.status != Status::kOk) {
-          err_force = INFINITY;
+          err_force = std::numeric_limits<double>::infinity();
           continue;
         }
         err_rupture = std::max(err_rupture, rel(q.rupture_gap, e.rupture_gap));
@@ -227,7 +229,7 @@ void stress_sweep(const BenchArgs& args) {
         (kind != 1 || r.status != Status::kFillingAngleLimit)) {
       ++unexpected;
       fmt::print("  unexpected {}: r={:.6g} theta={:.4g} s={:.6g} d={:.6g}: {}\n",
-                 to_string(r.status), params.ratio, params.theta * 180 / kPi, params.suction, gap,
+                 to_string(r.status), params.ratio, params.theta * 180 / pi, params.suction, gap,
                  r.reason);
     }
     if (r.status != Status::kOk && r.reason.empty()) {
@@ -236,20 +238,20 @@ void stress_sweep(const BenchArgs& args) {
     }
     if (r.status == Status::kSolverFailure) {
       fmt::print("  failure: r={:.6g} theta={:.4g} s={:.6g} d={:.6g}: {}\n", params.ratio,
-                 params.theta * 180 / kPi, params.suction, gap, r.reason);
+                 params.theta * 180 / pi, params.suction, gap, r.reason);
     }
     if (r.status != Status::kOk) continue;
     bool finite = true;
     for (const auto& info : tables::kQuantities) finite &= std::isfinite(r.quantities.*info.member);
     if (!finite) ++non_finite;
-    if (r.quantities.delta1 < kPi / 180) ++tiny_filling;
+    if (r.quantities.delta1 < pi / 180) ++tiny_filling;
     const IdentityResidual res = identity_residual(params, gap, r.quantities);
     const double worst = std::max(std::abs(res.axial), std::abs(res.transverse));
     worst_drift = std::max(worst_drift, r.stats.force_drift);
     if (worst > worst_identity) {
       worst_identity = worst;
       worst_where = fmt::format("r={:.4g} theta={:.3g} s={:.4g} d={:.4g}", params.ratio,
-                                params.theta * 180 / kPi, params.suction, gap);
+                                params.theta * 180 / pi, params.suction, gap);
     }
   }
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();

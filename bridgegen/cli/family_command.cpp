@@ -1,5 +1,5 @@
 // `bridgegen family`: the δ1 family of one (r, θ, s) as CSV, branches marked.
-#include <fmt/core.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <fstream>
@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "io.hpp"
+#include "options.hpp"
 
 namespace bridge::cli {
 
@@ -59,8 +60,9 @@ void run_family(const FamilyArgs& args) {
     return point.profile.status == Status::kSolverFailure;
   };
   if (!points.empty() && std::all_of(points.begin(), points.end(), failed)) {
-    throw std::runtime_error("solver failure: every profile of the family failed (first: " +
-                             points.front().profile.reason + ")");
+    throw std::runtime_error(
+        fmt::format("solver failure: every profile of the family failed (first: {})",
+                    points.front().profile.reason));
   }
 }
 
@@ -72,9 +74,9 @@ void register_family_command(CLI::App& app) {
       "family",
       "The delta1 family of profiles as CSV, with the stable/unstable branch and the "
       "fold (rupture) marked. Plot with scripts/plot_family.py.");
-  command->add_option("--ratio", args->ratio, "radius ratio r = R2/R1, [1, 1000]")->required();
-  command->add_option("--theta", args->theta_deg, "contact angle [degrees], [0, 80]")->required();
-  command->add_option("--suction", args->suction, "s = u_c R1/gamma, [0, 1e5]")->required();
+  add_ratio_option(*command, args->ratio)->required();
+  add_theta_option(*command, args->theta_deg)->required();
+  add_suction_option(*command, args->suction)->required();
   command->add_option("--samples", args->samples, "profiles spread over (0, delta1_max], [2, 1e6]")
       ->capture_default_str();
   command->add_option("--output", args->output, "CSV file (default: stdout)");

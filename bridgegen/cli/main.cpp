@@ -1,7 +1,8 @@
 // bridgegen: exact liquid bridges between two spheres, and the tables built from them.
-#include <fmt/core.h>
+#include <fmt/format.h>
 
 #include <cctype>
+#include <cstdio>
 #include <exception>
 #include <stdexcept>
 #include <string>
@@ -37,7 +38,7 @@ std::string with_option_names(const CLI::App& app, const std::string& message) {
     }
     std::string name = message.substr(i, end - i);
     if (message.compare(end, 3, " = ") == 0) {
-      std::string option = "--" + name;
+      std::string option = fmt::format("--{}", name);
       for (char& c : option) c = c == '_' ? '-' : c;
       if (command.get_option_no_throw(option) != nullptr) name = option;
     }
@@ -47,9 +48,7 @@ std::string with_option_names(const CLI::App& app, const std::string& message) {
   return out;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{
       "bridgegen: axisymmetric Laplace-Young liquid bridges between two spheres\n"
       "(dimensionless with the smaller radius R1 and the surface tension gamma)"};
@@ -83,4 +82,17 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (...) {
+    // What run() cannot report itself: a failure setting up the options, or in writing a
+    // message (fmt::print on a closed stderr, std::bad_alloc).
+    std::fputs("bridgegen: failure: unexpected exception\n", stderr);
+    return 1;
+  }
 }

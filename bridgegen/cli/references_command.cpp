@@ -1,6 +1,6 @@
 // `bridgegen references`: the exact solution next to the analytical
 // approximations along the gap, as CSV (scripts/compare_references.py plots it).
-#include <fmt/core.h>
+#include <fmt/format.h>
 
 #include <cmath>
 #include <fstream>
@@ -12,6 +12,7 @@
 #include "bridgegen/analytic.hpp"
 #include "commands.hpp"
 #include "io.hpp"
+#include "options.hpp"
 
 namespace bridge::cli {
 
@@ -33,8 +34,8 @@ std::string cell(double value) {
 
 void run_references(const ReferencesArgs& args) {
   if (args.points < 2 || args.points > 100000) {
-    throw UsageError("--points = " + std::to_string(args.points) +
-                     " is outside the allowed range [2, 1e5]");
+    throw UsageError(
+        fmt::format("--points = {} is outside the allowed range [2, 1e5]", args.points));
   }
   // Every suction is checked before the first row is written.
   std::vector<BridgeParams> families;
@@ -50,7 +51,9 @@ void run_references(const ReferencesArgs& args) {
   long written = 0;
   for (const BridgeParams& params : families) {
     const Rupture fold = solver.rupture(params);
-    if (fold.status != Status::kOk) throw std::runtime_error("rupture search: " + fold.reason);
+    if (fold.status != Status::kOk) {
+      throw std::runtime_error(fmt::format("rupture search: {}", fold.reason));
+    }
     long dropped = 0;
     std::string first_reason;
     for (int i = 0; i < args.points; ++i) {
@@ -101,13 +104,9 @@ void register_references_command(CLI::App& app) {
       app.add_subcommand("references",
                          "Exact bridges vs the toroidal approximation and Willett's closed forms "
                          "along the gap, as CSV (plot: scripts/compare_references.py)");
-  command->add_option("--ratio", args->ratio, "r = R2/R1, [1, 1000]")->capture_default_str();
-  command->add_option("--theta", args->theta_deg, "contact angle [degrees], [0, 80]")
-      ->capture_default_str();
-  command
-      ->add_option("--suction", args->suctions,
-                   "comma-separated list of s = u_c R1/gamma, each in [-10, 1e5]")
-      ->capture_default_str();
+  add_ratio_option(*command, args->ratio)->capture_default_str();
+  add_theta_option(*command, args->theta_deg)->capture_default_str();
+  add_suction_list_option(*command, args->suctions)->capture_default_str();
   command->add_option("--points", args->points, "gaps per suction, [2, 1e5]")
       ->capture_default_str();
   command->add_option("--output", args->output, "CSV file (default: stdout)");

@@ -2,7 +2,7 @@
 // resolutions, next to the direct solve and the closed-form approximations,
 // on the same random points. Prints one table (and optionally CSV for
 // scripts/plot_pareto.py).
-#include <fmt/core.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
@@ -17,6 +17,7 @@
 #include "bridgegen/table_generator.hpp"
 #include "commands.hpp"
 #include "io.hpp"
+#include "options.hpp"
 #include "tables/interpolator.hpp"
 #include "tables/table_file.hpp"
 
@@ -24,7 +25,7 @@ namespace bridge::cli {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using std::numbers::pi;
 using Clock = std::chrono::steady_clock;
 
 struct TableBenchArgs {
@@ -85,7 +86,7 @@ std::vector<Sample> draw_samples(const TableBenchArgs& args, BridgeSolver& solve
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::vector<Sample> samples;
   samples.reserve(static_cast<std::size_t>(args.points));
-  const double theta = args.theta_deg * kPi / 180.0;
+  const double theta = args.theta_deg * pi / 180.0;
   const double log_s_lo = std::log(args.suction_min), log_s_hi = std::log(args.suction_max);
   // Ruptures are drawn once per (r, s): a DEM pair has many gaps per (r, s).
   while (static_cast<long>(samples.size()) < args.points) {
@@ -159,8 +160,9 @@ TableOptions parse_preset(const std::string& item) {
     try {
       return TableOptions::preset(item);
     } catch (const std::invalid_argument&) {
-      throw UsageError("--presets: '" + item +
-                       "' is neither a preset (coarse, default, fine) nor RxSxW node counts");
+      throw UsageError(fmt::format(
+          "--presets: '{}' is neither a preset (coarse, default, fine) nor RxSxW node counts",
+          item));
     }
   }
   std::vector<int> nodes;
@@ -170,16 +172,17 @@ TableOptions parse_preset(const std::string& item) {
     const std::string count = item.substr(start, x == std::string::npos ? x : x - start);
     const double value = count.empty() ? NAN : parse_number(count, "--presets");
     if (!(value == std::floor(value) && value >= 4 && value <= 4096)) {
-      throw UsageError("--presets: '" + item + "' is not RxSxW with three node counts in [4, " +
-                       "4096] (e.g. 20x128x64)");
+      throw UsageError(fmt::format(
+          "--presets: '{}' is not RxSxW with three node counts in [4, 4096] (e.g. 20x128x64)",
+          item));
     }
     nodes.push_back(static_cast<int>(value));
     if (x == std::string::npos) break;
     start = x + 1;
   }
   if (nodes.size() != 3) {
-    throw UsageError("--presets: '" + item +
-                     "' is not RxSxW with three node counts in [4, 4096] (e.g. 20x128x64)");
+    throw UsageError(fmt::format(
+        "--presets: '{}' is not RxSxW with three node counts in [4, 4096] (e.g. 20x128x64)", item));
   }
   TableOptions options;
   options.ratio_nodes = nodes[0];
@@ -195,21 +198,22 @@ void check_options(const TableBenchArgs& args) {
   check_range("--points", static_cast<double>(args.points), 100, 1e7, "[100, 1e7]");
   // The tables span r in [1, ratio_max]; samples are log-uniform in the same range.
   if (!(args.ratio_max > 1 && args.ratio_max <= 1000)) {
-    throw UsageError("--ratio-max = " + format_double(args.ratio_max) +
-                     " is outside the allowed range (1, 1000]");
+    throw UsageError(fmt::format("--ratio-max = {} is outside the allowed range (1, 1000]",
+                                 format_double(args.ratio_max)));
   }
   // Samples are log-uniform in s: both bounds must be positive.
   if (!(args.suction_min > 0 && args.suction_min < 1e5)) {
-    throw UsageError("--suction-min = " + format_double(args.suction_min) +
-                     " is outside the allowed range (0, 1e5) (samples are log-uniform in s)");
+    throw UsageError(fmt::format(
+        "--suction-min = {} is outside the allowed range (0, 1e5) (samples are log-uniform in s)",
+        format_double(args.suction_min)));
   }
   if (!(args.suction_max > args.suction_min && args.suction_max <= 1e5)) {
-    throw UsageError("--suction-max = " + format_double(args.suction_max) +
-                     " is outside the allowed range (--suction-min = " +
-                     format_double(args.suction_min) + ", 1e5]");
+    throw UsageError(
+        fmt::format("--suction-max = {} is outside the allowed range (--suction-min = {}, 1e5]",
+                    format_double(args.suction_max), format_double(args.suction_min)));
   }
   if (!args.keep.empty() && !std::filesystem::is_directory(args.keep)) {
-    throw UsageError("--keep: '" + args.keep + "' is not a directory");
+    throw UsageError(fmt::format("--keep: '{}' is not a directory", args.keep));
   }
 }
 
@@ -225,8 +229,8 @@ void run_table_bench(const TableBenchArgs& args) {
       const std::string item =
           args.presets.substr(start, comma == std::string::npos ? comma : comma - start);
       if (item.empty()) {
-        throw UsageError("--presets: item " + std::to_string(presets.size() + 1) + " of '" +
-                         args.presets + "' is empty");
+        throw UsageError(
+            fmt::format("--presets: item {} of '{}' is empty", presets.size() + 1, args.presets));
       }
       TableOptions options = parse_preset(item);
       options.theta_deg = {args.theta_deg};
@@ -235,7 +239,7 @@ void run_table_bench(const TableBenchArgs& args) {
       try {
         options.validate();
       } catch (const std::invalid_argument& e) {
-        throw UsageError("--presets " + item + ": " + e.what());
+        throw UsageError(fmt::format("--presets {}: {}", item, e.what()));
       }
       presets.emplace_back(item, options);
       if (comma == std::string::npos) break;
@@ -381,7 +385,7 @@ void run_table_bench(const TableBenchArgs& args) {
   if (!args.table.empty()) {
     // An existing table (e.g. one kept by --keep): the same comparison without generating.
     const tables::TableSet set = tables::read_table_file(args.table);
-    const tables::BridgeTable* table = set.find(args.theta_deg * kPi / 180.0, 1e-9);
+    const tables::BridgeTable* table = set.find(args.theta_deg * pi / 180.0, 1e-9);
     if (table == nullptr) {
       throw UsageError(
           fmt::format("--table {}: no table for --theta {} deg", args.table, args.theta_deg));
@@ -403,7 +407,7 @@ void run_table_bench(const TableBenchArgs& args) {
     tables::write_table_file(file, set);
     row.size_mb = static_cast<double>(std::filesystem::file_size(file)) / 1e6;
     if (args.keep.empty()) std::filesystem::remove(file);
-    bench_table(set.tables().front(), "table " + preset, row);
+    bench_table(set.tables().front(), fmt::format("table {}", preset), row);
   }
 
   fmt::print("# exact solutions: {} of {} points have a bridge; direct solves took {:.1f} s on "
@@ -438,7 +442,7 @@ void run_table_bench(const TableBenchArgs& args) {
 
   if (!args.csv.empty()) {
     std::ofstream out(args.csv);
-    if (!out) throw UsageError("--csv: cannot write '" + args.csv + "'");
+    if (!out) throw UsageError(fmt::format("--csv: cannot write '{}'", args.csv));
     out << "method,subset,size_mb,generation_s,ns_force_random,ns_all_random,ns_force_coherent,"
            "ns_all_coherent,force_max,force_p99,force_rms,volume_max,volume_p99,volume_rms\n";
     for (const MethodRow& r : rows) {
@@ -464,8 +468,7 @@ void register_table_bench_command(CLI::App& app) {
                          "Benchmark: table size, generation time, ns per lookup and error against "
                          "direct solves, for several resolutions, beside the direct solve, the "
                          "toroidal approximation and Willett's closed form");
-  command->add_option("--theta", args->theta_deg, "contact angle [degrees], [0, 80]")
-      ->capture_default_str();
+  add_theta_option(*command, args->theta_deg)->capture_default_str();
   command->add_option("--points", args->points, "random points, [100, 1e7]")->capture_default_str();
   command
       ->add_option("--presets", args->presets,
@@ -477,8 +480,7 @@ void register_table_bench_command(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--suction-max", args->suction_max, "largest sampled s, (--suction-min, 1e5]")
       ->capture_default_str();
-  command->add_option("--threads", args->threads, "[0, 1024] (0 = all cores)")
-      ->capture_default_str();
+  add_threads_option(*command, args->threads);
   command->add_option("--seed", args->seed, "random seed")->capture_default_str();
   command->add_option("--csv", args->csv, "also write the rows as CSV (scripts/plot_pareto.py)");
   command->add_option("--keep", args->keep, "directory where the generated tables are kept");

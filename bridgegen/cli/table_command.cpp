@@ -1,6 +1,6 @@
 // `bridgegen table`, `query` and `info`: generate HDF5 tables, interpolate
 // them like `solve` does exactly, and describe a file.
-#include <fmt/core.h>
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -8,30 +8,23 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <optional>
-#include <tuple>
 
 #include "bridgegen/table_generator.hpp"
 #include "commands.hpp"
 #include "io.hpp"
+#include "options.hpp"
 #include "tables/interpolator.hpp"
 #include "tables/table_file.hpp"
-
-#if BRIDGEGEN_WITH_DEM
-#include <filesystem>
-
-#include "dem/protocol.hpp"
-#include "dem/scene.hpp"
-#include "dem/wet.hpp"
-#endif
 
 namespace bridge::cli {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using std::numbers::pi;
 
 // A one-line progress bar with ETA on stderr: redrawn in place on a terminal,
 // one line per 10% otherwise (logs stay short).
@@ -70,7 +63,6 @@ class ProgressBar {
 
 struct TableArgs {
   std::string output;
-  std::string scene;  // --scene: the slice a DEM scene needs
   std::string preset = "default";
   std::string theta = "10";
   std::optional<double> ratio_max, suction_min, suction_max, suction_offset, gap_min,
@@ -80,109 +72,7 @@ struct TableArgs {
   SolverOptions solver;
 };
 
-// --- `bridgegen table --scene SCENE.toml` ---
-
-/// Why an option conflicts with --scene: where the scene sets what it would.
-std::string scene_conflict(const std::string& option) {
-  auto sets = [](const char* keys) { return std::string("the scene sets it through ") + keys; };
-  if (option == "--theta") return sets("capillary.contact_angle");
-  if (option == "--ratio-max") return sets("the radii of its sample and capillary.generate.margin");
-  if (option == "--suction-min" || option == "--suction-max" || option == "--suction-offset") {
-    return sets("capillary.suction, capillary.surface_tension and the radii of its sample");
-  }
-  if (option == "--ratio-nodes") return sets("capillary.generate.ratio_nodes");
-  if (option == "--suction-nodes") return sets("capillary.generate.suction_nodes");
-  if (option == "--gap-nodes") return sets("capillary.generate.gap_nodes");
-  if (option == "--gap-min") return sets("capillary.generate.gap_min");
-  if (option == "--overlap-factor") return sets("capillary.generate.overlap_factor");
-  if (option == "--preset") return sets("capillary.generate.ratio_nodes, suction_nodes, gap_nodes");
-  return "a scene's slice is solved with the default solver options, as dem does";
-}
-
-/// With --scene only --output and --threads may be given: the table must be the
-/// one `dem` would generate for the scene, so every axis and resolution comes
-/// from the scene file. Throws UsageError naming the first other option.
-void check_scene_options(const CLI::App& command) {
-  for (const CLI::Option* option : command.get_options()) {
-    if (option->count() == 0) continue;
-    const std::string name = option->get_name();
-    if (name == "--scene" || name == "--output" || name == "--threads" || name == "--help") {
-      continue;
-    }
-    throw UsageError(name + " cannot be combined with --scene: " + scene_conflict(name) +
-                     " (edit the scene, or drop --scene)");
-  }
-}
-
-void run_scene_table(const TableArgs& args, const CLI::App& command) {
-  check_scene_options(command);
-#if BRIDGEGEN_WITH_DEM
-  namespace fs = std::filesystem;
-  dem::Scene scene;
-  try {
-    scene = dem::load_scene(args.scene);
-  } catch (const dem::SceneError& e) {
-    throw UsageError("--scene " + args.scene + ": " + e.what());
-  }
-  if (!scene.capillary.enabled) {
-    throw UsageError("--scene " + args.scene +
-                     ": no [capillary] section: a dry scene needs no table");
-  }
-  dem::CapillarySpec spec = scene.capillary;
-  if (command.count("--threads") > 0) spec.generate_threads = resolve_threads(args.threads);
-  // dem's own derivation, unchanged: the radii of the scene's sample, capillary_range() for
-  // the (r, s) rectangle and setup_capillarity() for the widened slice it generates and
-  // checks, into a temporary name first (setup_capillarity reads a file that exists).
-  const auto start = std::chrono::steady_clock::now();
-  double r_min = 0.0, r_max = 0.0;
-  try {
-    const dem::Simulation sim = dem::make_simulation(scene);
-    std::tie(r_min, r_max) = dem::radius_range(sim.particles());
-  } catch (const dem::SceneError& e) {
-    throw UsageError("--scene " + args.scene + ": " + e.what());
-  }
-  const tables::SceneRange need = dem::capillary_range(spec, r_min, r_max);
-  fmt::print(stderr,
-             "bridgegen table: scene {}: theta = {:g} deg, radii {:g} to {:g} m, needs r in "
-             "[1, {:.6g}] and s in [{:.6g}, {:.6g}]; generating its slice as dem does\n",
-             args.scene, spec.contact_angle, r_min, r_max, need.ratio_max, need.suction_min,
-             need.suction_max);
-  const fs::path output(args.output);
-  const fs::path partial = output.string() + ".scene-partial.h5";
-  fs::remove(partial);
-  spec.table = partial.string();
-  dem::CapillarySetup setup;
-  try {
-    setup = dem::setup_capillarity(spec, r_min, r_max, ".", false);
-  } catch (const dem::SceneError& e) {
-    fs::remove(partial);
-    throw UsageError("--scene " + args.scene + ": " + e.what());
-  } catch (...) {
-    fs::remove(partial);
-    throw;
-  }
-  fs::rename(partial, output);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const tables::TableSet set = tables::read_table_file(output);
-  const tables::BridgeTable& table = set.tables().front();
-  fmt::print(
-      "wrote {}: scene {}, theta = {:g} deg\n  ratio:   {}\n  suction: {}\n  w:       {}\n"
-      "  {} nodes, {} failed; largest rupture distance {:.6g} m; {:.1f} s\n",
-      args.output, args.scene, spec.contact_angle, table.ratio_axis().describe(),
-      table.suction_axis().describe(), table.w_axis().describe(), table.node_count(),
-      table.failed_node_count(), setup.rupture_distance_max, seconds);
-#else
-  throw UsageError("--scene " + args.scene +
-                   ": needs bridgegen built with dem (PENDULAR_WITH_DEM=ON)");
-#endif
-}
-
-void run_table(const TableArgs& args, const CLI::App& command) {
-  if (!args.scene.empty()) {
-    run_scene_table(args, command);
-    return;
-  }
+void run_table(const TableArgs& args) {
   TableOptions options = TableOptions::preset(args.preset);
   options.theta_deg = parse_number_list(args.theta, "--theta");
   if (args.ratio_max) options.ratio_max = *args.ratio_max;
@@ -223,7 +113,7 @@ struct QueryArgs {
 
 // The status names of `query`: solve's names (Status) where the meaning is the same, and the
 // table's own outcomes in the same snake_case (tables::to_string gives prose for messages).
-const char* status_name(tables::LookupStatus status) {
+std::string_view status_name(tables::LookupStatus status) {
   switch (status) {
     case tables::LookupStatus::kOk:
       return to_string(Status::kOk);
@@ -245,16 +135,16 @@ ResultRecord lookup_record(const tables::TableSet& set, const InputRow& row,
                            std::vector<std::unique_ptr<tables::Interpolator>>& cache,
                            tables::LookupStatus& status) {
   ResultRecord record;
-  const double theta = row.theta_deg * kPi / 180.0;
+  const double theta = row.theta_deg * pi / 180.0;
   const tables::BridgeTable* table = set.find(theta, 1e-9);
   if (table == nullptr) {
     std::string available;
     for (const auto& t : set.tables()) {
-      available += (available.empty() ? "" : ", ") + format_double(t.theta() * 180.0 / kPi);
+      available += (available.empty() ? "" : ", ") + format_double(t.theta() * 180.0 / pi);
     }
-    throw UsageError("--theta " + format_double(row.theta_deg) +
-                     ": the table has no contact angle within 1e-9 rad of it (available: " +
-                     available + " degrees)");
+    throw UsageError(fmt::format(
+        "--theta {}: the table has no contact angle within 1e-9 rad of it (available: {} degrees)",
+        format_double(row.theta_deg), available));
   }
   const std::size_t index = static_cast<std::size_t>(table - set.tables().data());
   if (cache.size() < set.size()) cache.resize(set.size());
@@ -315,7 +205,7 @@ void run_query(const QueryArgs& args, const CLI::App& command) {
     throw UsageError(record.reason);
   }
   if (status == tables::LookupStatus::kFailedNode) {
-    throw std::runtime_error("failed node: " + record.reason);
+    throw std::runtime_error(fmt::format("failed node: {}", record.reason));
   }
 }
 
@@ -331,7 +221,7 @@ void run_info(const std::string& path) {
              set.provenance.generator_version, set.provenance.git_commit, set.provenance.created);
   for (const auto& [key, value] : set.attributes) fmt::print("  {}: {}\n", key, attribute_text(value));
   for (const tables::BridgeTable& table : set.tables()) {
-    fmt::print("table theta = {} deg\n", format_double(table.theta() * 180.0 / kPi));
+    fmt::print("table theta = {} deg\n", format_double(table.theta() * 180.0 / pi));
     fmt::print("  ratio:   {}\n", table.ratio_axis().describe());
     fmt::print("  suction: {}\n", table.suction_axis().describe());
     fmt::print("  w:       {} (gap d = d_rupt - w^2 span, span = gap_span(d_rupt, gap_min = {}, "
@@ -340,7 +230,8 @@ void run_info(const std::string& path) {
                format_double(table.overlap_factor()));
     fmt::print("  nodes: {}, not ok: {}\n", table.node_count(), table.failed_node_count());
     const auto rupture = table.rupture_surface();
-    double lo = INFINITY, hi = -INFINITY;
+    double lo = std::numeric_limits<double>::infinity(),
+           hi = -std::numeric_limits<double>::infinity();
     for (double d : rupture) {
       if (std::isfinite(d)) {
         lo = std::min(lo, d);
@@ -368,14 +259,9 @@ void register_table_commands(CLI::App& app) {
         "table", "Generate an HDF5 table (one group per contact angle) of exact bridges over "
                  "(r, s, gap), in parallel");
     command->add_option("--output,-o", args->output, "HDF5 file to write")->required();
-    command->add_option("--scene", args->scene,
-                        "DEM scene (TOML) with a [capillary] section: generate the slice it "
-                        "needs (theta, r and s ranges, nodes of [capillary.generate]) as dem "
-                        "does; only --output and --threads may be given with it");
     command->add_option("--preset", args->preset, "resolution: coarse, default, fine")
         ->capture_default_str();
-    command->add_option("--theta", args->theta, "contact angles [degrees], comma-separated")
-        ->capture_default_str();
+    add_theta_list_option(*command, args->theta)->capture_default_str();
     command->add_option("--ratio-max", args->ratio_max, "largest r = R2/R1 (axis from 1)");
     command->add_option("--ratio-nodes", args->ratio_nodes, "nodes in ln r");
     command->add_option("--suction-min", args->suction_min, "smallest s = u_c R1/gamma");
@@ -388,20 +274,16 @@ void register_table_commands(CLI::App& app) {
     command->add_option("--overlap-factor", args->overlap_factor,
                         "tabulate overlaps of small bridges to about -k d_rupt only (0: all "
                         "to gap-min)");
-    command->add_option("--threads", args->threads, "[0, 1024] (0 = all cores)")
-        ->capture_default_str();
+    add_threads_option(*command, args->threads);
     add_solver_options(*command, args->solver);
-    command->callback([args, command] { run_table(*args, *command); });
+    command->callback([args] { run_table(*args); });
   }
   {
     auto args = std::make_shared<QueryArgs>();
     CLI::App* command = app.add_subcommand(
         "query", "Interpolate a table: same inputs and output names as `solve`");
     command->add_option("--table", args->table, "HDF5 table file")->required();
-    command->add_option("--ratio", args->row.ratio, "radius ratio r = R2/R1");
-    command->add_option("--theta", args->row.theta_deg, "contact angle [degrees] (a table's)");
-    command->add_option("--suction", args->row.suction, "s = u_c R1/gamma");
-    command->add_option("--gap", args->row.gap, "gap d = D/R1");
+    add_point_options(*command, args->row);
     command->add_option("--format", args->format, "output of a single query")
         ->check(CLI::IsMember({"json", "csv"}))
         ->capture_default_str();

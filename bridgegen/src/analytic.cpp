@@ -322,7 +322,7 @@ double catenoid_u(double theta, double delta1) {
 
 }  // namespace
 
-const char* to_string(GorgeKind kind) {
+std::string_view to_string(GorgeKind kind) {
   switch (kind) {
     case GorgeKind::kNeck:
       return "neck";

@@ -7,12 +7,12 @@
 namespace bridge {
 
 namespace {
-constexpr double kPi = std::numbers::pi;
+using std::numbers::pi;
 }
 
 double capillary_force_at_sphere1(const BridgeParams& params, double delta1) {
   const double y = std::sin(delta1);
-  return 2.0 * kPi * y * std::sin(delta1 + params.theta) + kPi * params.suction * y * y;
+  return 2.0 * pi * y * std::sin(delta1 + params.theta) + pi * params.suction * y * y;
 }
 
 double one_minus_cos(double angle) {
@@ -22,7 +22,7 @@ double one_minus_cos(double angle) {
 
 double cap_volume(double radius, double delta) {
   const double h = one_minus_cos(delta);
-  return kPi * radius * radius * radius * h * h * (3.0 - h) / 3.0;
+  return pi * radius * radius * radius * h * h * (3.0 - h) / 3.0;
 }
 
 double lens_volume(double ratio, double gap) {
@@ -52,14 +52,14 @@ tables::BridgeQuantities bridge_quantities(const BridgeParams& params, double de
   q.volume = integrals.revolution_volume - cap_volume(1.0, q.delta1) - cap_volume(r, q.delta2) +
              lens_volume(r, gap);
   q.area_nw = integrals.area;
-  q.area_sw1 = 2.0 * kPi * one_minus_cos(q.delta1);
-  q.area_sw2 = 2.0 * kPi * r * r * one_minus_cos(q.delta2);
+  q.area_sw1 = 2.0 * pi * one_minus_cos(q.delta1);
+  q.area_sw2 = 2.0 * pi * r * r * one_minus_cos(q.delta2);
 
   // Neck: where φ crosses 0 inside the bridge, y0 solves F = 2π y0 + π s y0²
   // (stable form of the quadratic root, also valid at s = 0).
-  const double phi0 = delta1 + theta - 0.5 * kPi;
+  const double phi0 = delta1 + theta - 0.5 * pi;
   if (phi0 < 0.0 && end.phi > 0.0) {
-    q.neck_radius = 2.0 * q.force / (2.0 * kPi * (1.0 + std::sqrt(1.0 + s * q.force / kPi)));
+    q.neck_radius = 2.0 * q.force / (2.0 * pi * (1.0 + std::sqrt(1.0 + s * q.force / pi)));
   } else {
     q.neck_radius = std::min(std::sin(delta1), end.y);
   }
@@ -71,11 +71,11 @@ tables::BridgeQuantities bridge_quantities(const BridgeParams& params, double de
     const double c = 1.0 - h;
     const double r2 = radius * radius;
     const double r3 = r2 * radius;
-    q.mu_ssw_axial += kPi * r3 / 3.0 * 2.0 * h * (1.0 + c + c * c);
-    q.mu_ssw_transverse += kPi * r3 / 3.0 * h * h * (2.0 + c);
+    q.mu_ssw_axial += pi * r3 / 3.0 * 2.0 * h * (1.0 + c + c * c);
+    q.mu_ssw_transverse += pi * r3 / 3.0 * h * h * (2.0 + c);
     const double sa = std::sin(alpha);
-    q.mu_gamma_axial += kPi * r2 * std::sin(2.0 * alpha) * std::sin(alpha + theta);
-    q.mu_gamma_transverse += -kPi * r2 * sa * sa * std::cos(alpha + theta);
+    q.mu_gamma_axial += pi * r2 * std::sin(2.0 * alpha) * std::sin(alpha + theta);
+    q.mu_gamma_transverse += -pi * r2 * sa * sa * std::cos(alpha + theta);
   };
   add_sphere(1.0, q.delta1);
   add_sphere(r, q.delta2);

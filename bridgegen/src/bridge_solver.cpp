@@ -1,5 +1,7 @@
 #include "bridgegen/bridge_solver.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,23 +12,21 @@
 #include <string>
 
 #include "bridgegen/bridge_geometry.hpp"
-#include "format_number.hpp"
 #include "profile_integration.hpp"
 
 namespace bridge {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kThetaMax = 80.0 * kPi / 180.0;
+using std::numbers::pi;
+constexpr double kThetaMax = 80.0 * pi / 180.0;
 constexpr double kSuctionMax = 1e5;
 // Negative suction (convex, barrel-shaped bridges) is allowed down to here.
 constexpr double kSuctionMin = -10.0;
 constexpr double kRatioMax = 1000.0;
 
 std::string range_error(const char* name, double value, const char* range) {
-  return std::string(name) + " = " + detail::shortest(value) + " is outside the allowed range " +
-         range;
+  return fmt::format("{} = {} is outside the allowed range {}", name, value, range);
 }
 
 }  // namespace
@@ -37,7 +37,7 @@ void BridgeParams::validate() const {
   }
   if (!(theta >= 0.0 && theta <= kThetaMax + 1e-12)) {
     throw std::invalid_argument(
-        range_error("theta", theta * 180.0 / kPi, "[0, 80] degrees (contact angle)"));
+        range_error("theta", theta * 180.0 / pi, "[0, 80] degrees (contact angle)"));
   }
   if (!(suction >= kSuctionMin && suction <= kSuctionMax)) {
     throw std::invalid_argument(range_error("suction", suction, "[-10, 1e5] (u_c R1/gamma)"));
@@ -58,7 +58,7 @@ void SolverOptions::validate() const {
   if (!(max_order >= 1 && max_order <= 12)) {
     throw std::invalid_argument(range_error("max_order", max_order, "[1, 12]"));
   }
-  if (!(delta1_max > 0.0 && delta1_max < kPi)) {
+  if (!(delta1_max > 0.0 && delta1_max < pi)) {
     throw std::invalid_argument(range_error("delta1_max", delta1_max, "(0, pi) rad"));
   }
   if (!(gap_rel_tol > 0.0 && gap_rel_tol <= 1e-4)) {
@@ -66,17 +66,17 @@ void SolverOptions::validate() const {
   }
 }
 
-const char* to_string(Integrator integrator) {
+std::string_view to_string(Integrator integrator) {
   return integrator == Integrator::kCvodes ? "cvodes" : "dop853";
 }
 
 Integrator parse_integrator(const std::string& name) {
   if (name == "dop853") return Integrator::kDop853;
   if (name == "cvodes") return Integrator::kCvodes;
-  throw std::invalid_argument("integrator = '" + name + "' is not one of: dop853, cvodes");
+  throw std::invalid_argument(fmt::format("integrator = '{}' is not one of: dop853, cvodes", name));
 }
 
-const char* to_string(Status status) {
+std::string_view to_string(Status status) {
   switch (status) {
     case Status::kOk:
       return "ok";
@@ -135,7 +135,7 @@ Profile BridgeSolver::Impl::integrate(const BridgeParams& params, double delta1,
   profile.quantities.delta1 = delta1;
   const detail::ProfileEquation equation{params.suction, params.theta, params.ratio};
 
-  const double phi0 = delta1 + params.theta - 0.5 * kPi;
+  const double phi0 = delta1 + params.theta - 0.5 * pi;
   detail::ProfileStart start;
   start.with_derivative = with_derivative;
   start.state = {-one_minus_cos(delta1),  // x − 1: small numbers keep their precision
@@ -149,7 +149,7 @@ Profile BridgeSolver::Impl::integrate(const BridgeParams& params, double delta1,
   }
   start.force = capillary_force_at_sphere1(params, delta1);
   // No pendular profile is longer than a few half circumferences of the pair.
-  start.sigma_max = 4.0 * kPi * (1.0 + params.ratio);
+  start.sigma_max = 4.0 * pi * (1.0 + params.ratio);
 
   const detail::ProfileRun run = (coarse ? coarse_integrator : integrator)->run(equation, start);
   profile.stats = {1, run.steps, run.rhs_evals, run.force_drift};
@@ -219,7 +219,7 @@ const SolverOptions& BridgeSolver::options() const {
 Profile BridgeSolver::integrate_profile(const BridgeParams& params, double delta1,
                                         bool with_derivative) {
   params.validate();
-  if (!(delta1 > 0.0 && delta1 < kPi)) {
+  if (!(delta1 > 0.0 && delta1 < pi)) {
     throw std::invalid_argument(range_error("delta1", delta1, "(0, pi) rad"));
   }
   return impl_->integrate(params, delta1, with_derivative);
@@ -232,11 +232,11 @@ namespace {
 // δ1 on (0, π/2], so bisection finds the end of the family.
 double family_end(const BridgeParams& params, double delta1_max) {
   auto g0 = [&](double d) {
-    return d + 2.0 * params.theta + std::asin(std::min(std::sin(d) / params.ratio, 1.0)) - kPi;
+    return d + 2.0 * params.theta + std::asin(std::min(std::sin(d) / params.ratio, 1.0)) - pi;
   };
-  if (g0(std::min(delta1_max, 0.5 * kPi)) < 0.0) return delta1_max;
+  if (g0(std::min(delta1_max, 0.5 * pi)) < 0.0) return delta1_max;
   double lo = 0.0;
-  double hi = std::min(delta1_max, 0.5 * kPi);
+  double hi = std::min(delta1_max, 0.5 * pi);
   for (int i = 0; i < 60; ++i) {
     const double mid = 0.5 * (lo + hi);
     (g0(mid) < 0.0 ? lo : hi) = mid;
@@ -276,7 +276,7 @@ Rupture BridgeSolver::rupture(const BridgeParams& params) {
   while (!slope(guess, p)) {
     if (p.status == Status::kSolverFailure || guess < 1e-6) {
       result.reason =
-          "fold search: profile at delta1 = " + detail::shortest(guess) + " failed: " + p.reason;
+          fmt::format("fold search: profile at delta1 = {} failed: {}", guess, p.reason);
       return result;
     }
     guess *= 0.5;
@@ -309,7 +309,7 @@ Rupture BridgeSolver::rupture(const BridgeParams& params) {
       }
       if (!slope(delta, p)) {
         result.reason =
-            "fold search: profile at delta1 = " + detail::shortest(delta) + " failed: " + p.reason;
+            fmt::format("fold search: profile at delta1 = {} failed: {}", delta, p.reason);
         return result;
       }
       if (p.dgap_ddelta1 > 0.0) {
@@ -332,7 +332,7 @@ Rupture BridgeSolver::rupture(const BridgeParams& params) {
   double cur_slope = slope_hi;
   double best_delta = lo;
   double best_gap = -std::numeric_limits<double>::infinity();
-  double best_slope = INFINITY;
+  double best_slope = std::numeric_limits<double>::infinity();
   double curvature = 0.0;  // d''(δ1) < 0 near the fold
   bool coarse = true;      // until the secant steps are below kSwitchStep
   // Secant steps and curvature take two slopes of the same tolerance: a coarse
@@ -373,7 +373,8 @@ Rupture BridgeSolver::rupture(const BridgeParams& params) {
       cur_delta = delta;
       cur_slope = sl;
       cur_is_fine = !coarse;
-      const double missing = curvature < 0.0 ? sl * sl / (-2.0 * curvature) : INFINITY;
+      const double missing =
+          curvature < 0.0 ? sl * sl / (-2.0 * curvature) : std::numeric_limits<double>::infinity();
       if (!coarse && (missing <= 1e-14 * std::abs(p.gap) || hi - lo <= 1e-12 * hi)) break;
     } else if (!coarse && hi - lo <= 1e-12 * hi) {
       break;
@@ -422,7 +423,7 @@ BridgeResult BridgeSolver::solve(const BridgeParams& params, double gap, const R
   }
   if (gap > fold.gap) {
     result.status = Status::kNoBridge;
-    result.reason = "gap beyond the rupture gap " + detail::shortest(fold.gap);
+    result.reason = fmt::format("gap beyond the rupture gap {}", fold.gap);
     result.quantities.rupture_gap = fold.gap;
     return result;
   }
@@ -483,9 +484,9 @@ BridgeResult BridgeSolver::solve(const BridgeParams& params, double gap, const R
   newton(delta, false);  // leaves p at full tolerance
   if (p.status != Status::kOk || std::abs(p.gap - gap) > 1e-9 * (1.0 + std::abs(gap))) {
     result.status = Status::kFillingAngleLimit;
-    result.reason = "gap " + detail::shortest(gap) +
-                    " is below the smallest gap of the stable branch for delta1 <= " +
-                    detail::shortest(delta_max) + " rad";
+    result.reason =
+        fmt::format("gap {} is below the smallest gap of the stable branch for delta1 <= {} rad",
+                    gap, delta_max);
     if (p.status == Status::kSolverFailure) {
       result.status = Status::kSolverFailure;
       result.reason = p.reason;

@@ -2,6 +2,7 @@
 // the profile ODE is not stiff), quadratures for the integrals, and root-finding
 // for the end on sphere 2 and for pinch-off.
 
+#include <fmt/format.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <algorithm>
@@ -51,7 +52,7 @@ int profile_roots(sunrealtype /*sigma*/, N_Vector u, sunrealtype* g, void* data)
 void silent_error_handler(int /*code*/, const char* /*module*/, const char* function, char* msg,
                           void* data) noexcept {
   try {
-    static_cast<CallbackData*>(data)->last_error = std::string(function) + ": " + msg;
+    static_cast<CallbackData*>(data)->last_error = fmt::format("{}: {}", function, msg);
   } catch (...) {
     // Losing the message is better than letting an exception into CVODES.
   }
@@ -61,13 +62,13 @@ void silent_error_handler(int /*code*/, const char* /*module*/, const char* func
 class CvodesInstance {
  public:
   CvodesInstance(int size, SUNContext context, CallbackData* data, const SolverOptions& options)
-      : memory_(CV_ADAMS, context),
-        state_(size, context),
-        quadrature_(kIntegrals, context),
-        nonlinear_(SUNNonlinSol_FixedPoint(state_.get(), 0, context)) {
+      : memory_(CVodeCreate(CV_ADAMS, context), "CVodeCreate"),
+        state_(make_vector(size, context)),
+        quadrature_(make_vector(kIntegrals, context)),
+        nonlinear_(SUNNonlinSol_FixedPoint(state_.get(), 0, context), "SUNNonlinSol_FixedPoint") {
     void* mem = memory_.get();
-    std::fill_n(state_.data(), size, 1.0);
-    std::fill_n(quadrature_.data(), kIntegrals, 0.0);
+    std::fill_n(state(), size, 1.0);
+    std::fill_n(quadrature(), kIntegrals, 0.0);
     check_cvode(CVodeInit(mem, profile_rhs, 0.0, state_.get()), "CVodeInit");
     check_cvode(CVodeSetUserData(mem, data), "CVodeSetUserData");
     check_cvode(CVodeSetErrHandlerFn(mem, silent_error_handler, data), "CVodeSetErrHandlerFn");
@@ -86,9 +87,9 @@ class CvodesInstance {
   }
 
   void* memory() const { return memory_.get(); }
-  double* state() const { return state_.data(); }
+  double* state() const { return N_VGetArrayPointer(state_.get()); }
   N_Vector state_vector() const { return state_.get(); }
-  double* quadrature() const { return quadrature_.data(); }
+  double* quadrature() const { return N_VGetArrayPointer(quadrature_.get()); }
   N_Vector quadrature_vector() const { return quadrature_.get(); }
 
  private:
@@ -119,43 +120,36 @@ class CvodesProfileIntegrator final : public ProfileIntegrator {
       check_cvode(CVodeReInit(mem, 0.0, cv.state_vector()), "CVodeReInit");
       check_cvode(CVodeQuadReInit(mem, cv.quadrature_vector()), "CVodeQuadReInit");
       check_cvode(CVodeSetStopTime(mem, start.sigma_max), "CVodeSetStopTime");
-    } catch (const std::exception& e) {
+      const double force_scale = std::max(std::abs(start.force), 1e-300);
+      double sigma = 0.0;
+      int flag = CV_SUCCESS;
+      while (true) {
+        flag = CVode(mem, start.sigma_max, cv.state_vector(), &sigma, CV_ONE_STEP);
+        if (flag < 0) break;
+        out.force_drift = std::max(
+            out.force_drift, std::abs(first_integral(eq, u[1], u[2]) - start.force) / force_scale);
+        if (flag == CV_ROOT_RETURN || flag == CV_TSTOP_RETURN) break;
+      }
+      check_cvode(CVodeGetNumSteps(mem, &out.steps), "CVodeGetNumSteps");
+      check_cvode(CVodeGetNumRhsEvals(mem, &out.rhs_evals), "CVodeGetNumRhsEvals");
+      out.sigma = sigma;
+      std::copy_n(u, size, out.state.begin());
+      check_cvode(flag, "CVode", data_.last_error);
+      if (flag == CV_TSTOP_RETURN) {
+        out.stop = ProfileStop::kTooLong;
+        return out;
+      }
+      std::array<int, 2> roots{};
+      check_cvode(CVodeGetRootInfo(mem, roots.data()), "CVodeGetRootInfo");
+      if (roots[1] != 0) {
+        out.stop = ProfileStop::kPinchOff;
+        return out;
+      }
+      double sigma_q = 0.0;
+      check_cvode(CVodeGetQuad(mem, &sigma_q, cv.quadrature_vector()), "CVodeGetQuad");
+    } catch (const std::runtime_error& e) {
+      // A failed profile is a result (ProfileStop::kFailure with its reason), not an exception.
       out.reason = e.what();
-      return out;
-    }
-
-    const double force_scale = std::max(std::abs(start.force), 1e-300);
-    double sigma = 0.0;
-    int flag = CV_SUCCESS;
-    while (true) {
-      flag = CVode(mem, start.sigma_max, cv.state_vector(), &sigma, CV_ONE_STEP);
-      if (flag < 0) break;
-      out.force_drift = std::max(
-          out.force_drift, std::abs(first_integral(eq, u[1], u[2]) - start.force) / force_scale);
-      if (flag == CV_ROOT_RETURN || flag == CV_TSTOP_RETURN) break;
-    }
-    CVodeGetNumSteps(mem, &out.steps);
-    CVodeGetNumRhsEvals(mem, &out.rhs_evals);
-    out.sigma = sigma;
-    std::copy_n(u, size, out.state.begin());
-    if (flag < 0) {
-      out.reason = "CVode: " + cvode_flag_name(flag) +
-                   (data_.last_error.empty() ? "" : " (" + data_.last_error + ")");
-      return out;
-    }
-    if (flag == CV_TSTOP_RETURN) {
-      out.stop = ProfileStop::kTooLong;
-      return out;
-    }
-    std::array<int, 2> roots{};
-    CVodeGetRootInfo(mem, roots.data());
-    if (roots[1] != 0) {
-      out.stop = ProfileStop::kPinchOff;
-      return out;
-    }
-    double sigma_q = 0.0;
-    if (CVodeGetQuad(mem, &sigma_q, cv.quadrature_vector()) < 0) {
-      out.reason = "CVodeGetQuad failed";
       return out;
     }
     std::copy_n(cv.quadrature(), kIntegrals, out.integrals.begin());
@@ -165,7 +159,7 @@ class CvodesProfileIntegrator final : public ProfileIntegrator {
 
  private:
   SolverOptions options_;
-  SunContext context_;
+  SunContext context_ = make_context();
   CallbackData data_;
   std::optional<CvodesInstance> plain_;        // state (x, y, φ)
   std::optional<CvodesInstance> variational_;  // plus ∂/∂δ1

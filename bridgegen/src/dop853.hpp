@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <string_view>
 
 namespace bridge::detail {
 
@@ -36,7 +37,7 @@ enum class Dop853Stop {
   kEventNotLocated,  ///< the event crossed zero in a step but could not be pinned down
 };
 
-inline const char* to_string(Dop853Stop stop) {
+inline std::string_view to_string(Dop853Stop stop) {
   switch (stop) {
     case Dop853Stop::kEvent:
       return "event";
@@ -165,7 +166,7 @@ class Dop853 {
     if (!rhs(t0, u, f)) return result;
     result.rhs_evals = 1;
     double t = t0;
-    double h = initial_step(rhs, t0, t_end, u, f, result);
+    double h = initial_step_(rhs, t0, t_end, u, f, result);
     double g = event.value(u);
     State k[dop853::kStages];
     State trial;
@@ -183,7 +184,7 @@ class Dop853 {
         result.stop = Dop853Stop::kStepUnderflow;
         break;
       }
-      if (!attempt(rhs, t, u, f, h, k, trial, &err, result)) {
+      if (!attempt_(rhs, t, u, f, h, k, trial, &err, result)) {
         // Outside the equations' domain: shrink hard and retry.
         ++result.rejected;
         h *= 0.25;
@@ -199,7 +200,7 @@ class Dop853 {
       ++result.steps;
       const double g_trial = event.value(trial);
       if (g < 0.0 && g_trial >= 0.0) {
-        result.stop = locate_event(rhs, event, t, u, f, h, g, g_trial, k, trial, result)
+        result.stop = locate_event_(rhs, event, t, u, f, h, g, g_trial, k, trial, result)
                           ? Dop853Stop::kEvent
                           : Dop853Stop::kEventNotLocated;
         result.t = t;
@@ -236,9 +237,9 @@ class Dop853 {
   // solution to `out` and the scaled error norm (≤ 1 accepts) to `err` when
   // `err` is not null. False when the right-hand side failed.
   template <class Rhs>
-  bool attempt(Rhs& rhs, double t, const State& u, const State& f, double h,
-               State (&k)[dop853::kStages], State& out, double* err,
-               Dop853Result& result) const noexcept {
+  bool attempt_(Rhs& rhs, double t, const State& u, const State& f, double h,
+                State (&k)[dop853::kStages], State& out, double* err,
+                Dop853Result& result) const noexcept {
     using namespace dop853;
     k[0] = f;
     State stage;
@@ -280,8 +281,8 @@ class Dop853 {
 
   // Hairer's starting step: an Euler step probes the second derivative.
   template <class Rhs>
-  double initial_step(Rhs& rhs, double t0, double t_end, const State& u, const State& f,
-                      Dop853Result& result) const noexcept {
+  double initial_step_(Rhs& rhs, double t0, double t_end, const State& u, const State& f,
+                       Dop853Result& result) const noexcept {
     double d0 = 0.0;
     double d1 = 0.0;
     for (int i = 0; i < N; ++i) {
@@ -316,9 +317,9 @@ class Dop853 {
   // False when neither |value| nor the bracket became small (u, t are then
   // the closest point found).
   template <class Rhs, class Event>
-  bool locate_event(Rhs& rhs, Event& event, double& t, State& u, const State& f, double h,
-                    double g_start, double g_end, State (&k)[dop853::kStages], State& trial,
-                    Dop853Result& result) const noexcept {
+  bool locate_event_(Rhs& rhs, Event& event, double& t, State& u, const State& f, double h,
+                     double g_start, double g_end, State (&k)[dop853::kStages], State& trial,
+                     Dop853Result& result) const noexcept {
     double lo = 0.0;
     double hi = h;
     double g_lo = g_start;
@@ -330,7 +331,7 @@ class Dop853 {
     State df;
     for (int iteration = 0; iteration < 12; ++iteration) {
       if (!(tau > lo && tau < hi)) tau = 0.5 * (lo + hi);
-      if (!attempt(rhs, t, u, f, tau, k, trial, nullptr, result)) break;
+      if (!attempt_(rhs, t, u, f, tau, k, trial, nullptr, result)) break;
       const double value = event.value(trial);
       if (std::abs(value) < std::abs(best_g)) {
         best = trial;

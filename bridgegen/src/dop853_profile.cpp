@@ -1,6 +1,8 @@
 // The fast profile integrator: DOP853 on the state and the integrals together
 // (fixed-size arrays, no allocation), the end on sphere 2 located on the step.
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 
@@ -77,9 +79,8 @@ ProfileRun run_dop853(const Dop853<N>& stepper, const ProfileEquation& eq,
         out.stop = ProfileStop::kPinchOff;
       } else {
         out.stop = ProfileStop::kFailure;
-        out.reason = std::string("DOP853: ") + to_string(r.stop) +
-                     " at sigma = " + std::to_string(r.t) + " after " + std::to_string(r.steps) +
-                     " steps";
+        out.reason = fmt::format("DOP853: {} at sigma = {:f} after {} steps", to_string(r.stop),
+                                 r.t, r.steps);
       }
       break;
   }

@@ -60,10 +60,10 @@ inline bool profile_derivatives(const ProfileEquation& eq, const double* u, bool
     du[5] = -c / (y * y) * u[4] - sn / y * u[5];
   }
   if (dq != nullptr) {
-    constexpr double kPi = std::numbers::pi;
-    dq[0] = kPi * y * y * c;        // volume of revolution, dx = cos φ dσ
-    dq[1] = 2.0 * kPi * y;          // interface area
-    dq[2] = 2.0 * kPi * y * c * c;  // μ_Snw axial: n_x² = sin²φ
+    using std::numbers::pi;
+    dq[0] = pi * y * y * c;        // volume of revolution, dx = cos φ dσ
+    dq[1] = 2.0 * pi * y;          // interface area
+    dq[2] = 2.0 * pi * y * c * c;  // μ_Snw axial: n_x² = sin²φ
   }
   return true;
 }

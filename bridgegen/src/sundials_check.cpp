@@ -1,7 +1,8 @@
 #include "sundials_check.hpp"
 
-#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+#include <fmt/format.h>
 
+#include <cstdlib>
 #include <stdexcept>
 
 namespace bridge::detail {
@@ -9,46 +10,32 @@ namespace bridge::detail {
 std::string cvode_flag_name(int flag) {
   char* name = CVodeGetReturnFlagName(flag);  // malloc'ed by CVODES
   std::string result = name != nullptr ? name : "unknown flag";
-  free(name);  // NOLINT(cppcoreguidelines-no-malloc): CVODES API contract
+  std::free(name);  // NOLINT(cppcoreguidelines-no-malloc): CVODES API contract
   return result;
 }
 
-void check_cvode(int flag, const char* call) {
-  if (flag < 0) {
-    throw std::runtime_error(std::string(call) + ": " + cvode_flag_name(flag) + " (" +
-                             std::to_string(flag) + ")");
+void check_cvode(int flag, std::string_view call, std::string_view detail) {
+  if (flag >= 0) return;
+  if (detail.empty()) {
+    throw std::runtime_error(fmt::format("{}: {} ({})", call, cvode_flag_name(flag), flag));
   }
+  throw std::runtime_error(
+      fmt::format("{}: {} ({}): {}", call, cvode_flag_name(flag), flag, detail));
 }
 
-SunContext::SunContext() {
-  if (SUNContext_Create(nullptr, &context_) != 0 || context_ == nullptr) {
-    throw std::runtime_error("SUNContext_Create failed");
-  }
-}
-SunContext::~SunContext() {
-  SUNContext_Free(&context_);
+void throw_creation_failed(std::string_view creator) {
+  throw std::runtime_error(fmt::format("{} failed", creator));
 }
 
-NVector::NVector(sunindextype length, SUNContext context)
-    : vector_(N_VNew_Serial(length, context)) {
-  if (vector_ == nullptr) throw std::runtime_error("N_VNew_Serial failed");
-}
-NVector::~NVector() {
-  N_VDestroy(vector_);
-}
-
-NonlinearSolver::NonlinearSolver(SUNNonlinearSolver solver) : solver_(solver) {
-  if (solver_ == nullptr) throw std::runtime_error("SUNNonlinSol creation failed");
-}
-NonlinearSolver::~NonlinearSolver() {
-  SUNNonlinSolFree(solver_);
+SunContext make_context() {
+  SUNContext context = nullptr;
+  // Its code is a SUNDIALS error code, not a CVODE flag: any failure leaves no context.
+  const int code = SUNContext_Create(nullptr, &context);
+  return SunContext(code == 0 ? context : nullptr, "SUNContext_Create");
 }
 
-CvodeMemory::CvodeMemory(int method, SUNContext context) : memory_(CVodeCreate(method, context)) {
-  if (memory_ == nullptr) throw std::runtime_error("CVodeCreate failed");
-}
-CvodeMemory::~CvodeMemory() {
-  CVodeFree(&memory_);
+NVector make_vector(sunindextype length, SUNContext context) {
+  return NVector(N_VNew_Serial(length, context), "N_VNew_Serial");
 }
 
 }  // namespace bridge::detail

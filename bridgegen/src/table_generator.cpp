@@ -1,5 +1,6 @@
 #include "bridgegen/table_generator.hpp"
 
+#include <fmt/format.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -7,7 +8,6 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "format_number.hpp"
 #include "tables/interpolator.hpp"
 #include "tables/table_file.hpp"
 
@@ -15,7 +15,7 @@ namespace bridge {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using std::numbers::pi;
 // The bound dem puts on its thread counts ([run] threads, capillary.generate.threads): OpenMP
 // crashes or runs out of memory creating far more threads than any machine has.
 constexpr int kThreadsMax = 1024;
@@ -28,19 +28,15 @@ constexpr int kThreadsMax = 1024;
 // still takes dem's narrowest slices (r up to 1.02 on 4096 nodes: 4.8e-6).
 constexpr double kMinSpacing = 1e-6;
 
-std::string number(double value) {
-  return detail::shortest(value);
-}
-
 // The group the file gives a table of this angle, from θ in radians as generate_tables stores it.
 std::string group_label(double theta_deg) {
-  return tables::table_group_name(theta_deg * kPi / 180.0);
+  return tables::table_group_name(theta_deg * pi / 180.0);
 }
 
 void check_nodes(const char* name, int nodes) {
   if (nodes < 4 || nodes > 4096) {
-    throw std::invalid_argument(std::string(name) + " = " + std::to_string(nodes) +
-                                " is outside the allowed range [4, 4096]");
+    throw std::invalid_argument(
+        fmt::format("{} = {} is outside the allowed range [4, 4096]", name, nodes));
   }
 }
 
@@ -63,12 +59,11 @@ void check_log_axis_width(const std::string& max_name, const std::string& min_te
   // the growth of the scale with the width.
   const double width = (nodes - 1) * kMinSpacing * 1.01 * std::max(1.0, std::abs(x_lo));
   const double least = min + round_up(std::exp(x_lo) * std::expm1(width));
-  throw std::invalid_argument(max_name + " = " + number(max) + " is too close to " + min_text +
-                              " for " + nodes_name + " = " + std::to_string(nodes) +
-                              ": the nodes would be less than " + number(kMinSpacing * scale) +
-                              " apart in " + coordinate +
-                              ", too close to read back from a table file; the minimum is " +
-                              max_name + " = " + number(least) + " (or use fewer nodes)");
+  throw std::invalid_argument(fmt::format(
+      "{} = {} is too close to {} for {} = {}: the nodes would be less than {} apart in {}, too "
+      "close to read back from a table file; the minimum is {} = {} (or use fewer nodes)",
+      max_name, max, min_text, nodes_name, nodes, kMinSpacing * scale, coordinate, max_name,
+      least));
 }
 
 // The reader's own check on the axis as generate_tables builds it: a file written from these
@@ -80,7 +75,8 @@ void check_axis_reads_back(const std::string& names, double min, double max, int
     const tables::Axis axis = tables::Axis::log(min, max, nodes, offset);
     tables::Axis::from_nodes(names, axis.mapping(), axis.offset(), axis.values());
   } catch (const std::exception& e) {
-    throw std::invalid_argument(names + " give an axis that a table file cannot hold: " + e.what());
+    throw std::invalid_argument(
+        fmt::format("{} give an axis that a table file cannot hold: {}", names, e.what()));
   }
 }
 
@@ -116,8 +112,8 @@ TableOptions TableOptions::preset(const std::string& name) {
     options.gap_nodes = 96;
     return options;
   }
-  throw std::invalid_argument("preset = '" + name +
-                              "' is not one of the allowed values coarse, default, fine");
+  throw std::invalid_argument(
+      fmt::format("preset = '{}' is not one of the allowed values coarse, default, fine", name));
 }
 
 void TableOptions::validate() const {
@@ -125,38 +121,39 @@ void TableOptions::validate() const {
   for (std::size_t i = 0; i < theta_deg.size(); ++i) {
     const double theta = theta_deg[i];
     if (!(theta >= 0.0 && theta <= 80.0)) {
-      throw std::invalid_argument("theta = " + number(theta) +
-                                  " is outside the allowed range [0, 80] degrees");
+      throw std::invalid_argument(
+          fmt::format("theta = {} is outside the allowed range [0, 80] degrees", theta));
     }
     // Each angle is one group of the file, named by the angle to 1e-4 degrees: two angles
     // with the same name would fail only when the file is written, after all the solving.
     for (std::size_t j = 0; j < i; ++j) {
       if (theta_deg[j] == theta) {
-        throw std::invalid_argument("theta = " + number(theta) + " is given twice");
+        throw std::invalid_argument(fmt::format("theta = {} is given twice", theta));
       }
       if (group_label(theta_deg[j]) == group_label(theta)) {
-        throw std::invalid_argument("theta = " + number(theta) + " and " + number(theta_deg[j]) +
-                                    " are the same table to 1e-4 degrees (a file names each "
-                                    "table by its angle to 4 decimals)");
+        throw std::invalid_argument(
+            fmt::format("theta = {} and {} are the same table to 1e-4 degrees (a file names each "
+                        "table by its angle to 4 decimals)",
+                        theta, theta_deg[j]));
       }
     }
   }
   if (!(ratio_max > 1.0 && ratio_max <= 1000.0)) {
-    throw std::invalid_argument("ratio_max = " + number(ratio_max) +
-                                " is outside the allowed range (1, 1000]");
+    throw std::invalid_argument(
+        fmt::format("ratio_max = {} is outside the allowed range (1, 1000]", ratio_max));
   }
   if (!(suction_min >= 0.0 && suction_min < 1e5)) {
-    throw std::invalid_argument("suction_min = " + number(suction_min) +
-                                " is outside the allowed range [0, 1e5)");
+    throw std::invalid_argument(
+        fmt::format("suction_min = {} is outside the allowed range [0, 1e5)", suction_min));
   }
   if (!(suction_max > suction_min && suction_max <= 1e5)) {
     throw std::invalid_argument(
-        "suction_max = " + number(suction_max) +
-        " is outside the allowed range (suction_min = " + number(suction_min) + ", 1e5]");
+        fmt::format("suction_max = {} is outside the allowed range (suction_min = {}, 1e5]",
+                    suction_max, suction_min));
   }
   if (!(suction_offset >= 0.0 && suction_offset <= 1e5)) {
-    throw std::invalid_argument("suction_offset = " + number(suction_offset) +
-                                " is outside the allowed range [0, 1e5]");
+    throw std::invalid_argument(
+        fmt::format("suction_offset = {} is outside the allowed range [0, 1e5]", suction_offset));
   }
   if (!(suction_min + suction_offset > 0.0)) {
     throw std::invalid_argument(
@@ -164,26 +161,26 @@ void TableOptions::validate() const {
         "ln(s + suction_offset))");
   }
   if (!(gap_min >= -0.1 && gap_min < 0.0)) {
-    throw std::invalid_argument("gap_min = " + number(gap_min) +
-                                " is outside the allowed range [-0.1, 0)");
+    throw std::invalid_argument(
+        fmt::format("gap_min = {} is outside the allowed range [-0.1, 0)", gap_min));
   }
   if (!(overlap_factor >= 0.0 && overlap_factor <= 1000.0)) {
-    throw std::invalid_argument("overlap_factor = " + number(overlap_factor) +
-                                " is outside the allowed range [0, 1000]");
+    throw std::invalid_argument(
+        fmt::format("overlap_factor = {} is outside the allowed range [0, 1000]", overlap_factor));
   }
   check_nodes("ratio_nodes", ratio_nodes);
   check_nodes("suction_nodes", suction_nodes);
   check_nodes("gap_nodes", gap_nodes);
   check_log_axis_width("ratio_max", "1", "ratio_nodes", "ln r", 1.0, ratio_max, 0.0, ratio_nodes);
-  check_log_axis_width("suction_max", "suction_min = " + number(suction_min), "suction_nodes",
+  check_log_axis_width("suction_max", fmt::format("suction_min = {}", suction_min), "suction_nodes",
                        "ln(s + suction_offset)", suction_min, suction_max, suction_offset,
                        suction_nodes);
   check_axis_reads_back("ratio_max and ratio_nodes", 1.0, ratio_max, ratio_nodes, 0.0);
   check_axis_reads_back("suction_min, suction_max, suction_offset and suction_nodes", suction_min,
                         suction_max, suction_nodes, suction_offset);
   if (!(threads >= 0 && threads <= kThreadsMax)) {
-    throw std::invalid_argument("threads = " + std::to_string(threads) +
-                                " is outside the allowed range [0, 1024] (0 = all cores)");
+    throw std::invalid_argument(fmt::format(
+        "threads = {} is outside the allowed range [0, 1024] (0 = all cores)", threads));
   }
   solver.validate();
 }
@@ -201,7 +198,7 @@ tables::TableSet generate_tables(const TableOptions& options, const TableProgres
 
   for (double theta_deg : options.theta_deg) {
     tables::TableGrid grid;
-    grid.theta = theta_deg * kPi / 180.0;
+    grid.theta = theta_deg * pi / 180.0;
     grid.ratio = tables::Axis::log(1.0, options.ratio_max, n_r, 0.0);
     grid.suction =
         tables::Axis::log(options.suction_min, options.suction_max, n_s, options.suction_offset);

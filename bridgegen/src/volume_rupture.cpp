@@ -1,10 +1,10 @@
 #include "bridgegen/volume_rupture.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-
-#include "format_number.hpp"
 
 namespace bridge {
 
@@ -50,8 +50,8 @@ double gap_at_volume(BridgeSolver& solver, const BridgeParams& params, double vo
 
 VolumeRupture rupture_at_volume(BridgeSolver& solver, double ratio, double theta, double volume) {
   if (!(volume > 0.0 && volume <= 1.0)) {
-    throw std::invalid_argument("volume = " + detail::shortest(volume) +
-                                " is outside the allowed range (0, 1] (V/R1^3)");
+    throw std::invalid_argument(
+        fmt::format("volume = {} is outside the allowed range (0, 1] (V/R1^3)", volume));
   }
   BridgeParams params{ratio, theta, 0.0};
   params.validate();

@@ -19,6 +19,7 @@
 #if DEM_WITH_BRIDGEGEN
 #include "bridgegen/bridge_geometry.hpp"
 #include "bridgegen/bridge_solver.hpp"
+#include "bridgegen/scene_slice.hpp"
 #include "bridgegen/table_generator.hpp"
 #endif
 
@@ -44,30 +45,16 @@ double percentile(std::vector<double> v, double q) {
 
 tables::TableSet generate_slice(const CapillarySpec& spec, const tables::SceneRange& need,
                                 bool verbose) {
-  bridge::TableOptions o;
-  o.theta_deg = {spec.contact_angle};
-  // At least 1e-5: setup_capillarity() asks the slice for the scene's range widened by 1e-9
-  // (and the axes' log mapping rounds), and bridgegen refuses axes narrower than 1e-6: margin = 0
-  // (or one sphere size at one suction) must still give a file that covers the scene.
-  const double m = std::max(spec.range_margin, 1e-5);
-  // ln r axis from 1; widened so that the scene's r sits inside, never on the last node.
-  o.ratio_max = std::max(need.ratio_max * (1.0 + m), 1.0 + std::max(m, 0.02));
-  o.ratio_nodes = spec.ratio_nodes;
-  if (need.suction_min > 0.0) {
-    o.suction_min = need.suction_min / (1.0 + m);
-    o.suction_offset = 0.0;  // pure ln s: the range is away from 0
-  } else {
-    o.suction_min = 0.0;
-    o.suction_offset = std::max(1e-3, 0.01 * need.suction_max);
-  }
-  o.suction_max = std::max(need.suction_max * (1.0 + m), o.suction_min + 0.1);
-  const double decades =
-      std::log10((o.suction_max + o.suction_offset) / (o.suction_min + o.suction_offset));
-  o.suction_nodes =
-      spec.suction_nodes > 0 ? spec.suction_nodes : 6 + static_cast<int>(std::ceil(24.0 * decades));
-  o.gap_nodes = spec.gap_nodes;
-  o.gap_min = spec.gap_min;
-  o.overlap_factor = spec.overlap_factor;
+  bridge::SliceRequest request;
+  request.theta_deg = spec.contact_angle;
+  request.range = need;
+  request.margin = spec.range_margin;
+  request.ratio_nodes = spec.ratio_nodes;
+  request.suction_nodes = spec.suction_nodes;
+  request.gap_nodes = spec.gap_nodes;
+  request.gap_min = spec.gap_min;
+  request.overlap_factor = spec.overlap_factor;
+  bridge::TableOptions o = bridge::slice_options(request);
   o.threads = spec.generate_threads;
   try {
     o.validate();

@@ -1,9 +1,9 @@
 #include "tables/axis.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <stdexcept>
-
-#include "text.hpp"
 
 namespace tables {
 
@@ -25,17 +25,17 @@ std::optional<AxisMapping> axis_mapping_from_string(std::string_view text) {
 
 Axis::Axis(AxisMapping mapping, double min, double max, int size, double offset)
     : mapping_(mapping), offset_(mapping == AxisMapping::kLog ? offset : 0.0) {
-  using detail::concat;
   if (size < 4) {
-    throw std::invalid_argument(concat("axis needs at least 4 nodes (cubic stencil), got ", size));
+    throw std::invalid_argument(
+        fmt::format("axis needs at least 4 nodes (cubic stencil), got {}", size));
   }
   if (!std::isfinite(min) || !std::isfinite(max) || !(min < max)) {
     throw std::invalid_argument(
-        concat("axis bounds must be finite with min < max, got [", min, ", ", max, "]"));
+        fmt::format("axis bounds must be finite with min < max, got [{}, {}]", min, max));
   }
   if (mapping == AxisMapping::kLog && !(std::isfinite(offset) && min + offset > 0)) {
     throw std::invalid_argument(
-        concat("log axis needs min + offset > 0, got min ", min, ", offset ", offset));
+        fmt::format("log axis needs min + offset > 0, got min {}, offset {}", min, offset));
   }
   nodes_.resize(static_cast<std::size_t>(size));
   const double x0 = mapped(min);
@@ -46,31 +46,31 @@ Axis::Axis(AxisMapping mapping, double min, double max, int size, double offset)
   nodes_.back() = max;
   for (int i = 1; i < size; ++i) {
     if (!(nodes_[static_cast<std::size_t>(i)] > nodes_[static_cast<std::size_t>(i - 1)])) {
-      throw std::invalid_argument(concat("axis spacing underflows: ", describe()));
+      throw std::invalid_argument(fmt::format("axis spacing underflows: {}", describe()));
     }
   }
 }
 
 Axis Axis::from_nodes(std::string_view name, AxisMapping mapping, double offset,
                       std::vector<double> nodes) {
-  using detail::concat;
   if (nodes.size() < 4) {
     throw std::runtime_error(
-        concat("axis '", name, "' has ", nodes.size(), " nodes, at least 4 are needed"));
+        fmt::format("axis '{}' has {} nodes, at least 4 are needed", name, nodes.size()));
   }
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     if (!std::isfinite(nodes[i])) {
-      throw std::runtime_error(concat("axis '", name, "' node ", i, " is not finite"));
+      throw std::runtime_error(fmt::format("axis '{}' node {} is not finite", name, i));
     }
     if (i > 0 && !(nodes[i] > nodes[i - 1])) {
-      throw std::runtime_error(concat("axis '", name, "' is not strictly increasing: node ", i,
-                                      " = ", nodes[i], " <= node ", i - 1, " = ", nodes[i - 1]));
+      throw std::runtime_error(
+          fmt::format("axis '{}' is not strictly increasing: node {} = {} <= node {} = {}", name, i,
+                      nodes[i], i - 1, nodes[i - 1]));
     }
   }
   if (mapping == AxisMapping::kLog && !(std::isfinite(offset) && nodes.front() + offset > 0)) {
-    throw std::runtime_error(concat("axis '", name, "' is log-mapped with offset ", offset,
-                                    " but its first node is ", nodes.front(),
-                                    " (needs node + offset > 0)"));
+    throw std::runtime_error(fmt::format(
+        "axis '{}' is log-mapped with offset {} but its first node is {} (needs node + offset > 0)",
+        name, offset, nodes.front()));
   }
   Axis axis;
   axis.mapping_ = mapping;
@@ -83,9 +83,9 @@ Axis Axis::from_nodes(std::string_view name, AxisMapping mapping, double offset,
   for (int i = 1; i + 1 < axis.size(); ++i) {
     const double x = axis.mapped(axis.value(i));
     if (std::abs(x - (x0 + i * h)) > 1e-9 * h) {
-      throw std::runtime_error(concat("axis '", name, "' is not uniform in its ",
-                                      to_string(mapping), " mapping: node ", i, " = ",
-                                      axis.value(i), ", expected ", axis.unmapped(x0 + i * h)));
+      throw std::runtime_error(
+          fmt::format("axis '{}' is not uniform in its {} mapping: node {} = {}, expected {}", name,
+                      to_string(mapping), i, axis.value(i), axis.unmapped(x0 + i * h)));
     }
   }
   return axis;
@@ -101,8 +101,8 @@ double Axis::unmapped(double x) const {
 
 std::string Axis::describe() const {
   const std::string map =
-      mapping_ == AxisMapping::kLog ? detail::concat("log(v + ", offset_, ")") : "linear";
-  return detail::concat(map, ", ", size(), " nodes in [", min(), ", ", max(), "]");
+      mapping_ == AxisMapping::kLog ? fmt::format("log(v + {})", offset_) : "linear";
+  return fmt::format("{}, {} nodes in [{}, {}]", map, size(), min(), max());
 }
 
 }  // namespace tables

@@ -1,5 +1,7 @@
 #include "tables/bridge_table.hpp"
 
+#include <fmt/format.h>
+
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -7,11 +9,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "text.hpp"
-
 namespace tables {
-
-using detail::concat;
 
 std::string_view to_string(NodeStatus status) {
   switch (status) {
@@ -29,19 +27,20 @@ std::string_view to_string(NodeStatus status) {
 
 void TableGrid::validate() const {
   if (!(std::isfinite(theta) && theta >= 0 && theta < std::numbers::pi)) {
-    throw std::invalid_argument(concat("theta must be in [0, pi) rad, got ", theta));
+    throw std::invalid_argument(fmt::format("theta must be in [0, pi) rad, got {}", theta));
   }
   if (!(ratio.min() >= 1.0)) {
-    throw std::invalid_argument(concat(
-        "ratio axis must start at r >= 1 (r = R2/R1, R1 the smaller radius), got ", ratio.min()));
+    throw std::invalid_argument(fmt::format(
+        "ratio axis must start at r >= 1 (r = R2/R1, R1 the smaller radius), got {}", ratio.min()));
   }
   if (w.mapping() != AxisMapping::kLinear || w.min() != 0.0 || w.max() != 1.0) {
-    throw std::invalid_argument(concat("w axis must be linear on [0, 1], got ", w.describe()));
+    throw std::invalid_argument(
+        fmt::format("w axis must be linear on [0, 1], got {}", w.describe()));
   }
   if (!std::isfinite(gap_min)) throw std::invalid_argument("gap_min must be finite");
   if (!(overlap_factor >= 0.0 && std::isfinite(overlap_factor))) {
     throw std::invalid_argument(
-        concat("overlap_factor must be finite and >= 0, got ", overlap_factor));
+        fmt::format("overlap_factor must be finite and >= 0, got {}", overlap_factor));
   }
 }
 
@@ -61,10 +60,10 @@ BridgeTable BridgeTable::assemble(TableGrid grid, std::vector<double> rupture_su
   BridgeTable table(std::move(grid));
   if (rupture_surface.size() != table.rupture_surface_.size() ||
       status.size() != table.status_.size() || nodes.size() != table.nodes_.size()) {
-    throw std::runtime_error(concat("array sizes (rupture ", rupture_surface.size(), ", status ",
-                                    status.size(), ", nodes ", nodes.size(),
-                                    ") do not match the grid (", table.rupture_surface_.size(),
-                                    ", ", table.status_.size(), ", ", table.nodes_.size(), ")"));
+    throw std::runtime_error(fmt::format(
+        "array sizes (rupture {}, status {}, nodes {}) do not match the grid ({}, {}, {})",
+        rupture_surface.size(), status.size(), nodes.size(), table.rupture_surface_.size(),
+        table.status_.size(), table.nodes_.size()));
   }
   table.rupture_surface_ = std::move(rupture_surface);
   table.status_ = std::move(status);
@@ -74,29 +73,29 @@ BridgeTable BridgeTable::assemble(TableGrid grid, std::vector<double> rupture_su
   return table;
 }
 
-std::size_t BridgeTable::column_index(int i_r, int i_s) const {
+std::size_t BridgeTable::column_index_(int i_r, int i_s) const {
   if (i_r < 0 || i_r >= ratio_size() || i_s < 0 || i_s >= suction_size()) {
-    throw std::out_of_range(concat("column (i_r = ", i_r, ", i_s = ", i_s, ") outside ",
-                                   ratio_size(), " x ", suction_size()));
+    throw std::out_of_range(fmt::format("column (i_r = {}, i_s = {}) outside {} x {}", i_r, i_s,
+                                        ratio_size(), suction_size()));
   }
   return static_cast<std::size_t>(i_r) * static_cast<std::size_t>(suction_size()) +
          static_cast<std::size_t>(i_s);
 }
 
 std::size_t BridgeTable::node_index(int i_r, int i_s, int i_w) const {
-  const std::size_t column = column_index(i_r, i_s);
+  const std::size_t column = column_index_(i_r, i_s);
   if (i_w < 0 || i_w >= w_size()) {
-    throw std::out_of_range(concat("gap node i_w = ", i_w, " outside [0, ", w_size(), ")"));
+    throw std::out_of_range(fmt::format("gap node i_w = {} outside [0, {})", i_w, w_size()));
   }
   return column * static_cast<std::size_t>(w_size()) + static_cast<std::size_t>(i_w);
 }
 
 void BridgeTable::set_rupture_gap(int i_r, int i_s, double rupture_gap) {
-  const std::size_t column = column_index(i_r, i_s);
+  const std::size_t column = column_index_(i_r, i_s);
   if (!(std::isfinite(rupture_gap) && rupture_gap > grid_.gap_min)) {
-    throw std::invalid_argument(concat("rupture gap at (i_r = ", i_r, ", i_s = ", i_s, ") is ",
-                                       rupture_gap,
-                                       "; it must be finite and > gap_min = ", grid_.gap_min));
+    throw std::invalid_argument(fmt::format(
+        "rupture gap at (i_r = {}, i_s = {}) is {}; it must be finite and > gap_min = {}", i_r, i_s,
+        rupture_gap, grid_.gap_min));
   }
   rupture_surface_[column] = rupture_gap;
   const std::size_t n_w = static_cast<std::size_t>(w_size());
@@ -105,21 +104,21 @@ void BridgeTable::set_rupture_gap(int i_r, int i_s, double rupture_gap) {
 
 void BridgeTable::set_column_failed(int i_r, int i_s, NodeStatus status) {
   if (status == NodeStatus::kOk) throw std::invalid_argument("set_column_failed with status ok");
-  const std::size_t column = column_index(i_r, i_s);
+  const std::size_t column = column_index_(i_r, i_s);
   rupture_surface_[column] = std::numeric_limits<double>::quiet_NaN();
   const std::size_t n_w = static_cast<std::size_t>(w_size());
   for (std::size_t k = 0; k < n_w; ++k) status_[column * n_w + k] = status;
 }
 
 double BridgeTable::rupture_gap(int i_r, int i_s) const {
-  return rupture_surface_[column_index(i_r, i_s)];
+  return rupture_surface_[column_index_(i_r, i_s)];
 }
 
 double BridgeTable::gap_at(int i_r, int i_s, int i_w) const {
   const double d_rupt = rupture_gap(i_r, i_s);
   if (std::isnan(d_rupt)) {
     throw std::logic_error(
-        concat("gap_at: set_rupture_gap(", i_r, ", ", i_s, ") has not been called"));
+        fmt::format("gap_at: set_rupture_gap({}, {}) has not been called", i_r, i_s));
   }
   const double w = grid_.w.value(i_w);
   // Written so that w = 0 gives d_rupt (and w = 1 gap_min when k = 0) exactly.
@@ -132,8 +131,8 @@ void BridgeTable::set_node(int i_r, int i_s, int i_w, const BridgeQuantities& qu
   const std::size_t index = node_index(i_r, i_s, i_w);
   const double d_rupt = rupture_surface_[index / static_cast<std::size_t>(w_size())];
   if (status == NodeStatus::kOk && std::isnan(d_rupt)) {
-    throw std::logic_error(concat("set_node(", i_r, ", ", i_s, ", ", i_w,
-                                  ") with status ok before set_rupture_gap of its column"));
+    throw std::logic_error(fmt::format(
+        "set_node({}, {}, {}) with status ok before set_rupture_gap of its column", i_r, i_s, i_w));
   }
   nodes_[index] = quantities;
   nodes_[index].rupture_gap = d_rupt;
@@ -162,15 +161,14 @@ std::size_t BridgeTable::failed_node_count() const {
   return count;
 }
 
-std::string BridgeTable::node_label(std::size_t index) const {
+std::string BridgeTable::node_label_(std::size_t index) const {
   const std::size_t n_w = static_cast<std::size_t>(w_size());
   const std::size_t n_s = static_cast<std::size_t>(suction_size());
   const int i_w = static_cast<int>(index % n_w);
   const int i_s = static_cast<int>(index / n_w % n_s);
   const int i_r = static_cast<int>(index / n_w / n_s);
-  return concat("node (i_r = ", i_r, ", i_s = ", i_s, ", i_w = ", i_w,
-                ") at r = ", grid_.ratio.value(i_r), ", s = ", grid_.suction.value(i_s),
-                ", w = ", grid_.w.value(i_w));
+  return fmt::format("node (i_r = {}, i_s = {}, i_w = {}) at r = {}, s = {}, w = {}", i_r, i_s, i_w,
+                     grid_.ratio.value(i_r), grid_.suction.value(i_s), grid_.w.value(i_w));
 }
 
 void BridgeTable::validate() const {
@@ -179,26 +177,27 @@ void BridgeTable::validate() const {
   for (std::size_t i = 0; i < status_.size(); ++i) {
     const auto code = static_cast<int>(status_[i]);
     if (code < 0 || code >= kNodeStatusCount) {
-      throw std::runtime_error(concat("status of ", node_label(i), " has unknown code ", code));
+      throw std::runtime_error(
+          fmt::format("status of {} has unknown code {}", node_label_(i), code));
     }
     if (status_[i] != NodeStatus::kOk) continue;
     const double d_rupt = rupture_surface_[i / n_w];
     if (!(std::isfinite(d_rupt) && d_rupt > grid_.gap_min)) {
-      throw std::runtime_error(concat(node_label(i), " is ok but the rupture gap of its column is ",
-                                      d_rupt, " (must be finite and > gap_min = ", grid_.gap_min,
-                                      ")"));
+      throw std::runtime_error(fmt::format(
+          "{} is ok but the rupture gap of its column is {} (must be finite and > gap_min = {})",
+          node_label_(i), d_rupt, grid_.gap_min));
     }
     for (const QuantityInfo& q : kQuantities) {
       const double v = nodes_[i].*q.member;
       if (!std::isfinite(v)) {
-        throw std::runtime_error(concat("quantity '", q.name, "' at ", node_label(i), " is ", v,
-                                        " but its status is ok"));
+        throw std::runtime_error(fmt::format("quantity '{}' at {} is {} but its status is ok",
+                                             q.name, node_label_(i), v));
       }
     }
     if (nodes_[i].rupture_gap != d_rupt) {
-      throw std::runtime_error(concat("quantity 'rupture_gap' at ", node_label(i), " is ",
-                                      nodes_[i].rupture_gap,
-                                      " but the rupture surface of its column is ", d_rupt));
+      throw std::runtime_error(fmt::format(
+          "quantity 'rupture_gap' at {} is {} but the rupture surface of its column is {}",
+          node_label_(i), nodes_[i].rupture_gap, d_rupt));
     }
   }
 }

@@ -1,8 +1,8 @@
 #include "tables/field_mask.hpp"
 
-#include <stdexcept>
+#include <fmt/format.h>
 
-#include "text.hpp"
+#include <stdexcept>
 
 namespace tables {
 
@@ -29,14 +29,14 @@ FieldMask FieldMask::parse(std::string_view list) {
     const std::optional<Field> field = field_from_name(item);
     if (!field) {
       throw std::invalid_argument(
-          detail::concat("unknown field '", item, "'; valid: all or ", all().to_string()));
+          fmt::format("unknown field '{}'; valid: all or {}", item, all().names()));
     }
     mask = mask.with(*field);
   }
   return mask;
 }
 
-std::string FieldMask::to_string() const {
+std::string FieldMask::names() const {
   std::string out;
   for (std::size_t i = 0; i < kQuantityCount; ++i) {
     if (!contains(field_at(i))) continue;

@@ -1,13 +1,11 @@
 #include "hdf5_util.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <stdexcept>
 
-#include "text.hpp"
-
 namespace tables::h5 {
-
-using detail::concat;
 
 namespace {
 
@@ -30,7 +28,7 @@ hsize_t element_count(const std::vector<hsize_t>& dims) {
 
 std::string shape_text(const std::vector<hsize_t>& dims) {
   std::string text = "(";
-  for (std::size_t i = 0; i < dims.size(); ++i) text += concat(i ? ", " : "", dims[i]);
+  for (std::size_t i = 0; i < dims.size(); ++i) text += fmt::format("{}{}", i ? ", " : "", dims[i]);
   return text + ")";
 }
 
@@ -61,8 +59,8 @@ void write_dataset(hid_t loc, const std::string& name, const std::vector<hsize_t
 void check_shape(hid_t dataset, const std::vector<hsize_t>& expected, std::string_view path) {
   const std::vector<hsize_t> dims = dimensions(dataset, path);
   if (dims != expected) {
-    throw std::runtime_error(concat("dataset '", path, "' has shape ", shape_text(dims),
-                                    ", expected ", shape_text(expected)));
+    throw std::runtime_error(fmt::format("dataset '{}' has shape {}, expected {}", path,
+                                         shape_text(dims), shape_text(expected)));
   }
 }
 
@@ -86,27 +84,27 @@ const char* class_name(H5T_class_t type_class) {
 
 Attribute open_attribute(hid_t loc, const std::string& name, std::string_view path) {
   if (!has_attribute(loc, name, path)) {
-    throw std::runtime_error(concat("missing attribute '", name, "' on '", path, "'"));
+    throw std::runtime_error(fmt::format("missing attribute '{}' on '{}'", name, path));
   }
-  const std::string where = concat(path, "@", name);
+  const std::string where = fmt::format("{}@{}", path, name);
   Attribute attribute(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "H5Aopen", where);
   Dataspace space(H5Aget_space(attribute.get()), "H5Aget_space", where);
   if (check(H5Sget_simple_extent_npoints(space.get()), "H5Sget_simple_extent_npoints", where) !=
       1) {
-    throw std::runtime_error(concat("attribute '", name, "' on '", path, "' is not a scalar"));
+    throw std::runtime_error(fmt::format("attribute '{}' on '{}' is not a scalar", name, path));
   }
   return attribute;
 }
 
 H5T_class_t require_class(hid_t attribute, std::initializer_list<H5T_class_t> allowed,
                           const std::string& name, std::string_view path) {
-  const std::string where = concat(path, "@", name);
+  const std::string where = fmt::format("{}@{}", path, name);
   Datatype type(H5Aget_type(attribute), "H5Aget_type", where);
   const H5T_class_t type_class = check(H5Tget_class(type.get()), "H5Tget_class", where);
   if (std::find(allowed.begin(), allowed.end(), type_class) == allowed.end()) {
-    throw std::runtime_error(concat("attribute '", name, "' on '", path, "' has type ",
-                                    class_name(type_class), ", expected ",
-                                    class_name(*allowed.begin())));
+    throw std::runtime_error(fmt::format("attribute '{}' on '{}' has type {}, expected {}", name,
+                                         path, class_name(type_class),
+                                         class_name(*allowed.begin())));
   }
   return type_class;
 }
@@ -117,7 +115,7 @@ void fail(std::string_view call, std::string_view object) {
   std::vector<std::string> messages;
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect_error, &messages);
   H5Eclear2(H5E_DEFAULT);
-  std::string text = concat("HDF5 ", call, " failed on '", object, "'");
+  std::string text = fmt::format("HDF5 {} failed on '{}'", call, object);
   // The innermost entries say what is actually wrong ("truncated file: ...",
   // "data error detected by Fletcher32 checksum"); keep the last three.
   const std::size_t first = messages.size() > 3 ? messages.size() - 3 : 0;
@@ -137,8 +135,8 @@ QuietErrors::~QuietErrors() {
 }
 
 std::string join(std::string_view parent, std::string_view name) {
-  if (parent.empty() || parent == "/") return concat("/", name);
-  return concat(parent, "/", name);
+  if (parent.empty() || parent == "/") return fmt::format("/{}", name);
+  return fmt::format("{}/{}", parent, name);
 }
 
 bool link_exists(hid_t loc, const std::string& name, std::string_view path) {
@@ -159,14 +157,14 @@ bool is_group(hid_t loc, const std::string& name, std::string_view path) {
 
 Group open_group(hid_t loc, const std::string& name, std::string_view path) {
   if (!link_exists(loc, name, path) || !is_group(loc, name, path)) {
-    throw std::runtime_error(concat("missing group '", path, "'"));
+    throw std::runtime_error(fmt::format("missing group '{}'", path));
   }
   return Group(H5Gopen2(loc, name.c_str(), H5P_DEFAULT), "H5Gopen2", path);
 }
 
 Dataset open_dataset(hid_t loc, const std::string& name, std::string_view path) {
   if (!link_exists(loc, name, path)) {
-    throw std::runtime_error(concat("missing dataset '", path, "'"));
+    throw std::runtime_error(fmt::format("missing dataset '{}'", path));
   }
   return Dataset(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), "H5Dopen2", path);
 }
@@ -213,8 +211,8 @@ std::vector<double> read_doubles(hid_t dataset, const std::vector<hsize_t>& dims
                                  std::string_view path) {
   const H5T_class_t type_class = dataset_class(dataset, path);
   if (type_class != H5T_FLOAT) {
-    throw std::runtime_error(concat("dataset '", path, "' has type ", class_name(type_class),
-                                    ", expected floating point"));
+    throw std::runtime_error(fmt::format("dataset '{}' has type {}, expected floating point", path,
+                                         class_name(type_class)));
   }
   check_shape(dataset, dims, path);
   std::vector<double> data(static_cast<std::size_t>(element_count(dims)));
@@ -228,7 +226,7 @@ std::vector<std::int8_t> read_int8(hid_t dataset, const std::vector<hsize_t>& di
   const H5T_class_t type_class = dataset_class(dataset, path);
   if (type_class != H5T_INTEGER) {
     throw std::runtime_error(
-        concat("dataset '", path, "' has type ", class_name(type_class), ", expected integer"));
+        fmt::format("dataset '{}' has type {}, expected integer", path, class_name(type_class)));
   }
   check_shape(dataset, dims, path);
   std::vector<std::int8_t> data(static_cast<std::size_t>(element_count(dims)));
@@ -240,7 +238,7 @@ std::vector<std::int8_t> read_int8(hid_t dataset, const std::vector<hsize_t>& di
 namespace {
 void write_scalar_attribute(hid_t loc, const std::string& name, hid_t file_type, hid_t memory_type,
                             const void* value, std::string_view path) {
-  const std::string where = concat(path, "@", name);
+  const std::string where = fmt::format("{}@{}", path, name);
   Dataspace space(H5Screate(H5S_SCALAR), "H5Screate", where);
   Attribute attribute(
       H5Acreate2(loc, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), "H5Acreate2",
@@ -273,13 +271,13 @@ void write_attribute(hid_t loc, const std::string& name, std::int64_t value,
 void write_attribute(hid_t loc, const std::string& name, std::string_view value,
                      std::string_view path) {
   const std::string text(value);  // NUL-terminated copy
-  const std::string where = concat(path, "@", name);
+  const std::string where = fmt::format("{}@{}", path, name);
   Datatype type = utf8_string_type(text.size(), where);
   write_scalar_attribute(loc, name, type.get(), type.get(), text.c_str(), path);
 }
 
 bool has_attribute(hid_t loc, const std::string& name, std::string_view path) {
-  return check(H5Aexists(loc, name.c_str()), "H5Aexists", concat(path, "@", name)) > 0;
+  return check(H5Aexists(loc, name.c_str()), "H5Aexists", fmt::format("{}@{}", path, name)) > 0;
 }
 
 std::vector<std::string> attribute_names(hid_t loc, std::string_view path) {
@@ -295,7 +293,7 @@ std::vector<std::string> attribute_names(hid_t loc, std::string_view path) {
 
 H5T_class_t attribute_class(hid_t loc, const std::string& name, std::string_view path) {
   Attribute attribute = open_attribute(loc, name, path);
-  const std::string where = concat(path, "@", name);
+  const std::string where = fmt::format("{}@{}", path, name);
   Datatype type(H5Aget_type(attribute.get()), "H5Aget_type", where);
   return check(H5Tget_class(type.get()), "H5Tget_class", where);
 }
@@ -304,7 +302,8 @@ double read_double_attribute(hid_t loc, const std::string& name, std::string_vie
   Attribute attribute = open_attribute(loc, name, path);
   require_class(attribute.get(), {H5T_FLOAT, H5T_INTEGER}, name, path);
   double value = 0;
-  check(H5Aread(attribute.get(), H5T_NATIVE_DOUBLE, &value), "H5Aread", concat(path, "@", name));
+  check(H5Aread(attribute.get(), H5T_NATIVE_DOUBLE, &value), "H5Aread",
+        fmt::format("{}@{}", path, name));
   return value;
 }
 
@@ -312,14 +311,15 @@ std::int64_t read_int_attribute(hid_t loc, const std::string& name, std::string_
   Attribute attribute = open_attribute(loc, name, path);
   require_class(attribute.get(), {H5T_INTEGER}, name, path);
   std::int64_t value = 0;
-  check(H5Aread(attribute.get(), H5T_NATIVE_INT64, &value), "H5Aread", concat(path, "@", name));
+  check(H5Aread(attribute.get(), H5T_NATIVE_INT64, &value), "H5Aread",
+        fmt::format("{}@{}", path, name));
   return value;
 }
 
 std::string read_string_attribute(hid_t loc, const std::string& name, std::string_view path) {
   Attribute attribute = open_attribute(loc, name, path);
   require_class(attribute.get(), {H5T_STRING}, name, path);
-  const std::string where = concat(path, "@", name);
+  const std::string where = fmt::format("{}@{}", path, name);
   Datatype file_type(H5Aget_type(attribute.get()), "H5Aget_type", where);
   const htri_t variable = check(H5Tis_variable_str(file_type.get()), "H5Tis_variable_str", where);
   if (variable > 0) {

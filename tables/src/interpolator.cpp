@@ -23,7 +23,7 @@ namespace tables {
 
 using detail::concat;
 
-const char* to_string(LookupStatus status) noexcept {
+std::string_view to_string(LookupStatus status) noexcept {
   switch (status) {
     case LookupStatus::kOk:
       return "ok";

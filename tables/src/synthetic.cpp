@@ -7,7 +7,7 @@
 namespace tables::synthetic {
 
 namespace {
-constexpr double kPi = std::numbers::pi;
+using std::numbers::pi;
 
 double derjaguin(double r) {
   return 2.0 * r / (1.0 + r);
@@ -34,11 +34,11 @@ BridgeQuantities quantities(double theta, double r, double s, double d) {
   BridgeQuantities q;
   q.delta1 = 0.1 + 1.1 * std::sqrt(a) * (0.35 + 0.65 * std::tanh(1.2 * z));
   q.delta2 = q.delta1 / std::pow(r, 0.8);
-  q.force = 2.0 * kPi * c * rd * (0.45 + 0.55 * (1.0 - std::exp(-1.8 * z))) * (1.0 + 0.1 * a);
+  q.force = 2.0 * pi * c * rd * (0.45 + 0.55 * (1.0 - std::exp(-1.8 * z))) * (1.0 + 0.1 * a);
   q.volume = a * a * rd * (0.3 + z + 0.4 * z * z) * (1.0 + 0.2 * theta);
   q.area_nw = std::pow(a, 1.5) * rd * (1.0 + 0.8 * z) / (1.0 + 0.3 * z);
-  q.area_sw1 = 2.0 * kPi * (1.0 - std::cos(q.delta1));
-  q.area_sw2 = 2.0 * kPi * r * r * (1.0 - std::cos(q.delta2));
+  q.area_sw1 = 2.0 * pi * (1.0 - std::cos(q.delta1));
+  q.area_sw2 = 2.0 * pi * r * r * (1.0 - std::cos(q.delta2));
   q.neck_radius = std::sqrt(a) * (0.4 + 0.3 * z - 0.05 * z * z);
   q.rupture_gap = d_rupt;
   // Closed forms of physics.md §2 in δ1, δ2 (R1 = 1, R2 = r).
@@ -47,11 +47,11 @@ BridgeQuantities quantities(double theta, double r, double s, double d) {
   for (int p = 0; p < 2; ++p) {
     const double rp = radius[p];
     const double ca = std::cos(alpha[p]);
-    q.mu_ssw_axial += kPi * rp * rp * rp / 3.0 * 2.0 * (1.0 - ca * ca * ca);
-    q.mu_ssw_transverse += kPi * rp * rp * rp / 3.0 * (1.0 - ca) * (1.0 - ca) * (2.0 + ca);
-    q.mu_gamma_axial += kPi * rp * rp * std::sin(2.0 * alpha[p]) * std::sin(alpha[p] + theta);
+    q.mu_ssw_axial += pi * rp * rp * rp / 3.0 * 2.0 * (1.0 - ca * ca * ca);
+    q.mu_ssw_transverse += pi * rp * rp * rp / 3.0 * (1.0 - ca) * (1.0 - ca) * (2.0 + ca);
+    q.mu_gamma_axial += pi * rp * rp * std::sin(2.0 * alpha[p]) * std::sin(alpha[p] + theta);
     q.mu_gamma_transverse -=
-        kPi * rp * rp * std::sin(alpha[p]) * std::sin(alpha[p]) * std::cos(alpha[p] + theta);
+        pi * rp * rp * std::sin(alpha[p]) * std::sin(alpha[p]) * std::cos(alpha[p] + theta);
   }
   q.mu_snw_axial = q.area_nw * (0.3 + 0.2 * z);
   q.mu_snw_transverse = q.area_nw * (1.0 - 0.15 * z);

@@ -1,18 +1,18 @@
 #include "tables/table_set.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
-
-#include "text.hpp"
 
 namespace tables {
 
 void TableSet::add(BridgeTable table) {
   if (find(table.theta(), 1e-12) != nullptr) {
     throw std::invalid_argument(
-        detail::concat("a table for theta = ", table.theta(), " rad is already in the set"));
+        fmt::format("a table for theta = {} rad is already in the set", table.theta()));
   }
   const auto pos =
       std::lower_bound(tables_.begin(), tables_.end(), table.theta(),
@@ -32,11 +32,11 @@ const BridgeTable& TableSet::at(double theta, double tolerance) const {
   std::string available;
   for (const BridgeTable& t : tables_) {
     available +=
-        detail::concat(available.empty() ? "" : ", ", t.theta() * 180 / std::numbers::pi, " deg");
+        fmt::format("{}{} deg", available.empty() ? "" : ", ", t.theta() * 180 / std::numbers::pi);
   }
-  throw std::runtime_error(
-      detail::concat("no table for theta = ", theta * 180 / std::numbers::pi,
-                     " deg; available: ", available.empty() ? "none" : available));
+  throw std::runtime_error(fmt::format("no table for theta = {} deg; available: {}",
+                                       theta * 180 / std::numbers::pi,
+                                       available.empty() ? "none" : available));
 }
 
 }  // namespace tables

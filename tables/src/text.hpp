@@ -1,20 +1,20 @@
 #pragma once
-// Message formatting for exceptions (not used on hot paths).
+// Message text for exceptions (not used on hot paths).
 
-#include <sstream>
+#include <fmt/format.h>
+
+#include <iterator>
 #include <string>
-#include <utility>
 
 namespace tables::detail {
 
-/// Concatenates the arguments with operator<<; doubles keep 17 significant digits
-/// so that messages show the exact offending value.
+/// The arguments formatted by fmt's "{}" one after the other (doubles in their shortest
+/// round-trip form, so that messages show the exact offending value).
 template <class... Args>
-std::string concat(Args&&... args) {
-  std::ostringstream out;
-  out.precision(17);
-  (out << ... << std::forward<Args>(args));
-  return out.str();
+std::string concat(const Args&... args) {
+  std::string out;
+  (fmt::format_to(std::back_inserter(out), "{}", args), ...);
+  return out;
 }
 
 }  // namespace tables::detail

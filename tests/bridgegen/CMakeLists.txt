@@ -1,32 +1,26 @@
-# Each test file is its own binary so a module's tests build and run alone. Named bridgegen.*
-# so that `ctest -R bridgegen` runs them all (as tables.* and dem.* do).
+# Each test file is its own binary, bridgegen_<file>, so a module's tests build and run alone.
+# CTest names start with bridgegen. so that `ctest -R bridgegen` runs them all (as tables.* and
+# dem.* do).
 function(pendular_bridgegen_test name)
-  add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE ${ARGN} pendular_options GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "bridgegen.")
+  add_executable(bridgegen_${name} ${name}.cpp)
+  target_link_libraries(bridgegen_${name} PRIVATE ${ARGN} pendular_options fmt::fmt GTest::gmock
+    GTest::gtest_main)
+  gtest_discover_tests(bridgegen_${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "bridgegen.")
 endfunction()
 
 pendular_bridgegen_test(analytic_test bridgegen_analytic)
 pendular_bridgegen_test(bridge_solver_test bridgegen_core)
 pendular_bridgegen_test(references_test bridgegen_core)
 pendular_bridgegen_test(table_generator_test bridgegen_tables)
+pendular_bridgegen_test(scene_slice_test bridgegen_tables)
 # The integrator is private to bridgegen_core: its header is included directly.
 pendular_bridgegen_test(dop853_test pendular_options)
-target_include_directories(dop853_test PRIVATE ${PROJECT_SOURCE_DIR}/bridgegen/src)
+target_include_directories(bridgegen_dop853_test PRIVATE ${PROJECT_SOURCE_DIR}/bridgegen/src)
 
 # The command line on bad input (cli_test.cpp runs the binary): exit codes and messages.
-add_executable(cli_test cli_test.cpp)
-target_link_libraries(cli_test PRIVATE pendular_options GTest::gtest_main)
-target_compile_definitions(cli_test PRIVATE BRIDGEGEN_EXE="$<TARGET_FILE:bridgegen>")
-add_dependencies(cli_test bridgegen)
-gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "bridgegen.cli."
+add_executable(bridgegen_cli_test cli_test.cpp)
+target_link_libraries(bridgegen_cli_test PRIVATE pendular_options GTest::gmock GTest::gtest_main)
+target_compile_definitions(bridgegen_cli_test PRIVATE BRIDGEGEN_EXE="$<TARGET_FILE:bridgegen>")
+add_dependencies(bridgegen_cli_test bridgegen)
+gtest_discover_tests(bridgegen_cli_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "bridgegen.cli."
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-
-# `bridgegen table --scene`: the slice of a small wet scene is the table `dem tables` generates
-# for it; options the scene sets are refused, and so is a dry scene (table_scene_test.sh).
-if(TARGET dem)
-  add_test(NAME bridgegen.cli_table_scene
-    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/table_scene_test.sh $<TARGET_FILE:bridgegen>
-      $<TARGET_FILE:dem> ${CMAKE_CURRENT_SOURCE_DIR}
-    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-endif()

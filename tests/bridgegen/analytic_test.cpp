@@ -5,6 +5,7 @@
 
 #include "bridgegen/analytic.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,8 +20,11 @@
 namespace bridge::analytic {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
+using testing::HasSubstr;
+using testing::ThrowsMessage;
+
+using std::numbers::pi;
+constexpr double kDeg = pi / 180.0;
 
 // ----- independent numerics ------------------------------------------------------
 
@@ -57,7 +61,7 @@ double solid_volume_by_quadrature(double ratio, double gap, double x1, double x2
   const auto section = [&](double x) {
     const double s1 = 1.0 - x * x;
     const double s2 = ratio * ratio - (x - length) * (x - length);
-    return kPi * std::max({s1, s2, 0.0});
+    return pi * std::max({s1, s2, 0.0});
   };
   std::vector<double> cuts{x1, x2, 1.0, length - ratio,
                            (length * length + 1.0 - ratio * ratio) / (2.0 * length)};
@@ -123,7 +127,7 @@ TEST_P(CatenoidTest, MeetsBothSpheresAtTheContactAngle) {
   const CatenoidBridge b = bridge();
   ASSERT_TRUE(b.ok) << b.reason;
   const double theta = GetParam().theta_deg * kDeg;
-  const double phi0 = b.delta1 + theta - 0.5 * kPi;
+  const double phi0 = b.delta1 + theta - 0.5 * pi;
   const double length = 2.0 + b.gap;
   const double x1 = std::cos(b.delta1);
   const double x2 = length - x1;
@@ -142,12 +146,12 @@ TEST_P(CatenoidTest, ForceIsTheFirstIntegralAtTheContactLine) {
   ASSERT_TRUE(b.ok) << b.reason;
   const double theta = GetParam().theta_deg * kDeg;
   const Derivatives d = differentiate(b, std::cos(b.delta1));
-  const double fd_force = 2.0 * kPi * d.y / std::sqrt(1.0 + d.dy * d.dy);
+  const double fd_force = 2.0 * pi * d.y / std::sqrt(1.0 + d.dy * d.dy);
   EXPECT_NEAR(b.force / fd_force, 1.0, 1e-6);
-  const double closed = 2.0 * kPi * std::sin(b.delta1) * std::sin(b.delta1 + theta);
+  const double closed = 2.0 * pi * std::sin(b.delta1) * std::sin(b.delta1 + theta);
   EXPECT_NEAR(b.force / closed, 1.0, 1e-14);
   // physics.md §4: at s = 0 the neck radius is F/(2π).
-  EXPECT_NEAR(b.neck_radius, b.force / (2.0 * kPi), 1e-15);
+  EXPECT_NEAR(b.neck_radius, b.force / (2.0 * pi), 1e-15);
 }
 
 TEST_P(CatenoidTest, VolumeMatchesQuadrature) {
@@ -159,7 +163,7 @@ TEST_P(CatenoidTest, VolumeMatchesQuadrature) {
   const double x1 = std::cos(b.delta1);
   const double x2 = 2.0 + b.gap - x1;
   const double profile =
-      integrate([&](double x) { return kPi * std::pow(catenoid_profile(b, x), 2); }, x1, x2, 1e-15);
+      integrate([&](double x) { return pi * std::pow(catenoid_profile(b, x), 2); }, x1, x2, 1e-15);
   const double expected = profile - solid_volume_by_quadrature(1.0, b.gap, x1, x2);
   EXPECT_NEAR(b.volume / expected, 1.0, 1e-11) << "volume " << b.volume << " gap " << b.gap;
   EXPECT_GT(b.volume, 0.0);
@@ -197,7 +201,7 @@ TEST_P(CatenoidFoldTest, DerivativeMatchesFiniteDifferences) {
   // d'(δ1) in closed form against a central difference of d(δ1): error ~h² d'''/6,
   // with h = 1e-5 about 1e-10 absolute (rounding eps/h ~ 1e-11).
   const double theta = GetParam() * kDeg;
-  const double end = 0.5 * kPi - theta;
+  const double end = 0.5 * pi - theta;
   for (double f : {0.1, 0.3, 0.5, 0.7, 0.9}) {
     const double delta = f * end;
     const double h = 1e-5;
@@ -211,7 +215,7 @@ TEST_P(CatenoidFoldTest, FoldIsTheUniqueMaximumOfTheGap) {
   const CatenoidRupture rupture = catenoid_rupture(theta);
   ASSERT_TRUE(rupture.ok) << rupture.reason;
   // Dense sampling: the largest sampled gap is next to the fold and below it.
-  const double end = 0.5 * kPi - theta;
+  const double end = 0.5 * pi - theta;
   const int n = 4000;
   double best_gap = -1e300;
   double best_delta = 0.0;
@@ -237,7 +241,7 @@ TEST_P(CatenoidFoldTest, AtGapReturnsTheLargerFillingAngle) {
   ASSERT_TRUE(rupture.ok);
   // Stable side: the round trip recovers δ1. d' ≠ 0 there, so δ1 is as accurate as d.
   for (double f : {1.1, 1.3, 1.6}) {
-    const double delta = std::min(f * rupture.delta1, 0.999 * (0.5 * kPi - theta));
+    const double delta = std::min(f * rupture.delta1, 0.999 * (0.5 * pi - theta));
     const CatenoidBridge from_delta = catenoid_from_filling_angle(theta, delta);
     const CatenoidBridge at_gap = catenoid_at_gap(theta, from_delta.gap);
     ASSERT_TRUE(at_gap.ok) << at_gap.reason;
@@ -271,22 +275,14 @@ TEST(CatenoidRupture, AgreesWithYadeRuptureGapAtZeroSuction) {
 }
 
 TEST(CatenoidInputs, InvalidArgumentsNameTheParameter) {
-  const auto message = [](const std::function<void()>& call) {
-    try {
-      call();
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("no exception");
+  const auto names = [](const char* parameter) {
+    return ThrowsMessage<std::invalid_argument>(HasSubstr(parameter));
   };
-  EXPECT_NE(message([] { catenoid_from_filling_angle(81.0 * kDeg, 0.1); }).find("theta"),
-            std::string::npos);
-  EXPECT_NE(message([] { catenoid_from_filling_angle(-0.1, 0.1); }).find("theta"),
-            std::string::npos);
-  EXPECT_NE(message([] { catenoid_from_filling_angle(0.0, 0.0); }).find("delta1"),
-            std::string::npos);
-  EXPECT_NE(message([] { catenoid_at_gap(0.0, -2.0); }).find("gap"), std::string::npos);
-  EXPECT_NE(message([] { catenoid_at_gap(0.0, std::nan("")); }).find("gap"), std::string::npos);
+  EXPECT_THAT([] { catenoid_from_filling_angle(81.0 * kDeg, 0.1); }, names("theta"));
+  EXPECT_THAT([] { catenoid_from_filling_angle(-0.1, 0.1); }, names("theta"));
+  EXPECT_THAT([] { catenoid_from_filling_angle(0.0, 0.0); }, names("delta1"));
+  EXPECT_THAT([] { catenoid_at_gap(0.0, -2.0); }, names("gap"));
+  EXPECT_THAT([] { catenoid_at_gap(0.0, std::nan("")); }, names("gap"));
   EXPECT_NO_THROW(catenoid_rupture(80.0 * kDeg));
 }
 
@@ -350,7 +346,7 @@ TEST_P(ToroidalTest, ArcMeetsBothSpheresAtTheContactAngle) {
   const double n2y = b.y2 / p.ratio;
   EXPECT_NEAR(std::cos(end.phi) * n2x + std::sin(end.phi) * n2y, -std::sin(theta), 1e-12);
   // ... and the tangent there is also the sphere-2 convention φ = π/2 − θ − δ2.
-  EXPECT_NEAR(end.phi, 0.5 * kPi - theta - b.delta2, 1e-12);
+  EXPECT_NEAR(end.phi, 0.5 * pi - theta - b.delta2, 1e-12);
 }
 
 TEST_P(ToroidalTest, ArcHasConstantCurvature) {
@@ -380,7 +376,7 @@ TEST_P(ToroidalTest, VolumeMatchesQuadrature) {
   const double profile = integrate(
       [&](double sigma) {
         const ArcPoint q = toroidal_profile_point(b, sigma);
-        return kPi * q.y * q.y * std::cos(q.phi);
+        return pi * q.y * q.y * std::cos(q.phi);
       },
       0.0, b.arc_length, 1e-15);
   const double expected = profile - solid_volume_by_quadrature(p.ratio, p.gap, b.x1, b.x2);
@@ -395,8 +391,8 @@ TEST_P(ToroidalTest, GorgeIsWhereTheImpliedSuctionIsEvaluated) {
   // At a bulge (s < 0) the gorge is the other root, (−1 − sqrt(1 + s F/π))/s.
   if (b.gorge == GorgeKind::kNeck || b.gorge == GorgeKind::kBulge) {
     const double s = b.suction;
-    const double root = std::sqrt(1.0 + s * b.force_gorge / kPi);
-    const double y0 = std::abs(s) < 1e-12           ? b.force_gorge / (2.0 * kPi)
+    const double root = std::sqrt(1.0 + s * b.force_gorge / pi);
+    const double y0 = std::abs(s) < 1e-12           ? b.force_gorge / (2.0 * pi)
                       : b.gorge == GorgeKind::kNeck ? (-1.0 + root) / s
                                                     : (-1.0 - root) / s;
     EXPECT_NEAR(y0 / b.gorge_radius, 1.0, 1e-12);
@@ -452,16 +448,16 @@ TEST(ToroidalStraight, CylindricalMeridianHasClosedForms) {
   for (double theta_deg : {0.0, 30.0}) {
     const double theta = theta_deg * kDeg;
     const double gap = 0.1;
-    const ToroidalBridge b = toroidal_from_filling_angle(1.0, theta, gap, 0.5 * kPi - theta);
+    const ToroidalBridge b = toroidal_from_filling_angle(1.0, theta, gap, 0.5 * pi - theta);
     ASSERT_TRUE(b.ok) << b.reason;
     const double y = std::cos(theta);
     const double h = 1.0 - std::sin(theta);
-    const double cap = kPi * h * h * (3.0 - h) / 3.0;
+    const double cap = pi * h * h * (3.0 - h) / 3.0;
     EXPECT_NEAR(b.arc_curvature, 0.0, 1e-14);
     EXPECT_NEAR(b.suction, -1.0 / y, 1e-13);
-    EXPECT_NEAR(b.force_gorge, kPi * y, 1e-13);
-    EXPECT_NEAR(b.force_boundary1, kPi * y, 1e-13);
-    EXPECT_NEAR(b.volume, kPi * y * y * (2.0 + gap - 2.0 * std::sin(theta)) - 2.0 * cap, 1e-13);
+    EXPECT_NEAR(b.force_gorge, pi * y, 1e-13);
+    EXPECT_NEAR(b.force_boundary1, pi * y, 1e-13);
+    EXPECT_NEAR(b.volume, pi * y * y * (2.0 + gap - 2.0 * std::sin(theta)) - 2.0 * cap, 1e-13);
     EXPECT_NEAR(b.arc_length, 2.0 + gap - 2.0 * std::sin(theta), 1e-13);
   }
 }
@@ -488,7 +484,7 @@ TEST_P(ToroidalSymmetricTest, EqualSpheresGiveLianClosedForms) {
   EXPECT_NEAR(b.arc_radius / rho1, 1.0, 1e-12);
   EXPECT_NEAR(b.gorge_radius / rho2, 1.0, 1e-12);
   EXPECT_NEAR(b.gorge_x, 0.5 * (2.0 + p.gap), 1e-13);
-  EXPECT_NEAR(b.force_gorge / (kPi * rho2 * (1.0 + rho2 / rho1)), 1.0, 1e-12);
+  EXPECT_NEAR(b.force_gorge / (pi * rho2 * (1.0 + rho2 / rho1)), 1.0, 1e-12);
   EXPECT_NEAR(b.force_boundary1, b.force_boundary2, 1e-12);
   EXPECT_EQ(b.gorge, GorgeKind::kNeck);
 }
@@ -598,7 +594,7 @@ TEST(ToroidalVersusCatenoid, NoBridgeBeyondRupture) {
 
 TEST(ToroidalInputs, InvalidArgumentsThrow) {
   EXPECT_THROW(toroidal_from_filling_angle(0.5, 0.0, 0.1, 0.3), std::invalid_argument);
-  EXPECT_THROW(toroidal_from_filling_angle(1.0, 0.0, 0.1, kPi), std::invalid_argument);
+  EXPECT_THROW(toroidal_from_filling_angle(1.0, 0.0, 0.1, pi), std::invalid_argument);
   EXPECT_THROW(toroidal_from_filling_angle(1.0, 0.0, -2.5, 0.3), std::invalid_argument);
   EXPECT_THROW(toroidal_at_suction(1.0, 0.0, 1e6, 0.1), std::invalid_argument);
   EXPECT_THROW(toroidal_at_suction(1.0, 0.0, 1.0, 0.1, ToroidalSearch{4.0, 400, 1e-14}),
@@ -621,7 +617,7 @@ TEST_P(WillettContactTest, SimpleFormIsDerjaguinAtContact) {
   const double theta = p.theta_deg * kDeg;
   const double radius = 2.0 * p.ratio / (1.0 + p.ratio);
   const FitForce fit = willett_simple(p.ratio, theta, 0.0, 0.01);
-  EXPECT_NEAR(fit.force / (2.0 * kPi * radius * std::cos(theta)), 1.0, 1e-15);
+  EXPECT_NEAR(fit.force / (2.0 * pi * radius * std::cos(theta)), 1.0, 1e-15);
   EXPECT_EQ(fit.in_validity_range, p.theta_deg < 50.0);
   // S⁺ = 0.5 exactly: 1/(1 + 1.05 + 2.5).
   const double gap = 2.0 * 0.5 * std::sqrt(0.01 / radius);
@@ -706,7 +702,7 @@ TEST(Lian, RuptureGapInRadiansAndCubeRoot) {
   // D_rupt = (1 + θ/2) V^(1/3), θ in radians: V = 0.001 → 0.1 at θ = 0; a degree-based
   // slip would give 1 + 22.5 at θ = π/4.
   EXPECT_NEAR(lian_rupture_gap(0.0, 0.001), 0.1, 1e-15);
-  EXPECT_NEAR(lian_rupture_gap(kPi / 4.0, 0.001), 0.1 * (1.0 + kPi / 8.0), 1e-15);
+  EXPECT_NEAR(lian_rupture_gap(pi / 4.0, 0.001), 0.1 * (1.0 + pi / 8.0), 1e-15);
   // Homogeneous of degree one in length: scaling lengths by λ scales it by λ, which
   // is why the choice of length unit (R1 or the Derjaguin radius) does not matter.
   const double lambda = 1.7;

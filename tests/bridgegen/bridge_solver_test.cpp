@@ -3,6 +3,8 @@
 
 #include "bridgegen/bridge_solver.hpp"
 
+#include <fmt/format.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,9 +20,13 @@
 namespace bridge {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using testing::AllOf;
+using testing::HasSubstr;
+using testing::ThrowsMessage;
+
+using std::numbers::pi;
 double degrees(double deg) {
-  return deg * kPi / 180.0;
+  return deg * pi / 180.0;
 }
 
 // A point of the parameter space; the gap is a fraction of the rupture gap so
@@ -46,8 +52,8 @@ std::string sweep_name(const testing::TestParamInfo<SweepParam>& info) {
     return s;
   };
   const SweepPoint& p = std::get<0>(info.param);
-  return "r" + clean(p.ratio) + "_theta" + clean(p.theta_deg) + "_s" + clean(p.suction) + "_d" +
-         clean(p.gap_fraction) + "_" + to_string(std::get<1>(info.param));
+  return fmt::format("r{}_theta{}_s{}_d{}_{}", clean(p.ratio), clean(p.theta_deg), clean(p.suction),
+                     clean(p.gap_fraction), to_string(std::get<1>(info.param)));
 }
 
 SolverOptions with_integrator(Integrator integrator) {
@@ -101,7 +107,7 @@ TEST_P(SolverSweep, ForceAtBothContactLinesAgrees) {
   const double r = params_.ratio;
   const double y2 = r * std::sin(q.delta2);
   const double force2 =
-      2.0 * kPi * y2 * std::sin(q.delta2 + params_.theta) + kPi * params_.suction * y2 * y2;
+      2.0 * pi * y2 * std::sin(q.delta2 + params_.theta) + pi * params_.suction * y2 * y2;
   EXPECT_NEAR(force2 / q.force, 1.0, 1e-9);
 }
 
@@ -342,7 +348,7 @@ TEST(BridgeSolver, NeckRadiusSatisfiesFirstIntegral) {
     const BridgeResult result = solver.solve({2.0, 0.1, s}, 0.0);
     ASSERT_EQ(result.status, Status::kOk);
     const double y0 = result.quantities.neck_radius;
-    EXPECT_NEAR(2 * kPi * y0 + kPi * s * y0 * y0, result.quantities.force,
+    EXPECT_NEAR(2 * pi * y0 + pi * s * y0 * y0, result.quantities.force,
                 1e-12 * result.quantities.force);
   }
 }
@@ -357,46 +363,45 @@ TEST(BridgeSolver, DeepOverlapReportsFillingAngleLimit) {
 }
 
 struct BadInput {
+  const char* name;
   BridgeParams params;
   double gap;
   std::string parameter;
 };
 
+void PrintTo(const BadInput& c, std::ostream* os) {
+  *os << c.name;
+}
+
 class BadInputTest : public testing::TestWithParam<BadInput> {};
 
 TEST_P(BadInputTest, ThrowsNamingTheParameter) {
   BridgeSolver solver;
-  try {
-    solver.solve(GetParam().params, GetParam().gap);
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(GetParam().parameter), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("allowed range"), std::string::npos) << e.what();
-  }
+  EXPECT_THAT([&] { solver.solve(GetParam().params, GetParam().gap); },
+              ThrowsMessage<std::invalid_argument>(
+                  AllOf(HasSubstr(GetParam().parameter), HasSubstr("allowed range"))));
 }
 
-INSTANTIATE_TEST_SUITE_P(Validation, BadInputTest,
-                         testing::Values(BadInput{{0.5, 0, 1}, 0.0, "ratio"},
-                                         BadInput{{1, degrees(85), 1}, 0.0, "theta"},
-                                         BadInput{{1, 0, -20}, 0.0, "suction"},
-                                         BadInput{{1, 0, NAN}, 0.0, "suction"},
-                                         BadInput{{1, 0, 1}, -0.5, "gap"},
-                                         BadInput{{1, 0, 1}, NAN, "gap"}),
-                         [](const testing::TestParamInfo<BadInput>& param_info) {
-                           return param_info.param.parameter + std::to_string(param_info.index);
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Validation, BadInputTest,
+    testing::Values(BadInput{"RatioBelowOne", {0.5, 0, 1}, 0.0, "ratio"},
+                    BadInput{"ThetaAbove80Degrees", {1, degrees(85), 1}, 0.0, "theta"},
+                    BadInput{"SuctionBelowMinus10", {1, 0, -20}, 0.0, "suction"},
+                    BadInput{"SuctionNan", {1, 0, NAN}, 0.0, "suction"},
+                    BadInput{"GapBelowMinusATenth", {1, 0, 1}, -0.5, "gap"},
+                    BadInput{"GapNan", {1, 0, 1}, NAN, "gap"}),
+    [](const testing::TestParamInfo<BadInput>& param_info) {
+      return std::string(param_info.param.name);
+    });
 
 // The message shows the value as given (shortest round trip), not as %f would: 0.9999999999
 // is not "1.000000", and 1e300 is not 300 digits.
 TEST(BridgeParams, ErrorShowsTheRejectedValueAsGiven) {
   for (const auto& [ratio, text] : {std::pair{0.9999999999, "ratio = 0.9999999999 is outside"},
                                     std::pair{1e300, "ratio = 1e+300 is outside"}}) {
-    try {
-      BridgeParams{ratio, 0.0, 1.0}.validate();
-      FAIL() << "expected std::invalid_argument for ratio " << ratio;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-    }
+    const BridgeParams params{ratio, 0.0, 1.0};
+    EXPECT_THAT([&params] { params.validate(); },
+                ThrowsMessage<std::invalid_argument>(HasSubstr(text)));
   }
 }
 

@@ -120,30 +120,29 @@ std::vector<std::string> small_table(std::vector<std::string> extra) {
   return args;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Threads, CliBadInput,
-    testing::Values(
-        // Used to segfault in libgomp, or abort with its out-of-memory message.
-        BadInput{"solve_batch_huge",
-                 {"solve", "--input", "pts.csv", "--threads", "100000"},
-                 "--threads = 100000 " + kThreadsRange},
-        BadInput{"solve_batch_int_max",
-                 {"solve", "--input", "pts.csv", "--threads", "2147483647"},
-                 "--threads = 2147483647 " + kThreadsRange},
-        // Used to be ignored: a single solve runs no threads.
-        BadInput{"solve_single_negative", solve_point({"--threads", "-3"}),
-                 "--threads = -3 " + kThreadsRange},
-        BadInput{"table_huge", small_table({"--threads", "100000"}),
-                 "--threads = 100000 " + kThreadsRange},
-        BadInput{"table_bench_huge",
-                 {"table-bench", "--threads", "100000"},
-                 "--threads = 100000 " + kThreadsRange}),
-    [](const auto& param_info) { return std::string(param_info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Threads, CliBadInput,
+                         testing::Values(
+                             // libgomp crashes or runs out of memory creating that many threads.
+                             BadInput{"solve_batch_huge",
+                                      {"solve", "--input", "pts.csv", "--threads", "100000"},
+                                      "--threads = 100000 " + kThreadsRange},
+                             BadInput{"solve_batch_int_max",
+                                      {"solve", "--input", "pts.csv", "--threads", "2147483647"},
+                                      "--threads = 2147483647 " + kThreadsRange},
+                             // Checked even where unused: a single solve runs no threads.
+                             BadInput{"solve_single_negative", solve_point({"--threads", "-3"}),
+                                      "--threads = -3 " + kThreadsRange},
+                             BadInput{"table_huge", small_table({"--threads", "100000"}),
+                                      "--threads = 100000 " + kThreadsRange},
+                             BadInput{"table_bench_huge",
+                                      {"table-bench", "--threads", "100000"},
+                                      "--threads = 100000 " + kThreadsRange}),
+                         [](const auto& param_info) { return std::string(param_info.param.name); });
 
 INSTANTIATE_TEST_SUITE_P(
     Bench, CliBadInput,
     testing::Values(
-        // inf never returned; nan and negative values skipped their table and exited 0.
+        // inf would never return; nan and negative values would skip their table.
         BadInput{"min_seconds_inf",
                  {"bench", "--min-seconds", "inf"},
                  "--min-seconds = inf is outside the allowed range [0, 3600]"},
@@ -164,7 +163,7 @@ INSTANTIATE_TEST_SUITE_P(
 INSTANTIATE_TEST_SUITE_P(
     TableRanges, CliBadInput,
     testing::Values(
-        // Both used to write a file that `info` then refused ("axis ... is not uniform").
+        // Nodes this close would write a file that `info` refuses ("axis ... is not uniform").
         BadInput{"suction_too_narrow",
                  small_table({"--ratio-max", "1.1", "--suction-min", "1", "--suction-max",
                               "1.00000001"}),
@@ -180,15 +179,15 @@ INSTANTIATE_TEST_SUITE_P(
                  "--theta: item 2 of '10,' is empty"},
         BadInput{"theta_leading_comma", small_table({"--theta", ",10"}),
                  "--theta: item 1 of ',10' is empty"},
-        // Used to be read as 16 degrees.
+        // Not read as hexadecimal (16 degrees).
         BadInput{"theta_hex", small_table({"--theta", "0x10"}),
                  "--theta: '0x10' is not a decimal number"},
-        // Used to fail after solving the first table, with the angle in radians.
+        // Refused before any solving, the angle in degrees.
         BadInput{"theta_duplicate", small_table({"--theta", "10,10"}),
                  "--theta = 10 is given twice"},
         BadInput{"theta_same_group", small_table({"--theta", "10,10.00001"}),
                  "--theta = 10.00001 and 10 are the same table"},
-        // Used to be floored silently.
+        // Refused, not floored.
         BadInput{"rel_tol_tiny", small_table({"--rel-tol", "1e-20"}),
                  "--rel-tol = 1e-20 is outside the allowed range [1e-15, 1e-3]"}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
@@ -196,7 +195,7 @@ INSTANTIATE_TEST_SUITE_P(
 INSTANTIATE_TEST_SUITE_P(
     TableBench, CliBadInput,
     testing::Values(
-        // Used to be accepted (reversed range) or to report a random sample with s = -nan.
+        // A reversed or non-positive range is refused before any sample is drawn.
         BadInput{"suction_reversed",
                  {"table-bench", "--suction-min", "100", "--suction-max", "1"},
                  "--suction-max = 1 is outside the allowed range (--suction-min = 100, 1e5]"},
@@ -219,8 +218,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 INSTANTIATE_TEST_SUITE_P(References, CliBadInput,
                          testing::Values(
-                             // These used to say "stod", or to read "1x" as 1 and "5junk" as 5, or
-                             // to write a header only.
+                             // Each item is a whole decimal number: no prefix of it is read.
                              BadInput{"suction_word",
                                       {"references", "--suction", "abc"},
                                       "--suction: 'abc' is not a decimal number"},
@@ -244,7 +242,7 @@ INSTANTIATE_TEST_SUITE_P(References, CliBadInput,
 INSTANTIATE_TEST_SUITE_P(
     SingleValues, CliBadInput,
     testing::Values(
-        // Empty strings used to be read as 0.
+        // An empty value is not 0.
         BadInput{"solve_theta_empty",
                  {"solve", "--ratio", "2", "--theta", "", "--suction", "1", "--gap", "0.1"},
                  "--theta: '' is not a decimal number"},
@@ -258,7 +256,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"solve_ratio_hex",
                  {"solve", "--ratio", "0x10", "--theta", "10", "--suction", "1", "--gap", "0.1"},
                  "--ratio: '0x10' is not a decimal number"},
-        // %f used to show these as 1.000000 and as 300 digits.
+        // The value as given (shortest round trip), not as %f shows it.
         BadInput{
             "solve_ratio_just_below_one",
             {"solve", "--ratio", "0.9999999999", "--theta", "10", "--suction", "1", "--gap", "0.1"},
@@ -270,11 +268,11 @@ INSTANTIATE_TEST_SUITE_P(
                  "--rel-tol = 1e-20 is outside the allowed range [1e-15, 1e-3]"},
         BadInput{"solve_abs_tol_tiny", solve_point({"--abs-tol", "1e-20"}),
                  "--abs-tol = 1e-20 is outside the allowed range [1e-15, 1e-3]"},
-        // query used to accept what solve refuses.
+        // query refuses what solve refuses.
         BadInput{"query_input_with_ratio",
                  {"query", "--table", "none.h5", "--input", "pts.csv", "--ratio", "2"},
                  "--ratio cannot be combined with --input"},
-        // A batch cell follows the same rules (stod used to read 0x2 as 2).
+        // A batch cell follows the same rules (not read as hexadecimal).
         BadInput{"solve_input_hex_cell",
                  {"solve", "--input", "hex.csv"},
                  "--input: hex.csv:2: column 'ratio': '0x2' is not a decimal number"},
@@ -299,7 +297,7 @@ const std::string kAbsTolRange = "is outside the allowed range [1e-15, 1e-3]";
 INSTANTIATE_TEST_SUITE_P(
     AbsTol, CliBadInput,
     testing::Values(
-        // Used to exit 0 with every row a solver_failure (DOP853 step underflow).
+        // Below 1e-15 every profile would fail on a DOP853 step underflow.
         BadInput{"family_tiny", family({"--abs-tol", "1e-300"}),
                  "bridgegen: error: --abs-tol = 1e-300 " + kAbsTolRange},
         BadInput{"family_below_bound", family({"--abs-tol", "1e-16"}),
@@ -310,7 +308,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"family_too_loose", family({"--abs-tol", "0.01"}),
                  "--abs-tol = 0.01 " + kAbsTolRange},
         BadInput{"family_nan", family({"--abs-tol", "nan"}), "--abs-tol = nan " + kAbsTolRange},
-        // Used to be accepted by table too, whose solves then fail as family's do.
+        // table refuses it too: its solves would fail as family's do.
         BadInput{"table_tiny", small_table({"--abs-tol", "1e-300"}),
                  "--abs-tol = 1e-300 " + kAbsTolRange}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
@@ -325,7 +323,7 @@ TEST(CliFamily, AbsTolAtItsBoundsSolves) {
 }
 
 // A family of nothing but failures is a failure (exit 1, as `solve`'s), rows still written.
-// Used to exit 0. r = 1000, s = -10: every profile runs into DOP853's step limit.
+// r = 1000, s = -10: every profile runs into DOP853's step limit.
 TEST(CliFamily, EveryProfileFailedExitsWithOne) {
   const Outcome r =
       run({"family", "--ratio", "1000", "--theta", "0", "--suction", "-10", "--samples", "2"});
@@ -342,7 +340,7 @@ TEST(CliFamily, EveryProfileFailedExitsWithOne) {
 INSTANTIATE_TEST_SUITE_P(
     ParseErrors, CliBadInput,
     testing::Values(
-        // These used to print CLI11's bare message.
+        // CLI11's own messages, after the prefix.
         BadInput{"unknown_option", solve_point({"--bogus"}),
                  "bridgegen: error: The following argument was not expected: --bogus\n"},
         BadInput{"missing_required",
@@ -382,7 +380,27 @@ TEST(CliParse, HelpAndVersionExitZero) {
   EXPECT_NE(run({"family", "--help"}).out.find("--abs-tol"), std::string::npos);
 }
 
-// --- a directory given as a table says so (it used to be "no such file"); exit 1 as for a
+// --- the bridge parameters are one option each, with one help text, in every subcommand ---
+
+TEST(CliHelp, BridgeParametersHaveOneHelpText) {
+  const std::vector<std::pair<std::string, std::vector<std::string>>> texts = {
+      {"radius ratio r = R2/R1 (R1 the smaller radius), [1, 1000]",
+       {"solve", "family", "query", "references"}},
+      {"contact angle [degrees], [0, 80]",
+       {"solve", "family", "query", "references", "table", "table-bench"}},
+      {"suction s = u_c R1/gamma, [-10, 1e5]", {"solve", "family", "query", "references"}},
+      {"gap d = D/R1, >= -0.1 (negative: overlap)", {"solve", "query"}},
+  };
+  for (const auto& [text, commands] : texts) {
+    for (const std::string& command : commands) {
+      const Outcome r = run({command, "--help"});
+      ASSERT_EQ(r.exit_code, 0) << command << "\n" << r.err;
+      EXPECT_NE(r.out.find(text), std::string::npos) << command << " --help:\n" << r.out;
+    }
+  }
+}
+
+// --- a directory given as a table says so (not "no such file"); exit 1 as for a
 // missing file ---
 
 TEST(CliTables, ADirectoryIsNotATable) {
@@ -446,7 +464,7 @@ class CliQuery : public testing::Test {
   }
 };
 
-// These used to exit 0, with prose for a status ("r or s out of the table range").
+// A point outside the table is a bad input (exit 2), named with solve's status names.
 TEST_F(CliQuery, OutOfRangeExitsWithTwo) {
   const Outcome r = query("20", "0.01");
   EXPECT_EQ(r.exit_code, 2) << r.err;
@@ -513,11 +531,12 @@ TEST_P(CliTableRoundTrip, RefusedOrReadsBack) {
 INSTANTIATE_TEST_SUITE_P(
     Narrow, CliTableRoundTrip,
     testing::Values(
-        // The fuzzed ranges: refused now, written and then unreadable before.
-        TableRange{"fuzz_suction",
+        // Ranges whose nodes a file cannot store: refused.
+        TableRange{"suction_too_narrow_to_store",
                    {"--ratio-max", "1.1", "--suction-min", "1", "--suction-max", "1.00000001"},
                    false},
-        TableRange{"fuzz_ratio", {"--ratio-max", "1.0000001", "--suction-min", "1"}, false},
+        TableRange{
+            "ratio_too_narrow_to_store", {"--ratio-max", "1.0000001", "--suction-min", "1"}, false},
         // Narrow but accepted: the minima the errors suggest, and a few just above them.
         TableRange{"ratio_at_minimum", {"--ratio-max", "1.0000031", "--suction-min", "1"}, true},
         TableRange{"suction_at_minimum",

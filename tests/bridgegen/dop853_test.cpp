@@ -13,7 +13,7 @@
 namespace bridge::detail {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using std::numbers::pi;
 using State2 = std::array<double, 2>;
 
 // u = (cos t, −sin t)... as (x, v) with x' = v, v' = −x, started at (1, 0).
@@ -50,7 +50,7 @@ TEST_P(OscillatorTolerance, GlobalErrorFollowsTolerance) {
   Oscillator rhs;
   NoEvent event;
   State2 u{1.0, 0.0};
-  const double t_end = 20.0 * kPi;
+  const double t_end = 20.0 * pi;
   const Dop853Result r = stepper.integrate(rhs, event, keep_going, 0.0, t_end, u);
   ASSERT_EQ(r.stop, Dop853Stop::kEndTime);
   EXPECT_DOUBLE_EQ(r.t, t_end);
@@ -116,9 +116,9 @@ TEST(Dop853, LocatesTheUpwardCrossing) {
   State2 u{1.0, 0.0};
   const Dop853Result r = stepper.integrate(rhs, event, keep_going, 0.0, 100.0, u);
   ASSERT_EQ(r.stop, Dop853Stop::kEvent);
-  EXPECT_NEAR(r.t, 2 * kPi - kPi / 3, 1e-11);
+  EXPECT_NEAR(r.t, 2 * pi - pi / 3, 1e-11);
   EXPECT_NEAR(u[0], 0.5, 1e-14);
-  EXPECT_NEAR(u[1], std::sin(kPi / 3), 1e-11);
+  EXPECT_NEAR(u[1], std::sin(pi / 3), 1e-11);
 }
 
 // The observer stops the run after an accepted step.
@@ -131,8 +131,8 @@ TEST(Dop853, ObserverCanStop) {
   const Dop853Result r = stepper.integrate(rhs, event, stop_below_zero, 0.0, 100.0, u);
   EXPECT_EQ(r.stop, Dop853Stop::kObserverStop);
   EXPECT_LT(u[0], 0.0);
-  EXPECT_GT(r.t, kPi / 2);
-  EXPECT_LT(r.t, kPi);
+  EXPECT_GT(r.t, pi / 2);
+  EXPECT_LT(r.t, pi);
 }
 
 // A right-hand side that fails beyond x > 1.5 while x grows: the step size

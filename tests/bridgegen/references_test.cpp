@@ -2,6 +2,7 @@
 // (exact at s = 0, r = 1), the toroidal approximation and the Willett et al.
 // (2000) closed forms, each within its documented error band (physics.md §4).
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,9 +16,9 @@
 namespace bridge {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using std::numbers::pi;
 double degrees(double deg) {
-  return deg * kPi / 180.0;
+  return deg * pi / 180.0;
 }
 double relative(double a, double b) {
   return std::abs(a - b) / std::abs(b);
@@ -66,11 +67,13 @@ INSTANTIATE_TEST_SUITE_P(ZeroSuctionEqualSpheres, CatenoidTest,
                                          CatenoidCase{15, 0.3}, CatenoidCase{40, 0.8},
                                          CatenoidCase{70, 0.5}),
                          [](const testing::TestParamInfo<CatenoidCase>& param_info) {
-                           std::string name = "theta";
-                           name += std::to_string(static_cast<int>(param_info.param.theta_deg));
-                           name += "_case";
-                           name += std::to_string(param_info.index);
-                           return name;
+                           // theta0_at50pct: the gap at 50 % of d_rupt; theta0_overlap2pct: d =
+                           // -0.02.
+                           const CatenoidCase& c = param_info.param;
+                           const double percent =
+                               std::abs(c.gap_fraction) * 100.0 / (c.gap_fraction < 0 ? 10.0 : 1.0);
+                           return fmt::format("theta{:g}_{}{:g}pct", c.theta_deg,
+                                              c.gap_fraction < 0 ? "overlap" : "at", percent);
                          });
 
 struct ApproximationCase {

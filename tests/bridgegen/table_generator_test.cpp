@@ -4,6 +4,7 @@
 
 #include "bridgegen/table_generator.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -20,7 +21,11 @@
 namespace bridge {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using testing::AllOf;
+using testing::HasSubstr;
+using testing::ThrowsMessage;
+
+using std::numbers::pi;
 
 // A small table over a realistic DEM range (equal to 2:1 radii, s = 1-100):
 // 6 x 8 x 12 nodes, two contact angles; ~1 s to build on one core.
@@ -177,35 +182,38 @@ std::string validation_error(const TableOptions& options) {
   return "";
 }
 
+// validate() as a callable, for ThrowsMessage.
+auto validating(const TableOptions& options) {
+  return [options] { options.validate(); };
+}
+
 TEST(TableGenerator, OptionsBeyondTheirRangeAreNamed) {
   TableOptions options = small_options();
   options.threads = 100000;  // OpenMP crashes creating that many
-  EXPECT_NE(validation_error(options).find("threads = 100000 is outside the allowed range [0, "
-                                           "1024]"),
-            std::string::npos)
-      << validation_error(options);
+  EXPECT_THAT(validating(options), ThrowsMessage<std::invalid_argument>(HasSubstr(
+                                       "threads = 100000 is outside the allowed range [0, 1024]")));
   options = small_options();
   options.suction_offset = 1e300;
-  EXPECT_NE(validation_error(options).find("suction_offset = 1e+300 is outside"), std::string::npos)
-      << validation_error(options);
+  EXPECT_THAT(validating(options), ThrowsMessage<std::invalid_argument>(
+                                       HasSubstr("suction_offset = 1e+300 is outside")));
   options = small_options();
   options.suction_min = 100.0;
   options.suction_max = 1.0;
-  EXPECT_NE(validation_error(options).find("suction_max = 1 is outside"), std::string::npos)
-      << validation_error(options);
+  EXPECT_THAT(validating(options),
+              ThrowsMessage<std::invalid_argument>(HasSubstr("suction_max = 1 is outside")));
 }
 
 // Two angles that the file would give one group name are refused before any solving.
 TEST(TableGenerator, RepeatedContactAnglesAreRefused) {
   TableOptions options = small_options();
   options.theta_deg = {10.0, 20.0, 10.0};
-  EXPECT_NE(validation_error(options).find("theta = 10 is given twice"), std::string::npos)
-      << validation_error(options);
+  EXPECT_THAT(validating(options),
+              ThrowsMessage<std::invalid_argument>(HasSubstr("theta = 10 is given twice")));
   options.theta_deg = {10.0, 10.00001};
-  EXPECT_NE(validation_error(options).find("the same table to 1e-4 degrees"), std::string::npos)
-      << validation_error(options);
+  EXPECT_THAT(validating(options),
+              ThrowsMessage<std::invalid_argument>(HasSubstr("the same table to 1e-4 degrees")));
   options.theta_deg = {10.0, 10.001};
-  EXPECT_EQ(validation_error(options), "");
+  EXPECT_NO_THROW(options.validate());
 }
 
 // Axes too narrow for their node count are refused by the width rule, naming the option and the
@@ -235,17 +243,16 @@ TEST(TableGenerator, NarrowAxesAreRefusedByTheWidthRule) {
       ++accepted;
     } else {
       ++refused;
-      EXPECT_NE(error.find("is too close to"), std::string::npos) << error;
-      EXPECT_NE(error.find("the minimum is"), std::string::npos) << error;
+      EXPECT_THAT(error, AllOf(HasSubstr("is too close to"), HasSubstr("the minimum is")));
     }
   }
   EXPECT_GT(refused, 100);
   EXPECT_GT(accepted, 100);
 }
 
-// The two ranges a fuzzer found: generated and written without complaint, then refused by the
-// reader ("axis ... is not uniform in its log mapping"). Now refused up front, by name.
-TEST(TableGenerator, FuzzedNarrowRangesAreRefused) {
+// Ranges whose stored nodes would not read back as a uniform log axis are refused up front,
+// naming the option, the node count and the smallest bound that works.
+TEST(TableGenerator, RangesTooNarrowToStoreAreRefused) {
   TableOptions options = small_options();
   options.theta_deg = {10.0};
   options.ratio_nodes = options.suction_nodes = options.gap_nodes = 4;
@@ -253,16 +260,15 @@ TEST(TableGenerator, FuzzedNarrowRangesAreRefused) {
   options.suction_min = 1.0;
   options.suction_max = 1.00000001;
   options.suction_offset = 0.01;
-  EXPECT_NE(validation_error(options).find("suction_max = 1.00000001 is too close to suction_min "
-                                           "= 1 for suction_nodes = 4"),
-            std::string::npos)
-      << validation_error(options);
+  EXPECT_THAT(
+      validating(options),
+      ThrowsMessage<std::invalid_argument>(HasSubstr(
+          "suction_max = 1.00000001 is too close to suction_min = 1 for suction_nodes = 4")));
   options.suction_max = 10.0;
   options.ratio_max = 1.0000001;
-  EXPECT_NE(validation_error(options).find("ratio_max = 1.0000001 is too close to 1 for "
-                                           "ratio_nodes = 4"),
-            std::string::npos)
-      << validation_error(options);
+  EXPECT_THAT(validating(options),
+              ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("ratio_max = 1.0000001 is too close to 1 for ratio_nodes = 4")));
 }
 
 // Narrow but accepted ranges: generate -> write -> read gives the same table.
@@ -279,7 +285,7 @@ class NarrowTable : public testing::TestWithParam<NarrowCase> {};
 
 TEST_P(NarrowTable, RoundTripsThroughHdf5) {
   const TableOptions& options = GetParam().options;
-  ASSERT_EQ(validation_error(options), "");
+  ASSERT_NO_THROW(options.validate());
   const tables::TableSet set = generate_tables(options);
   const auto path = std::filesystem::temp_directory_path() /
                     ("bridgegen_narrow_" + std::to_string(::getpid()) + ".h5");

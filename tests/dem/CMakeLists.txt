@@ -50,6 +50,14 @@ if(TARGET bridgegen_core)
   add_test(NAME dem.cli_bad_capillary_exit_code
     COMMAND sh -c "printf '[capillary]\\nsuction = 1e3\\ncontact_angel = 10\\n[[stage]]\\ntype=\"save\"\\nfile=\"x\"\\n' > bad_wet.toml; $<TARGET_FILE:dem> check bad_wet.toml 2> err_wet.txt; rc=$?; cat err_wet.txt; grep -q 'capillary.contact_angel' err_wet.txt && test $rc -eq 2"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+  # `dem tables`: a wet scene's slice written and read back, a dry scene refused.
+  if(TARGET bridgegen)
+    add_test(NAME dem.cli_tables
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tables_cli_test.sh $<TARGET_FILE:dem>
+        $<TARGET_FILE:bridgegen> ${CMAKE_CURRENT_SOURCE_DIR}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  endif()
 endif()
 
 # scripts/dem_paper_campaign.sh with a stand-in dem: levels, skip, resume, exit 3, failures.

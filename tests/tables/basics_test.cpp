@@ -1,5 +1,6 @@
 // Axes, field masks and the generator-facing BridgeTable API.
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +14,9 @@
 
 namespace tables {
 namespace {
+
+using testing::HasSubstr;
+using testing::ThrowsMessage;
 
 TEST(Axis, EndNodesExactAndUniformInMappedCoordinate) {
   const Axis axis = Axis::log(0.0, 1000.0, 31, 0.5);
@@ -38,13 +42,8 @@ TEST(Axis, FromNodesChecksOrderAndUniformity) {
   EXPECT_EQ(Axis::from_nodes("s", AxisMapping::kLog, 0.5, axis.values()), axis);
   std::vector<double> swapped = axis.values();
   std::swap(swapped[3], swapped[4]);
-  try {
-    Axis::from_nodes("suction", AxisMapping::kLog, 0.5, swapped);
-    FAIL() << "accepted a non-monotonic axis";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("not strictly increasing: node 4"), std::string::npos)
-        << e.what();
-  }
+  EXPECT_THAT([&] { Axis::from_nodes("suction", AxisMapping::kLog, 0.5, swapped); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("not strictly increasing: node 4")));
   std::vector<double> bent = axis.values();
   bent[4] *= 1.01;
   EXPECT_THROW(Axis::from_nodes("suction", AxisMapping::kLog, 0.5, bent), std::runtime_error);
@@ -58,7 +57,7 @@ TEST(FieldMask, ParsesNamesAndRoundTrips) {
   const FieldMask mask = FieldMask::parse("force, volume,mu_gamma_axial");
   EXPECT_EQ(mask, (FieldMask{Field::kForce, Field::kVolume, Field::kMuGammaAxial}));
   EXPECT_EQ(mask.count(), 3);
-  EXPECT_EQ(FieldMask::parse(mask.to_string()), mask);
+  EXPECT_EQ(FieldMask::parse(mask.names()), mask);
   EXPECT_EQ(FieldMask::parse("all"), FieldMask::all());
   EXPECT_EQ(FieldMask::all().count(), 15);
   EXPECT_TRUE(FieldMask::all().contains(mask));
@@ -108,14 +107,9 @@ TEST(BridgeTable, ValidateNamesTheBadNode) {
   BridgeTable table = synthetic::make_table(test::small_grid());
   EXPECT_NO_THROW(table.validate());
   table.node_quantities(2, 3, 4).volume = std::numeric_limits<double>::infinity();
-  try {
-    table.validate();
-    FAIL();
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("'volume' at node (i_r = 2, i_s = 3, i_w = 4)"),
-              std::string::npos)
-        << e.what();
-  }
+  EXPECT_THAT(
+      [&] { table.validate(); },
+      ThrowsMessage<std::runtime_error>(HasSubstr("'volume' at node (i_r = 2, i_s = 3, i_w = 4)")));
   table.set_node_status(2, 3, 4, NodeStatus::kSolverFailure);  // a failed node may hold anything
   EXPECT_NO_THROW(table.validate());
   table.node_quantities(1, 1, 1).rupture_gap += 1e-9;
@@ -143,12 +137,7 @@ TEST(TableSet, KeepsDistinctAnglesSorted) {
   EXPECT_EQ(set.tables()[0].theta(), 0.1);
   EXPECT_EQ(&set.at(0.5), &set.tables()[1]);
   EXPECT_EQ(set.find(0.3), nullptr);
-  try {
-    set.at(0.3);
-    FAIL();
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("available"), std::string::npos) << e.what();
-  }
+  EXPECT_THAT([&] { set.at(0.3); }, ThrowsMessage<std::runtime_error>(HasSubstr("available")));
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 
 #include "tables/interpolator.hpp"
 
+#include <fmt/format.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -29,6 +31,9 @@ void PrintTo(Field f, std::ostream* os) {
 }
 
 namespace {
+
+using testing::HasSubstr;
+using testing::ThrowsMessage;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -109,7 +114,7 @@ struct Errors {
 
 Errors measure(const Interpolator& interp, const TableGrid& grid, Field field, bool relative,
                int count = 20000) {
-  // d up to 0.999 of the way to rupture in w² (the accuracy range).
+  // d up to 0.999 of the way to rupture in w² (the accuracy targets' range).
   const auto samples = test::random_samples(grid, count, std::sqrt(1e-3));
   std::vector<double> errors;
   errors.reserve(samples.size());
@@ -158,7 +163,7 @@ INSTANTIATE_TEST_SUITE_P(Fields, Convergence,
                                            Field::kRuptureGap),
                          [](const auto& tp) { return std::string(field_name(tp.param)); });
 
-// The targets on the synthetic family (power laws up to s⁻² over 4
+// The accuracy targets on the synthetic family (power laws up to s⁻² over 4
 // decades of suction) at the resolution the README suggests as a default.
 TEST(Interpolator, MeetsAccuracyTargetsAtDefaultResolution) {
   TableGrid grid;
@@ -510,8 +515,8 @@ TEST(Interpolator, GapCellFitIsWithinTheChebyshevBound) {
       worst = std::max(worst, error);
       worst_ratio = std::max(worst_ratio, error / bound);
     }
-    std::printf("[ fit      ] %d w nodes, %s: max relative deviation %.2e, %.2f of the bound\n",
-                c.grid.w.size(), linear ? "linear" : "ln-mapped", worst, worst_ratio);
+    fmt::print("[ fit      ] {} w nodes, {}: max relative deviation {:.2e}, {:.2f} of the bound\n",
+               c.grid.w.size(), linear ? "linear" : "ln-mapped", worst, worst_ratio);
     EXPECT_GT(compared, 19000);
     if (!linear) {
       EXPECT_GT(worst_ratio, 0.05);  // the bound is not vacuous (measured 0.6-0.8)
@@ -920,15 +925,13 @@ TEST(Interpolator, SceneSetupChecksCoverage) {
   EXPECT_TRUE(interp.covers({1.0, 3.0, 0.0, 100.0}));
   EXPECT_FALSE(interp.covers({1.0, 3.5, 0.0, 100.0}));
   EXPECT_FALSE(interp.covers({2.0, 1.5, 0.0, 1.0}));  // empty range
-  try {
-    interp.require_covers({1.0, 5.0, 0.0, 10.0});
-    FAIL();
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("covers r in [1, 3] and s in [0, 100], but the scene "
-                                         "needs r in [1, 5] and s in [0, 10]"),
-              std::string::npos)
-        << e.what();
-  }
+  EXPECT_THAT(
+      [&] {
+        interp.require_covers({1.0, 5.0, 0.0, 10.0});
+      },
+      ThrowsMessage<std::runtime_error>(HasSubstr(
+          "covers r in [1, 3] and s in [0, 100], but the scene needs r in [1, 5] and s in "
+          "[0, 10]")));
   EXPECT_THROW(Interpolator(table, SceneRange{1.0, 2.0, 0.0, 200.0}, FieldMask::all()),
                std::runtime_error);
   BridgeTable invalid = table;

@@ -5,6 +5,7 @@
 // mapping) must keep them within rounding of it. CTest runs this binary on the
 // AVX2 kernels and again with PENDULAR_TABLES_NO_AVX2=1 (the SSE2 ones).
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -271,10 +272,10 @@ TEST_P(MatchesReference, EveryFieldToRounding) {
     }
   }
   EXPECT_GT(compared, 5000);
-  std::printf("[ worst    ] %.2e (relative to the tolerance's scale) on %s kernels\n", worst,
-              interp.uses_avx512() ? "AVX-512"
-              : interp.uses_avx2() ? "AVX2"
-                                   : "SSE2");
+  fmt::print("[ worst    ] {:.2e} (relative to the tolerance's scale) on {} kernels\n", worst,
+             interp.uses_avx512() ? "AVX-512"
+             : interp.uses_avx2() ? "AVX2"
+                                  : "SSE2");
 }
 
 INSTANTIATE_TEST_SUITE_P(

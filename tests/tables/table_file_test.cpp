@@ -2,6 +2,7 @@
 
 #include "tables/table_file.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
@@ -16,6 +17,11 @@
 
 namespace tables {
 namespace {
+
+using testing::AllOf;
+using testing::HasSubstr;
+using testing::StartsWith;
+using testing::ThrowsMessage;
 
 using test::RawFile;
 using test::ScratchDir;
@@ -107,8 +113,8 @@ TEST(TableFile, LayoutIsReadableWithoutOurCode) {
 }
 
 // Strings as other writers store them (h5py: np.bytes_ as fixed-length NULLPAD of exactly the
-// text's length, str as variable-length UTF-8) read back whole, padding removed. The
-// exact-size ones used to lose their last character.
+// text's length, str as variable-length UTF-8) read back whole, padding removed; exact-size
+// ones keep their last character.
 TEST(TableFile, ReadsStringsOfOtherWriters) {
   const ScratchDir dir;
   const auto path = dir.file("t.h5");
@@ -165,12 +171,8 @@ TEST(TableFile, WriteRejectsBadInput) {
   set = sample_set();
   set.tables()[1].node_quantities(0, 0, 0).volume = std::nan("");  // ok node, not finite
   EXPECT_THROW(write_table_file(dir.file("t.h5"), set), std::runtime_error);
-  try {
-    write_table_file(dir.file("no/such/dir/t.h5"), sample_set());
-    FAIL();
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("H5Fcreate"), std::string::npos) << e.what();
-  }
+  EXPECT_THAT([&] { write_table_file(dir.file("no/such/dir/t.h5"), sample_set()); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("H5Fcreate")));
 }
 
 // --- Damaged and foreign files: each case edits a good file, then expects a
@@ -193,15 +195,10 @@ TEST_P(BadFile, GivesClearError) {
   const auto path = dir.file("t.h5");
   write_table_file(path, sample_set());
   GetParam().damage(path);
-  try {
-    read_table_file(path);
-    FAIL() << "read a damaged file";
-  } catch (const std::runtime_error& e) {
-    const std::string message = e.what();
-    EXPECT_EQ(message.rfind("cannot read bridge table file '" + path.string() + "'", 0), 0u)
-        << message;
-    EXPECT_NE(message.find(GetParam().expected), std::string::npos) << message;
-  }
+  EXPECT_THAT([&] { read_table_file(path); },
+              ThrowsMessage<std::runtime_error>(
+                  AllOf(StartsWith("cannot read bridge table file '" + path.string() + "'"),
+                        HasSubstr(GetParam().expected))));
 }
 
 void truncate_to(const std::filesystem::path& path, double fraction) {
@@ -214,7 +211,7 @@ std::vector<BadFileCase> bad_file_cases() {
   using P = const std::filesystem::path&;
   return {
       {"Missing", [](P p) { std::filesystem::remove(p); }, "no such file"},
-      // Both used to be reported as "no such file".
+      // Neither is "no such file".
       {"Directory",
        [](P p) {
          std::filesystem::remove(p);

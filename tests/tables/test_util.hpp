@@ -1,6 +1,6 @@
 #pragma once
 // Helpers shared by the tables tests: small synthetic tables, a scratch
-// directory, and raw HDF5 edits used to damage files on purpose.
+// directory, and raw HDF5 edits that damage files on purpose.
 
 #include <gtest/gtest.h>
 #include <hdf5.h>

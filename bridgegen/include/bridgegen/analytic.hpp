@@ -17,6 +17,7 @@
 // which the model has no bridge returns ok == false with a reason.
 
 #include <string>
+#include <string_view>
 
 namespace bridge::analytic {
 
@@ -87,7 +88,7 @@ enum class GorgeKind {
   kEndpoint1,  ///< the arc has no horizontal tangent; evaluated at its end on sphere 1
   kEndpoint2,  ///< same, at its end on sphere 2
 };
-const char* to_string(GorgeKind kind);
+std::string_view to_string(GorgeKind kind);
 
 /// One toroidal bridge.
 struct ToroidalBridge {

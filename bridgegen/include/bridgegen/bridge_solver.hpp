@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tables/fields.hpp"
@@ -27,7 +28,7 @@ enum class Integrator {
   kDop853,  ///< Dormand-Prince 8(5,3), event located on the step: ~10x faster
   kCvodes,  ///< CVODES Adams with root-finding and quadratures: the reference
 };
-const char* to_string(Integrator integrator);
+std::string_view to_string(Integrator integrator);
 /// "dop853" or "cvodes"; throws std::invalid_argument naming the allowed values.
 Integrator parse_integrator(const std::string& name);
 
@@ -51,7 +52,7 @@ enum class Status {
   kFillingAngleLimit,  ///< the gap needs δ1 > delta1_max (too deep an overlap)
   kSolverFailure,      ///< the integrator or the search failed; see `reason`
 };
-const char* to_string(Status status);
+std::string_view to_string(Status status);
 
 /// Cost and self-check of one solve.
 struct SolverStats {

@@ -141,8 +141,8 @@ class BridgeTable {
   bool operator==(const BridgeTable& other) const;  ///< bit-exact (NaN == NaN)
 
  private:
-  std::size_t column_index(int i_r, int i_s) const;
-  std::string node_label(std::size_t index) const;
+  std::size_t column_index_(int i_r, int i_s) const;
+  std::string node_label_(std::size_t index) const;
 
   TableGrid grid_;
   std::vector<double> rupture_surface_;  // n_r × n_s

@@ -69,7 +69,7 @@ class FieldMask {
  public:
   constexpr FieldMask() = default;
   constexpr FieldMask(std::initializer_list<Field> fields) {
-    for (Field f : fields) bits_ |= bit(f);
+    for (Field f : fields) bits_ |= bit_(f);
   }
   /// All 15 quantities.
   static constexpr FieldMask all() { return from_bits((1u << kQuantityCount) - 1u); }
@@ -82,22 +82,22 @@ class FieldMask {
   /// Throws std::invalid_argument naming the unknown entry and the valid names.
   static FieldMask parse(std::string_view list);
 
-  constexpr bool contains(Field f) const { return (bits_ & bit(f)) != 0; }
+  constexpr bool contains(Field f) const { return (bits_ & bit_(f)) != 0; }
   /// True when every field of `other` is in this set.
   constexpr bool contains(FieldMask other) const { return (other.bits_ & ~bits_) == 0; }
   constexpr bool empty() const { return bits_ == 0; }
   constexpr int count() const { return std::popcount(bits_); }
   constexpr std::uint16_t bits() const { return bits_; }
-  constexpr FieldMask with(Field f) const { return from_bits(bits_ | bit(f)); }
-  constexpr FieldMask without(Field f) const { return from_bits(bits_ & ~bit(f)); }
+  constexpr FieldMask with(Field f) const { return from_bits(bits_ | bit_(f)); }
+  constexpr FieldMask without(Field f) const { return from_bits(bits_ & ~bit_(f)); }
   constexpr FieldMask operator|(FieldMask o) const { return from_bits(bits_ | o.bits_); }
   constexpr FieldMask operator&(FieldMask o) const { return from_bits(bits_ & o.bits_); }
   constexpr bool operator==(const FieldMask&) const = default;
-  /// Comma-separated names in kQuantities order ("" when empty).
-  std::string to_string() const;
+  /// Comma-separated names in kQuantities order, as parse() reads them ("" when empty).
+  std::string names() const;
 
  private:
-  static constexpr std::uint16_t bit(Field f) {
+  static constexpr std::uint16_t bit_(Field f) {
     return static_cast<std::uint16_t>(1u << field_index(f));
   }
   std::uint16_t bits_ = 0;

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstddef>
+#include <numbers>
 #include <string_view>
 
 namespace tables {
@@ -66,8 +67,7 @@ inline double lens_volume(double ratio, double gap) {
   const double overlap = -gap;
   if (!(overlap > 0.0)) return 0.0;
   const double l = 1.0 + ratio + gap;  // centre distance
-  constexpr double kPi = 3.14159265358979323846;
-  return kPi * overlap * overlap *
+  return std::numbers::pi * overlap * overlap *
          (l * l + 2.0 * l * (1.0 + ratio) - 3.0 * (ratio - 1.0) * (ratio - 1.0)) / (12.0 * l);
 }
 

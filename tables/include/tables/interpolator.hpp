@@ -29,6 +29,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include "tables/bridge_table.hpp"
@@ -46,7 +47,7 @@ enum class LookupStatus : std::uint8_t {
   kFailedNode,      ///< the stencil touches a node the generator could not solve
   kFieldNotStored,  ///< a requested field is not held by this interpolator
 };
-const char* to_string(LookupStatus status) noexcept;
+std::string_view to_string(LookupStatus status) noexcept;
 
 /// What is interpolated: the stored values, or ln|v| for fields whose held
 /// nodes all share one strict sign (see the header comment).
