@@ -76,6 +76,16 @@ template <bool kFma>
   }
 }
 
+/// z rounded to the nearest integer, ties to even. Clang 14 (which clang-tidy parses with) has
+/// no __builtin_roundeven; rint gives the same value in the default rounding mode.
+[[gnu::always_inline]] inline double round_to_even(double z) noexcept {
+#if defined(__clang__) && !__has_builtin(__builtin_roundeven)
+  return __builtin_rint(z);
+#else
+  return __builtin_roundeven(z);
+#endif
+}
+
 /// exp(x) for |x| <= kExpLimit (no range check): the core shared by every path.
 template <bool kFma>
 [[gnu::always_inline]] inline double exp_core(double x) noexcept {
@@ -85,7 +95,7 @@ template <bool kFma>
   // With FMA (so SSE4.1 too) roundsd gives kd 3 cycles sooner; same value.
   const double shifted = z + kShift;
   const std::uint64_t ki = std::bit_cast<std::uint64_t>(shifted);
-  const double kd = kFma ? __builtin_roundeven(z) : shifted - kShift;
+  const double kd = kFma ? round_to_even(z) : shifted - kShift;
   // kd * kLn2HiN is exact and x - kd * kLn2HiN too (Sterbenz): r has one rounding.
   const double r = kFma ? madd<kFma>(kd, -kLn2LoN, madd<kFma>(kd, -kLn2HiN, x))
                         : (x - kd * kLn2HiN) - kd * kLn2LoN;
