@@ -20,11 +20,11 @@ target_link_libraries(bridgegen_core
   PRIVATE pendular_options SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
   OpenMP::OpenMP_CXX fmt::fmt)
 
-# Table generation: exact solutions on the grids of tables/.
-add_library(bridgegen_tables src/table_generator.cpp)
+# Table generation: exact solutions on the grids of tables/, and the slice a DEM scene needs.
+add_library(bridgegen_tables src/table_generator.cpp src/scene_slice.cpp)
 target_include_directories(bridgegen_tables PUBLIC include)
 target_link_libraries(bridgegen_tables PUBLIC bridgegen_core tables
-  PRIVATE pendular_options OpenMP::OpenMP_CXX)
+  PRIVATE pendular_options fmt::fmt OpenMP::OpenMP_CXX)
 
 # Capillary files for Yade's capillary law, from the exact solver.
 add_library(bridgegen_yade src/yade_export.cpp)
@@ -44,17 +44,9 @@ add_executable(bridgegen
   cli/export_yade_command.cpp
   cli/io.cpp
   cli/output_file.cpp
+  cli/options.cpp
 )
 target_include_directories(bridgegen PRIVATE cli)
 target_link_libraries(bridgegen PRIVATE bridgegen_core bridgegen_tables bridgegen_yade pendular_options
   pendular_version CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json pendular_csv OpenMP::OpenMP_CXX)
 
-# `bridgegen table --scene`: the slice a DEM scene needs, derived by dem's own code (dem_app:
-# scene parsing, the sample's radii, dem::capillary_range and dem::setup_capillarity). dem_app
-# depends on bridgegen_tables, never on this executable, so linking it here makes no cycle.
-if(PENDULAR_WITH_DEM)
-  target_link_libraries(bridgegen PRIVATE dem_app)
-  target_compile_definitions(bridgegen PRIVATE BRIDGEGEN_WITH_DEM=1)
-else()
-  target_compile_definitions(bridgegen PRIVATE BRIDGEGEN_WITH_DEM=0)
-endif()

@@ -12,6 +12,7 @@ packages=(
   # Yade (about 1 GB installed with its dependencies): the capillary-file test runs its
   # capillary law on files from `bridgegen export-yade`; the test skips without it.
   yade
+  clang-format-14 clang-tidy-14
 )
 missing=()
 for p in "${packages[@]}"; do

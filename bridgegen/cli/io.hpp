@@ -10,7 +10,7 @@
 #include "bridgegen/batch.hpp"
 #include "output_file.hpp"
 
-namespace CLI {
+namespace CLI {  // NOLINT(readability-identifier-naming): CLI11's namespace
 class App;
 }
 

@@ -1,5 +1,5 @@
 // bridgegen: exact liquid bridges between two spheres, and the tables built from them.
-#include <fmt/core.h>
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <cctype>
@@ -39,7 +39,7 @@ std::string with_option_names(const CLI::App& app, const std::string& message) {
     }
     std::string name = message.substr(i, end - i);
     if (message.compare(end, 3, " = ") == 0) {
-      std::string option = "--" + name;
+      std::string option = fmt::format("--{}", name);
       for (char& c : option) c = c == '_' ? '-' : c;
       if (command.get_option_no_throw(option) != nullptr) name = option;
     }
@@ -49,9 +49,7 @@ std::string with_option_names(const CLI::App& app, const std::string& message) {
   return out;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   // Help, info and bench text goes through C stdio, which keeps a write error's flag but not
   // its errno once the buffer is dropped: a buffer larger than any of these texts defers the
   // only write to check_standard_output's flush, which reports the reason. (Terminals stay
@@ -102,4 +100,17 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (...) {
+    // What run() cannot report itself: a failure setting up the options, or in writing a
+    // message (fmt::print on a closed stderr, std::bad_alloc).
+    std::fputs("bridgegen: failure: unexpected exception\n", stderr);
+    return 1;
+  }
 }

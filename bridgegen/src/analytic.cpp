@@ -296,7 +296,7 @@ void check_catenoid_delta1(double theta, double delta1) {
 
 }  // namespace
 
-const char* to_string(GorgeKind kind) {
+std::string_view to_string(GorgeKind kind) {
   switch (kind) {
     case GorgeKind::kNeck:
       return "neck";

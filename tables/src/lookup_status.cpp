@@ -2,7 +2,7 @@
 
 namespace tables {
 
-const char* status_name(LookupStatus status) noexcept {
+std::string_view status_name(LookupStatus status) noexcept {
   switch (status) {
     case LookupStatus::kOk:
       return "ok";
