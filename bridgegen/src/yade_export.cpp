@@ -13,7 +13,6 @@
 #include <stdexcept>
 #include <system_error>
 
-#include "format_number.hpp"
 
 namespace bridge {
 
@@ -23,7 +22,7 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kDegree = kPi / 180.0;
 
 std::string range_error(const char* name, double value, const char* range) {
-  return fmt::format("{} = {} is outside the allowed range {}", name, detail::shortest(value),
+  return fmt::format("{} = {} is outside the allowed range {}", name, value,
                      range);
 }
 
@@ -76,7 +75,7 @@ void YadeExportOptions::validate() const {
       throw std::invalid_argument(
           fmt::format("ratios = {} follows {}: the ratios must increase strictly (Yade "
                       "interpolates between consecutive files)",
-                      detail::shortest(ratios[i]), detail::shortest(ratios[i - 1])));
+                      ratios[i], ratios[i - 1]));
     }
   }
   if (!(distances >= 2 && distances <= 100000)) {
@@ -127,7 +126,7 @@ YadeGrid yade_grid(double ratio, const YadeExportOptions& options, BridgeSolver&
   if (fold.status != Status::kOk) {
     throw std::runtime_error(
         fmt::format("r = {}, theta = {}: no rupture found at zero pressure: {}",
-                    detail::shortest(ratio), detail::shortest(options.theta_deg), fold.reason));
+                    ratio, options.theta_deg, fold.reason));
   }
   grid.rupture_distance = fold.gap / ratio;
   grid.distances.resize(static_cast<std::size_t>(options.distances));
@@ -144,7 +143,7 @@ YadeGrid yade_grid(double ratio, const YadeExportOptions& options, BridgeSolver&
   if (angle < 0.0) {
     throw std::runtime_error(fmt::format(
         "r = {}, theta = {}: no stable contact bridge at the initial pressure {}",
-        detail::shortest(ratio), detail::shortest(options.theta_deg), detail::shortest(pressure)));
+        ratio, options.theta_deg, pressure));
   }
   while (angle > options.contact_filling_angle) {
     const double next = std::floor(1.2 * pressure);
@@ -282,11 +281,11 @@ std::vector<YadeFile> export_yade(const YadeExportOptions& options,
 }
 
 std::string yade_file_name(double ratio, const std::string& suffix) {
-  return "M(r=" + detail::shortest(ratio) + ")" + suffix;
+  return "M(r=" + ratio + ")" + suffix;
 }
 
 void write_yade_file(const YadeFile& file, std::ostream& out) {
-  fmt::print(out, "{}\n{}\n", detail::shortest(file.grid.ratio), file.blocks.size());
+  fmt::print(out, "{}\n{}\n", file.grid.ratio, file.blocks.size());
   for (const std::vector<YadeRow>& block : file.blocks) {
     fmt::print(out, "{}\t0\t0\t0\t0\t0\t0\t0\n", block.size());
     for (const YadeRow& r : block) {

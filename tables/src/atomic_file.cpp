@@ -1,5 +1,7 @@
 #include "atomic_file.hpp"
 
+#include <fmt/format.h>
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -50,7 +52,7 @@ std::filesystem::path unique_partial_name(const std::filesystem::path& path) {
   std::random_device device;
   const unsigned long long random = (static_cast<unsigned long long>(device()) << 32) ^ device();
   std::filesystem::path name = path;
-  name += concat(kPartial, ".", ::getpid(), ".", std::hex, random);
+  name += fmt::format("{}.{}.{:x}", kPartial, ::getpid(), random);
   return name;
 }
 
