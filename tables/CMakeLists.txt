@@ -9,6 +9,9 @@ add_library(tables
   src/field_mask.cpp
   src/hdf5_util.cpp
   src/interpolator.cpp
+  src/interpolator_avx2.cpp
+  src/interpolator_avx512.cpp
+  src/interpolator_sse2.cpp
   src/synthetic.cpp
   src/table_file.cpp
   src/table_set.cpp

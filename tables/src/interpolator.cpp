@@ -10,13 +10,9 @@
 #include <numbers>
 #include <stdexcept>
 
-#if defined(__x86_64__)
-#include <immintrin.h>
-#elif defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include "fast_math.hpp"
+#include "interpolator_data.hpp"
+#include "interpolator_kernels.hpp"
 #include "text.hpp"
 
 namespace tables {
@@ -56,82 +52,17 @@ bool cpu_has_avx512f() {
   return !env_set("PENDULAR_TABLES_NO_AVX512") && fast_math::cpu_has_avx512f();
 }
 
-void zero(FieldMask mask, BridgeQuantities& out) noexcept {
-  for (std::size_t i = 0; i < kQuantityCount; ++i) {
-    if (mask.contains(field_at(i))) out.*kQuantities[i].member = 0.0;
-  }
-}
-
-/// A PairPoint that fails, with every member defined (off the fast path).
-void fail_pair(PairPoint& p, LookupStatus status) noexcept {
-  p = PairPoint{status, 0, 0, 0.0, 0.0, 0.0, 0.0, {0, 0, 0, 0}, {0, 0, 0, 0}};
-}
-
-#define TABLES_HOT [[gnu::always_inline]] inline
-
-// GapCell fits (interpolator_kernels.inc, fit_interval): the 5 Chebyshev nodes of a unit
-// u-interval [k, k + 1], as offsets c_j = 1/2 + cos((2j + 1)π/10)/2 from k, rounded to
-// multiples of 2⁻⁵⁰ (and symmetric, c_j + c_{4-j} = 1) so that the Lagrange coordinate
-// (k - base) + c_j, base <= k <= base + 2, is exact: the fit interpolates the interpolant at
-// exactly these points.
-constexpr int kFitNodes = 5;
-constexpr double kFitNode[kFitNodes] = {0x1.f378709a22a80p-1, 0x1.96791823aad30p-1, 0.5,
-                                        0x1.a61b9f7154b40p-3, 0x1.90f1ecbbab000p-6};
-// The monomial coefficients in τ = u - (k + 1/2) of the degree-4 polynomial through values F_j
-// at τ_j = c_j - 1/2: coef = kFitMatrix · F, kFitMatrix the inverse of the Vandermonde matrix
-// V_ji = τ_j^i (computed in 60-digit arithmetic, rounded; |kFitMatrix · V - I| <= 2.3e-15). Row 0
-// is e_2 (τ_2 = 0) and the other rows sum to 0, so the kernels apply it to F_j - F_2, the small
-// differences, and coef[0] = F_2 exactly.
-constexpr double kFitMatrix[kFitNodes][kFitNodes] = {
-    {0.0, 0.0, 1.0, 0.0, 0.0},
-    {-0.6498393924658132, 2.752763840942347, 0.0, -2.752763840942347, 0.6498393924658132},
-    {-1.3665631459994965, 9.366563145999491, -15.999999999999991, 9.366563145999491,
-     -1.3665631459994965},
-    {7.523651229343657, -12.173523408577964, 0.0, 12.173523408577964, -7.523651229343657},
-    {15.82167011199731, -41.42167011199729, 51.19999999999995, -41.42167011199729,
-     15.82167011199731},
-};
-
-// The lookup kernels, once per instruction set (interpolator_kernels.inc).
-namespace kernels_sse2 {
-#define TABLES_KERNELS_AVX2 0
-#include "interpolator_kernels.inc"
-#undef TABLES_KERNELS_AVX2
-}  // namespace kernels_sse2
-
-#if defined(__x86_64__)
-#pragma GCC push_options
-#pragma GCC target("avx2,fma")
-namespace kernels_avx2 {
-#define TABLES_KERNELS_AVX2 1
-#include "interpolator_kernels.inc"
-#undef TABLES_KERNELS_AVX2
-}  // namespace kernels_avx2
-#pragma GCC pop_options
-#pragma GCC push_options
-#pragma GCC target("avx2,fma,avx512f")
-// GCC 12's AVX-512 intrinsics warn on their own _mm512_undefined_*() (GCC bug 105593).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-namespace kernels_avx512 {
-#define TABLES_KERNELS_AVX2 1
-#define TABLES_KERNELS_AVX512 1
-#include "interpolator_kernels.inc"
-#undef TABLES_KERNELS_AVX512
-#undef TABLES_KERNELS_AVX2
-}  // namespace kernels_avx512
-#pragma GCC diagnostic pop
-#pragma GCC pop_options
-#else
-namespace kernels_avx2 = kernels_sse2;
-namespace kernels_avx512 = kernels_sse2;
-#endif
-
 // Calls `function` of the kernel set chosen at construction.
-#define TABLES_DISPATCH(function, ...)             \
-  (avx512_ ? kernels_avx512::function(__VA_ARGS__) \
-   : avx2_ ? kernels_avx2::function(__VA_ARGS__)   \
-           : kernels_sse2::function(__VA_ARGS__))
+#if defined(__x86_64__)
+#define TABLES_DISPATCH_ON(avx2, avx512, function, ...)                          \
+  ((avx512) ? detail::Kernels<detail::KernelSet::kAvx512>::function(__VA_ARGS__) \
+   : (avx2) ? detail::Kernels<detail::KernelSet::kAvx2>::function(__VA_ARGS__)   \
+            : detail::Kernels<detail::KernelSet::kSse2>::function(__VA_ARGS__))
+#else
+#define TABLES_DISPATCH_ON(avx2, avx512, function, ...) \
+  detail::Kernels<detail::KernelSet::kSse2>::function(__VA_ARGS__)
+#endif
+#define TABLES_DISPATCH(function, ...) TABLES_DISPATCH_ON(avx2_, avx512_, function, __VA_ARGS__)
 
 }  // namespace
 
@@ -164,7 +95,8 @@ template struct NodeAllocator<double>;
 
 }  // namespace detail
 
-Interpolator::Interpolator(const BridgeTable& table, FieldMask fields, ValueMapping mapping) {
+Interpolator::Interpolator(const BridgeTable& table, FieldMask fields, ValueMapping mapping)
+    : t_(std::make_unique<detail::LookupData>()) {
   build(table,
         {table.ratio_axis().min(), table.ratio_axis().max(), table.suction_axis().min(),
          table.suction_axis().max()},
@@ -172,12 +104,21 @@ Interpolator::Interpolator(const BridgeTable& table, FieldMask fields, ValueMapp
 }
 
 Interpolator::Interpolator(const BridgeTable& table, const SceneRange& range, FieldMask fields,
-                           ValueMapping mapping) {
+                           ValueMapping mapping)
+    : t_(std::make_unique<detail::LookupData>()) {
   build(table, range, fields, mapping);
 }
 
-detail::AxisMap Interpolator::make_axis_map(const Axis& axis, double lo, double hi, int& first,
-                                            int& count) const {
+Interpolator::Interpolator(Interpolator&&) noexcept = default;
+Interpolator& Interpolator::operator=(Interpolator&&) noexcept = default;
+Interpolator::~Interpolator() = default;
+
+namespace {
+/// The axis map of the held nodes of `axis` for values in [lo, hi]: first and count the held
+/// nodes (full-table index of the first). The nodes are chosen with the lookups' own log and
+/// stencils (those of the kernel set `avx2`/`avx512` choose).
+detail::AxisMap make_axis_map(const Axis& axis, double lo, double hi, bool avx2, bool avx512,
+                              int& first, int& count) {
   detail::AxisMap m;
   m.lo = lo;
   m.hi = hi;
@@ -185,12 +126,12 @@ detail::AxisMap Interpolator::make_axis_map(const Axis& axis, double lo, double 
   m.log = axis.mapping() == AxisMapping::kLog;
   // The end points mapped with the lookups' own log, so that a value at the
   // first node maps exactly to it.
-  auto map = [&](double v) { return TABLES_DISPATCH(mapped_value, m, v); };
+  auto map = [&](double v) { return TABLES_DISPATCH_ON(avx2, avx512, mapped_value, m, v); };
   m.x0 = map(axis.min());
   m.inv_h = (axis.size() - 1) / (map(axis.max()) - m.x0);
   m.last_base = axis.size() - 4;
   // Hold exactly the nodes of the stencils of values in [lo, hi].
-  auto base = [&](double v) { return TABLES_DISPATCH(stencil_base, m, v); };
+  auto base = [&](double v) { return TABLES_DISPATCH_ON(avx2, avx512, stencil_base, m, v); };
   first = base(lo);
   const int last = base(hi) + 3;
   count = last - first + 1;
@@ -198,6 +139,7 @@ detail::AxisMap Interpolator::make_axis_map(const Axis& axis, double lo, double 
   m.local_last = count - 4;
   return m;
 }
+}  // namespace
 
 namespace {
 // Tables of real bridges say so: their volume includes the overlap lens.
@@ -214,8 +156,8 @@ void Interpolator::build(const BridgeTable& table, const SceneRange& range, Fiel
   avx2_ = cpu_has_avx2_fma();
   avx512_ = avx2_ && cpu_has_avx512f();
   theta_ = table.theta();
-  t_.gap_min = table.gap_min();
-  t_.overlap_factor = table.overlap_factor();
+  t_->gap_min = table.gap_min();
+  t_->overlap_factor = table.overlap_factor();
   const Axis& ratio = table.ratio_axis();
   const Axis& suction = table.suction_axis();
   const bool ordered = range.ratio_min <= range.ratio_max && range.suction_min <= range.suction_max;
@@ -229,76 +171,79 @@ void Interpolator::build(const BridgeTable& table, const SceneRange& range, Fiel
   }
   int first_r = 0;
   int first_s = 0;
-  t_.map_r = make_axis_map(ratio, range.ratio_min, range.ratio_max, first_r, t_.m_r);
-  t_.map_s = make_axis_map(suction, range.suction_min, range.suction_max, first_s, t_.m_s);
-  t_.n_w = table.w_size();
-  t_.inv_h_w = table.w_axis().inv_spacing();
-  t_.cell_u_max = (t_.n_w - 1) * (1.0 - 0x1p-44);
-  t_.w_base.clear();
-  if (t_.n_w <= 64) {
-    const int last = t_.n_w - 1;
-    t_.w_base.resize(static_cast<std::size_t>(last * last + 1));
+  t_->map_r =
+      make_axis_map(ratio, range.ratio_min, range.ratio_max, avx2_, avx512_, first_r, t_->m_r);
+  t_->map_s = make_axis_map(suction, range.suction_min, range.suction_max, avx2_, avx512_, first_s,
+                            t_->m_s);
+  t_->n_w = table.w_size();
+  t_->inv_h_w = table.w_axis().inv_spacing();
+  t_->cell_u_max = (t_->n_w - 1) * (1.0 - 0x1p-44);
+  t_->w_base.clear();
+  if (t_->n_w <= 64) {
+    const int last = t_->n_w - 1;
+    t_->w_base.resize(static_cast<std::size_t>(last * last + 1));
     int root = 0;  // floor(sqrt(q))
     for (int q = 0; q <= last * last; ++q) {
       while ((root + 1) * (root + 1) <= q) ++root;
-      t_.w_base[static_cast<std::size_t>(q)] =
-          static_cast<std::uint8_t>(std::clamp(root - 1, 0, t_.n_w - 4));
+      t_->w_base[static_cast<std::size_t>(q)] =
+          static_cast<std::uint8_t>(std::clamp(root - 1, 0, t_->n_w - 4));
     }
   }
 
   fields_ = fields.with(Field::kRuptureGap);
-  t_.packed_count = 0;
-  t_.force_slot = -1;
-  t_.volume_slot = -1;
+  t_->packed_count = 0;
+  t_->force_slot = -1;
+  t_->volume_slot = -1;
   for (std::size_t i = 0; i < kQuantityCount; ++i) {
     const Field f = field_at(i);
     if (f == Field::kRuptureGap || !fields_.contains(f)) continue;
-    if (f == Field::kForce) t_.force_slot = t_.packed_count;
-    if (f == Field::kVolume && table_volume_includes_lens(table)) t_.volume_slot = t_.packed_count;
-    t_.packed_fields[t_.packed_count++] = static_cast<std::uint8_t>(i);
+    if (f == Field::kForce) t_->force_slot = t_->packed_count;
+    if (f == Field::kVolume && table_volume_includes_lens(table))
+      t_->volume_slot = t_->packed_count;
+    t_->packed_fields[t_->packed_count++] = static_cast<std::uint8_t>(i);
   }
   // Pad to the kernel's lane count (the padding slots hold zeros).
   const int lanes = avx2_ ? 4 : 2;
-  t_.packed_stride =
-      t_.packed_count <= 1 ? t_.packed_count : (t_.packed_count + lanes - 1) / lanes * lanes;
+  t_->packed_stride =
+      t_->packed_count <= 1 ? t_->packed_count : (t_->packed_count + lanes - 1) / lanes * lanes;
 
-  const auto m_r = static_cast<std::size_t>(t_.m_r);
-  const auto m_s = static_cast<std::size_t>(t_.m_s);
-  const auto n_w = static_cast<std::size_t>(t_.n_w);
-  const auto stride = static_cast<std::size_t>(t_.packed_stride);
+  const auto m_r = static_cast<std::size_t>(t_->m_r);
+  const auto m_s = static_cast<std::size_t>(t_->m_s);
+  const auto n_w = static_cast<std::size_t>(t_->n_w);
+  const auto stride = static_cast<std::size_t>(t_->packed_stride);
   const bool force_alone =
-      t_.packed_count == 1 && t_.force_slot == 0;  // then t_.packed is t_.force
-  t_.rupture.assign(m_r * m_s, 0.0);
-  t_.force.assign(t_.force_slot >= 0 ? m_r * m_s * n_w : 0, 0.0);
-  t_.packed.assign(force_alone ? 0 : m_r * m_s * n_w * stride, 0.0);
+      t_->packed_count == 1 && t_->force_slot == 0;  // then t_->packed is t_->force
+  t_->rupture.assign(m_r * m_s, 0.0);
+  t_->force.assign(t_->force_slot >= 0 ? m_r * m_s * n_w : 0, 0.0);
+  t_->packed.assign(force_alone ? 0 : m_r * m_s * n_w * stride, 0.0);
   std::vector<std::uint8_t> node_bad(m_r * m_s * n_w, 0);
   std::vector<std::uint8_t> column_bad(m_r * m_s, 0);
-  t_.has_failures = false;
+  t_->has_failures = false;
   for (std::size_t lr = 0; lr < m_r; ++lr) {
     for (std::size_t ls = 0; ls < m_s; ++ls) {
       const int gr = first_r + static_cast<int>(lr);
       const int gs = first_s + static_cast<int>(ls);
       const std::size_t column = lr * m_s + ls;
       const double d_rupt = table.rupture_gap(gr, gs);
-      t_.rupture[column] = std::isfinite(d_rupt) ? d_rupt : 0.0;
+      t_->rupture[column] = std::isfinite(d_rupt) ? d_rupt : 0.0;
       column_bad[column] = !std::isfinite(d_rupt);
       for (std::size_t iw = 0; iw < n_w; ++iw) {
         const std::size_t node = column * n_w + iw;
         const int i_w = static_cast<int>(iw);
         if (table.node_status(gr, gs, i_w) != NodeStatus::kOk) {
           node_bad[node] = 1;  // values stay 0: never used, the failure map guards them
-          t_.has_failures = true;
+          t_->has_failures = true;
           continue;
         }
         const BridgeQuantities& q = table.node_quantities(gr, gs, i_w);
-        if (t_.force_slot >= 0) t_.force[node] = q.force;
+        if (t_->force_slot >= 0) t_->force[node] = q.force;
         if (force_alone) continue;
-        for (int k = 0; k < t_.packed_count; ++k) {
-          t_.packed[node * stride + static_cast<std::size_t>(k)] =
-              q.*kQuantities[t_.packed_fields[k]].member;
+        for (int k = 0; k < t_->packed_count; ++k) {
+          t_->packed[node * stride + static_cast<std::size_t>(k)] =
+              q.*kQuantities[t_->packed_fields[k]].member;
         }
-        if (t_.volume_slot >= 0) {
-          t_.packed[node * stride + static_cast<std::size_t>(t_.volume_slot)] -=
+        if (t_->volume_slot >= 0) {
+          t_->packed[node * stride + static_cast<std::size_t>(t_->volume_slot)] -=
               lens_volume(table.ratio_axis().value(gr), table.gap_at(gr, gs, i_w));
         }
       }
@@ -309,7 +254,7 @@ void Interpolator::build(const BridgeTable& table, const SceneRange& range, Fiel
   // same strict sign.
   auto sign_of_field = [&](std::size_t field) -> std::int8_t {
     if (mapping == ValueMapping::kLinear) return 0;
-    const bool lens = field == field_index(Field::kVolume) && t_.volume_slot >= 0;
+    const bool lens = field == field_index(Field::kVolume) && t_->volume_slot >= 0;
     bool positive = true;
     bool negative = true;
     for (int i_r = 0; i_r < table.ratio_size(); ++i_r) {
@@ -326,11 +271,11 @@ void Interpolator::build(const BridgeTable& table, const SceneRange& range, Fiel
     return positive ? 1 : negative ? -1 : 0;
   };
   auto to_log = [](double v, std::int8_t sign) { return std::log(sign * v); };
-  if (t_.force_slot >= 0) {
-    t_.force_log = sign_of_field(field_index(Field::kForce));
-    if (t_.force_log != 0) {
-      for (std::size_t node = 0; node < t_.force.size(); ++node) {
-        if (node_bad[node] == 0) t_.force[node] = to_log(t_.force[node], t_.force_log);
+  if (t_->force_slot >= 0) {
+    t_->force_log = sign_of_field(field_index(Field::kForce));
+    if (t_->force_log != 0) {
+      for (std::size_t node = 0; node < t_->force.size(); ++node) {
+        if (node_bad[node] == 0) t_->force[node] = to_log(t_->force[node], t_->force_log);
       }
     }
   }
@@ -353,51 +298,52 @@ void Interpolator::build(const BridgeTable& table, const SceneRange& range, Fiel
     return positive ? 1 : negative ? -1 : 0;
   };
   const std::size_t columns = m_r * m_s;
-  t_.scale.clear();
+  t_->scale.clear();
   if (!force_alone) {
-    for (int k = 0; k < t_.packed_count; ++k) {
+    for (int k = 0; k < t_->packed_count; ++k) {
       const auto slot = static_cast<std::size_t>(k);
-      t_.packed_log[k] = sign_of_field(t_.packed_fields[k]);
-      t_.packed_scaled[k] = t_.packed_log[k] == 0 ? rupture_sign_of_field(t_.packed_fields[k]) : 0;
-      if (t_.packed_scaled[k] != 0) {
-        t_.packed_scale_offset[k] = static_cast<std::uint32_t>(t_.scale.size());
-        t_.scale.resize(t_.scale.size() + columns, 0.0);
+      t_->packed_log[k] = sign_of_field(t_->packed_fields[k]);
+      t_->packed_scaled[k] =
+          t_->packed_log[k] == 0 ? rupture_sign_of_field(t_->packed_fields[k]) : 0;
+      if (t_->packed_scaled[k] != 0) {
+        t_->packed_scale_offset[k] = static_cast<std::uint32_t>(t_->scale.size());
+        t_->scale.resize(t_->scale.size() + columns, 0.0);
         for (std::size_t column = 0; column < columns; ++column) {
           if (column_bad[column] != 0) continue;
-          const double v0 = t_.packed[column * n_w * stride + slot];
-          t_.scale[t_.packed_scale_offset[k] + column] = std::log(t_.packed_scaled[k] * v0);
+          const double v0 = t_->packed[column * n_w * stride + slot];
+          t_->scale[t_->packed_scale_offset[k] + column] = std::log(t_->packed_scaled[k] * v0);
           for (std::size_t iw = 0; iw < n_w; ++iw) {
             const std::size_t node = column * n_w + iw;
-            if (node_bad[node] == 0) t_.packed[node * stride + slot] /= v0;
+            if (node_bad[node] == 0) t_->packed[node * stride + slot] /= v0;
           }
         }
       }
-      if (t_.packed_log[k] == 0) continue;
+      if (t_->packed_log[k] == 0) continue;
       for (std::size_t node = 0; node < node_bad.size(); ++node) {
         if (node_bad[node] == 0) {
-          t_.packed[node * stride + slot] =
-              to_log(t_.packed[node * stride + slot], t_.packed_log[k]);
+          t_->packed[node * stride + slot] =
+              to_log(t_->packed[node * stride + slot], t_->packed_log[k]);
         }
       }
     }
   } else {
-    t_.packed_log[0] = t_.force_log;
+    t_->packed_log[0] = t_->force_log;
   }
   constexpr std::uint64_t kSignBit = 0x8000000000000000ULL;
-  t_.force_sign = t_.force_log < 0 ? kSignBit : 0;
-  t_.scaled_count = 0;
+  t_->force_sign = t_->force_log < 0 ? kSignBit : 0;
+  t_->scaled_count = 0;
   for (int k = 0; k < detail::kMaxPackedStride; ++k) {
-    t_.log_lanes[k] = t_.packed_log[k] != 0 ? ~0ULL : 0;
-    t_.sign_lanes[k] = t_.packed_log[k] < 0 ? kSignBit : 0;
-    if (k < t_.packed_count && t_.packed_scaled[k] != 0) {
-      t_.scaled_slots[t_.scaled_count++] = static_cast<std::uint8_t>(k);
+    t_->log_lanes[k] = t_->packed_log[k] != 0 ? ~0ULL : 0;
+    t_->sign_lanes[k] = t_->packed_log[k] < 0 ? kSignBit : 0;
+    if (k < t_->packed_count && t_->packed_scaled[k] != 0) {
+      t_->scaled_slots[t_->scaled_count++] = static_cast<std::uint8_t>(k);
     }
   }
-  t_.rupture_log = mapping == ValueMapping::kLogWhereSigned;
-  for (double d_rupt : table.rupture_surface()) t_.rupture_log &= !(d_rupt <= 0.0);  // NaN: failed
-  if (t_.rupture_log) {
-    for (std::size_t c = 0; c < t_.rupture.size(); ++c) {
-      if (column_bad[c] == 0) t_.rupture[c] = std::log(t_.rupture[c]);
+  t_->rupture_log = mapping == ValueMapping::kLogWhereSigned;
+  for (double d_rupt : table.rupture_surface()) t_->rupture_log &= !(d_rupt <= 0.0);  // NaN: failed
+  if (t_->rupture_log) {
+    for (std::size_t c = 0; c < t_->rupture.size(); ++c) {
+      if (column_bad[c] == 0) t_->rupture[c] = std::log(t_->rupture[c]);
     }
   }
   // Failure maps per stencil start: one byte read tells whether a lookup's
@@ -405,19 +351,19 @@ void Interpolator::build(const BridgeTable& table, const SceneRange& range, Fiel
   const std::size_t c_r = m_r - 3;
   const std::size_t c_s = m_s - 3;
   const std::size_t c_w = n_w - 3;
-  t_.bad_rs.assign(t_.has_failures ? c_r * c_s : 0, 0);
-  t_.bad_rsw.assign(t_.has_failures ? c_r * c_s * c_w : 0, 0);
-  if (!t_.has_failures) return;
+  t_->bad_rs.assign(t_->has_failures ? c_r * c_s : 0, 0);
+  t_->bad_rsw.assign(t_->has_failures ? c_r * c_s * c_w : 0, 0);
+  if (!t_->has_failures) return;
   for (std::size_t br = 0; br < c_r; ++br) {
     for (std::size_t bs = 0; bs < c_s; ++bs) {
       const std::size_t cell = br * c_s + bs;
       for (std::size_t i = 0; i < 4; ++i) {
         for (std::size_t j = 0; j < 4; ++j) {
           const std::size_t column = (br + i) * m_s + bs + j;
-          t_.bad_rs[cell] |= column_bad[column];
+          t_->bad_rs[cell] |= column_bad[column];
           for (std::size_t bw = 0; bw < c_w; ++bw) {
             for (std::size_t k = 0; k < 4; ++k) {
-              t_.bad_rsw[cell * c_w + bw] |= node_bad[column * n_w + bw + k];
+              t_->bad_rsw[cell * c_w + bw] |= node_bad[column * n_w + bw + k];
             }
           }
         }
@@ -426,27 +372,40 @@ void Interpolator::build(const BridgeTable& table, const SceneRange& range, Fiel
   }
 }
 
+double Interpolator::gap_min() const {
+  return t_->gap_min;
+}
+int Interpolator::ratio_nodes() const {
+  return t_->m_r;
+}
+int Interpolator::suction_nodes() const {
+  return t_->m_s;
+}
+int Interpolator::w_nodes() const {
+  return t_->n_w;
+}
+
 SceneRange Interpolator::range() const {
-  return {t_.map_r.lo, t_.map_r.hi, t_.map_s.lo, t_.map_s.hi};
+  return {t_->map_r.lo, t_->map_r.hi, t_->map_s.lo, t_->map_s.hi};
 }
 
 std::size_t Interpolator::memory_bytes() const {
-  return (t_.rupture.size() + t_.force.size() + t_.packed.size() + t_.scale.size()) *
+  return (t_->rupture.size() + t_->force.size() + t_->packed.size() + t_->scale.size()) *
              sizeof(double) +
-         t_.w_base.size() + t_.bad_rs.size() + t_.bad_rsw.size();
+         t_->w_base.size() + t_->bad_rs.size() + t_->bad_rsw.size();
 }
 
 bool Interpolator::covers(const SceneRange& r) const {
   return r.ratio_min <= r.ratio_max && r.suction_min <= r.suction_max &&
-         r.ratio_min >= t_.map_r.lo && r.ratio_max <= t_.map_r.hi && r.suction_min >= t_.map_s.lo &&
-         r.suction_max <= t_.map_s.hi;
+         r.ratio_min >= t_->map_r.lo && r.ratio_max <= t_->map_r.hi &&
+         r.suction_min >= t_->map_s.lo && r.suction_max <= t_->map_s.hi;
 }
 
 void Interpolator::require_covers(const SceneRange& r) const {
   if (covers(r)) return;
   throw std::runtime_error(concat("the bridge table for theta = ", theta_ * 180 / std::numbers::pi,
-                                  " deg covers r in [", t_.map_r.lo, ", ", t_.map_r.hi,
-                                  "] and s in [", t_.map_s.lo, ", ", t_.map_s.hi,
+                                  " deg covers r in [", t_->map_r.lo, ", ", t_->map_r.hi,
+                                  "] and s in [", t_->map_s.lo, ", ", t_->map_s.hi,
                                   "], but the scene needs r in [", r.ratio_min, ", ", r.ratio_max,
                                   "] and s in [", r.suction_min, ", ", r.suction_max, "]"));
 }
@@ -455,46 +414,46 @@ void Interpolator::require_covers(const SceneRange& r) const {
 
 PairPoint Interpolator::prepare(double r, double s) const noexcept {
   PairPoint p;
-  TABLES_DISPATCH(prepare_pair, t_, r, s, p);
+  TABLES_DISPATCH(prepare_pair, *t_, r, s, p);
   return p;
 }
 
 LookupStatus Interpolator::force(const PairPoint& pair, double d, double& force) const noexcept {
-  return TABLES_DISPATCH(force_pair, t_, pair, d, force);
+  return TABLES_DISPATCH(force_pair, *t_, pair, d, force);
 }
 
 LookupStatus Interpolator::force(const PairPoint& pair, GapCell& cell, double d,
                                  double& force) const noexcept {
-  return TABLES_DISPATCH(force_cell, t_, pair, cell, d, force);
+  return TABLES_DISPATCH(force_cell, *t_, pair, cell, d, force);
 }
 
 void Interpolator::force(int n, const PairPoint* const* pairs, GapCell* const* cells,
                          const double* d, double* force, LookupStatus* status) const noexcept {
-  TABLES_DISPATCH(force_cells, t_, n, pairs, cells, d, force, status);
+  TABLES_DISPATCH(force_cells, *t_, n, pairs, cells, d, force, status);
 }
 
 void Interpolator::force(int n, const double* r, const double* s, const double* d, double* force,
                          LookupStatus* status) const noexcept {
-  TABLES_DISPATCH(force_points, t_, n, r, s, d, force, status);
+  TABLES_DISPATCH(force_points, *t_, n, r, s, d, force, status);
 }
 
 LookupStatus Interpolator::force(double r, double s, double d, double& force) const noexcept {
-  return TABLES_DISPATCH(force_rsd, t_, r, s, d, force);
+  return TABLES_DISPATCH(force_rsd, *t_, r, s, d, force);
 }
 
 LookupStatus Interpolator::lookup(const PairPoint& pair, double d, FieldMask mask,
                                   BridgeQuantities& out) const noexcept {
-  return TABLES_DISPATCH(lookup_pair, t_, fields_, pair, d, mask, out);
+  return TABLES_DISPATCH(lookup_pair, *t_, fields_, pair, d, mask, out);
 }
 
 LookupStatus Interpolator::lookup(double r, double s, double d, FieldMask mask,
                                   BridgeQuantities& out) const noexcept {
-  return TABLES_DISPATCH(lookup_rsd, t_, fields_, r, s, d, mask, out);
+  return TABLES_DISPATCH(lookup_rsd, *t_, fields_, r, s, d, mask, out);
 }
 
 void Interpolator::lookup(int n, const double* r, const double* s, const double* d, FieldMask mask,
                           BridgeQuantities* out, LookupStatus* status) const noexcept {
-  TABLES_DISPATCH(lookup_points, t_, fields_, n, r, s, d, mask, out, status);
+  TABLES_DISPATCH(lookup_points, *t_, fields_, n, r, s, d, mask, out, status);
 }
 
 LookupStatus Interpolator::lookup(double r, double s, double d,

@@ -23,13 +23,12 @@
 //
 // Lookups never allocate, throw or dispatch virtually; each costs one log per
 // log-mapped axis, one sqrt, one division and 64 nodes per field. The kernels
-// (interpolator_kernels.inc) are compiled for SSE2, AVX2+FMA and AVX-512F and
-// chosen once, at construction; their exp and log are inline
-// (fast_math.hpp: within 1 ulp of libm), all fields' exps in SIMD registers.
+// are compiled for SSE2, AVX2+FMA and AVX-512F and chosen once, at construction;
+// their exp and log are within 1 ulp of libm.
 
 #include <cstddef>
 #include <cstdint>
-#include <vector>
+#include <memory>
 
 #include "tables/bridge_table.hpp"
 #include "tables/field_mask.hpp"
@@ -74,10 +73,9 @@ struct SceneRange {
 struct PairPoint {
   LookupStatus status = LookupStatus::kOutOfRange;
   // The members below are meaningful only when status is kOk. A default-built
-  // PairPoint leaves them uninitialised, because every lookup builds one and
-  // zero-filling its 112 bytes was a measurable part of its cost; prepare()
-  // zeroes them on its failure paths. force(pair, d) needs no division: the
-  // span's is in gap_scale.
+  // PairPoint leaves them uninitialised (every lookup builds one, and filling
+  // them is not free); prepare() zeroes them on its failure paths.
+  // force(pair, d) needs no division: the span's is in gap_scale.
   std::uint32_t row;   ///< index of the stencil's first (r, s) node in the held grid
   std::uint32_t cell;  ///< index of the (r, s) stencil in the failed-node map
   double rupture_gap;  ///< interpolated d_rupt(r, s) = D_rupt/R1
@@ -106,13 +104,11 @@ struct PairPoint {
 /// by the fit's error, at most max|F⁽⁵⁾| / (5! 2⁹) on the interval (the Chebyshev bound on a
 /// unit interval). For F = ±exp(g), g the cubic in u, that is a relative
 /// |g'⁵ + 10 g'³ g'' + 15 g' g''² + 10 g'² g''' + 10 g'' g'''| / 61440 (times the interval's
-/// max/min of F) plus ~1e-15 of rounding. Measured (2·10⁶ random points): 2.5e-11 and
-/// 1.7e-11 on the paper scenes' 40-w-node tables (|d ln F/du| ≤ 0.11, |g''| ≤ 0.003); but
-/// 7e-7 on the tests' 8-w-node synthetic table (|g'| ≤ 0.39, |g''| ≤ 0.2) and 6.5e-9 on the
-/// benchmarks' 25-w-node one (|g'| ≤ 0.15, |g''| ≤ 0.03): coarse or strongly curved columns
-/// need more w nodes. Statuses are force(pair, d)'s: kNoBridge for d > rupture_gap exactly,
-/// kGapBelowRange below the deepest gap or for a NaN d, kFailedNode when the interval's stencil
-/// touches a failed node (checked at refit). One cache line. Default-built empty; valid only
+/// max/min of F) plus ~1e-15 of rounding: small on tables with enough w nodes for their
+/// columns' curvature, larger on coarse or strongly curved columns. Statuses are
+/// force(pair, d)'s: kNoBridge for d > rupture_gap exactly, kGapBelowRange below the deepest
+/// gap or for a NaN d, kFailedNode when the interval's stencil touches a failed node (checked
+/// at refit). One cache line. Default-built empty; valid only
 /// with the Interpolator and the PairPoint it was filled from: reset it (GapCell{}) whenever
 /// the PairPoint is prepared again.
 struct alignas(64) GapCell {
@@ -125,81 +121,7 @@ struct alignas(64) GapCell {
 static_assert(sizeof(GapCell) == 64, "GapCell is one cache line");
 
 namespace detail {
-
-/// Per axis: where the held nodes sit in the full table's mapped coordinate.
-/// Cells are located in full-table coordinates so that a slice picks the same
-/// stencil, with the same local coordinate, as the full table.
-struct AxisMap {
-  double lo = 0, hi = 0;     ///< accepted range of the physical value
-  double x0 = 0, inv_h = 0;  ///< full table: first mapped node, 1 / spacing
-  double offset = 0;         ///< log mapping offset
-  bool log = false;
-  int last_base = 0;   ///< full table: n - 4 (last stencil start)
-  int first = 0;       ///< full-table index of the first held node
-  int local_last = 0;  ///< held nodes - 4
-};
-
-inline constexpr int kMaxPackedStride = 16;  ///< 14 interpolated fields, padded to 4 lanes
-
-/// Allocator of the node arrays: 64-byte aligned, and arrays of several MB on
-/// transparent huge pages where the system offers them (madvise), so that a
-/// random lookup's 16 stencil rows do not each cost a TLB miss.
-template <class T>
-struct NodeAllocator {
-  using value_type = T;
-  NodeAllocator() = default;
-  template <class U>
-  NodeAllocator(const NodeAllocator<U>&) noexcept {}
-  T* allocate(std::size_t n);
-  void deallocate(T* p, std::size_t n) noexcept;
-  bool operator==(const NodeAllocator&) const = default;
-};
-using NodeVector = std::vector<double, NodeAllocator<double>>;
-
-/// What lookups read: an Interpolator's nodes and parameters (internal; the
-/// lookup kernels in interpolator.cpp take it whole).
-struct LookupData {
-  AxisMap map_r, map_s;
-  int m_r = 0, m_s = 0, n_w = 0;  // held nodes per axis
-  double inv_h_w = 0;             // n_w - 1 (w is uniform on [0, 1])
-  // GapCell lookups take their fast path below this u, (n_w - 1)(1 - 2⁻⁴⁴): a gap whose u is
-  // within rounding of the deepest node goes through the exact test against the pair's span.
-  double cell_u_max = 0;
-  double gap_min = 0;
-  double overlap_factor = 0;
-  int packed_count = 0;   // fields interpolated from packed (all held but rupture_gap)
-  int packed_stride = 0;  // packed_count rounded up to the kernel's lanes (2 or 4)
-  std::uint8_t packed_fields[kQuantityCount] = {};  // kQuantities index per packed slot
-  int force_slot = -1;                              // slot of force in packed, -1 if not held
-  bool has_failures = false;
-  // Log mode per packed slot: +1 nodes hold ln v, -1 ln(-v), 0 v itself. Padded
-  // to kMaxPackedStride with 0 (the padding lanes hold zeros).
-  std::int8_t packed_log[kMaxPackedStride] = {};
-  std::int8_t force_log = 0;
-  // The same as lane masks for the kernels: all ones where packed_log != 0, and
-  // the sign bit where packed_log < 0 (v = -exp, an exact sign flip).
-  alignas(32) std::uint64_t log_lanes[kMaxPackedStride] = {};
-  alignas(32) std::uint64_t sign_lanes[kMaxPackedStride] = {};
-  std::uint64_t force_sign = 0;  // sign bit when force_log < 0
-  int scaled_count = 0;          // packed slots with packed_scaled != 0, listed in scaled_slots
-  std::uint8_t scaled_slots[kQuantityCount] = {};
-  // Scaled mode per packed slot (±1: nodes hold v / v(w = 0), sign of v(w = 0)).
-  std::int8_t packed_scaled[kQuantityCount] = {};
-  std::uint32_t packed_scale_offset[kQuantityCount] = {};  // first entry in scale
-  int volume_slot = -1;  // packed slot of volume (interpolated as volume - lens), -1 if not held
-  bool rupture_log = false;
-
-  std::vector<double> rupture;  // m_r × m_s
-  NodeVector force;             // m_r × m_s × n_w; force alone, for the fast path
-  NodeVector packed;            // m_r × m_s × n_w × packed_stride, fields of a node adjacent
-  std::vector<double> scale;    // per scaled slot, m_r × m_s: ln|v(w = 0)|
-  // The w stencil start clamp(floor(sqrt(q)) - 1, 0, n_w - 4) by integer q = floor(u²), for
-  // n_w <= 64: the stencil rows load without waiting for the sqrt (empty: computed from u).
-  std::vector<std::uint8_t> w_base;
-  std::vector<std::uint8_t> bad_rs;   // per (r, s) stencil: a column without d_rupt
-  std::vector<std::uint8_t> bad_rsw;  // per (r, s, w) stencil: a node not ok
-};
-
+struct LookupData;  // the nodes and parameters lookups read (src/interpolator_data.hpp)
 }  // namespace detail
 
 /// Holds, in a layout made for lookups, the nodes of a BridgeTable in an (r, s)
@@ -219,16 +141,20 @@ class Interpolator {
   Interpolator(const BridgeTable& table, const SceneRange& range, FieldMask fields,
                ValueMapping mapping = ValueMapping::kLogWhereSigned);
 
+  Interpolator(Interpolator&&) noexcept;
+  Interpolator& operator=(Interpolator&&) noexcept;
+  ~Interpolator();
+
   double theta() const { return theta_; }
-  double gap_min() const { return t_.gap_min; }
+  double gap_min() const;
   /// Fields available to lookups (rupture_gap always is).
   FieldMask fields() const { return fields_; }
   /// The (r, s) range lookups accept.
   SceneRange range() const;
   /// (r, s) nodes held (a slice holds fewer than its table).
-  int ratio_nodes() const { return t_.m_r; }
-  int suction_nodes() const { return t_.m_s; }
-  int w_nodes() const { return t_.n_w; }
+  int ratio_nodes() const;
+  int suction_nodes() const;
+  int w_nodes() const;
   /// Heap bytes held (node arrays, rupture surface, failure and stencil maps).
   std::size_t memory_bytes() const;
   /// True when lookups use the AVX2+FMA kernels (chosen at construction from
@@ -273,10 +199,10 @@ class Interpolator {
   PairPoint prepare(double r, double s) const noexcept;
   /// Same results as the (r, s, d) overloads, bit for bit.
   LookupStatus force(const PairPoint& pair, double d, double& force) const noexcept;
-  /// force(pair, d)'s status and, within the fit's error (see GapCell: ~2e-11 relative on the
-  /// paper tables), its force, from the polynomial in `cell`, refitted when d leaves its interval.
-  /// The result depends on (pair, d) alone, never on what the cell held before (a filled cell
-  /// does not consult pair.status, so it must come from this `pair`).
+  /// force(pair, d)'s status and, within the fit's error (see GapCell), its force, from the
+  /// polynomial in `cell`, refitted when d leaves its interval. The result depends on (pair, d)
+  /// alone, never on what the cell held before (a filled cell does not consult pair.status, so it
+  /// must come from this `pair`).
   LookupStatus force(const PairPoint& pair, GapCell& cell, double d, double& force) const noexcept;
   /// n >= 0 of those at once (lookup k: *pairs[k] with the cell *cells[k] filled from it, d[k],
   /// into force[k] and status[k]; force 0 where the status is not kOk; distinct cells): the
@@ -290,14 +216,11 @@ class Interpolator {
  private:
   void build(const BridgeTable& table, const SceneRange& range, FieldMask fields,
              ValueMapping mapping);
-  detail::AxisMap make_axis_map(const Axis& axis, double lo, double hi, int& first,
-                                int& count) const;
-
   double theta_ = 0;
   FieldMask fields_;
   bool avx2_ = false;    // AVX2+FMA kernels (CPU check at construction)
   bool avx512_ = false;  // and AVX-512F for the all-fields contraction
-  detail::LookupData t_;
+  std::unique_ptr<detail::LookupData> t_;  // never null (but after a move)
 };
 
 }  // namespace tables
