@@ -179,6 +179,12 @@ TABLES_HOT bool cell_forces_lanes(const LookupData& t, GapCell* const* cells, co
   return true;
 }
 
+/// The end of the group [o, o + kW) among n: a constant for one lane (then o < n).
+template <int kW>
+TABLES_HOT int group_end(int o, int n) noexcept {
+  return kW == 1 ? o + 1 : o + kW < n ? o + kW : n;
+}
+
 /// cell_force() of the cells [o, min(o + kWidth, n)): in L's lanes when all kWidth take the
 /// fast path, else by halves, else one by one.
 template <class Set, class L>
@@ -197,7 +203,7 @@ TABLES_HOT void cell_group(const LookupData& t, int o, int n, const PairPoint* c
       return;
     }
   }
-  const int end = o + kW < n ? o + kW : n;
+  const int end = group_end<kW>(o, n);
   for (int j = o; j < end; ++j)
     status[j] = cell_force<Set>(t, *pairs[j], *cells[j], d[j], force[j]);
 }

@@ -161,7 +161,7 @@ TABLES_HOT void gap_group(const LookupData& t, int o, B& b, LookupStatus* status
       return;
     }
   }
-  const int end = o + kW < b.m ? o + kW : b.m;
+  const int end = group_end<kW>(o, b.m);
   for (int j = o; j < end; ++j) {
     if (b.usable[j]) prepare_finish<Set>(t, b.r[j], b.e[j], b.pair[j]);
     status[j] = force_argument<Set>(t, b.pair[j], b.d[j], b.x[j]);
@@ -353,7 +353,7 @@ TABLES_HOT void finish_group(const LookupData& t, int o, B& b) noexcept {
       return;
     }
   }
-  const int end = o + kW < b.m ? o + kW : b.m;
+  const int end = group_end<kW>(o, b.m);
   for (int j = o; j < end; ++j)
     if (b.usable[j]) prepare_finish<Set>(t, b.r[j], b.e[j], b.pair[j]);
 }

@@ -74,13 +74,20 @@ TABLES_HOT Quad<L> pair_sum(const double* w, const Quad<L>* x) noexcept {
   return out;
 }
 
-/// (w0 h0 + w1 h1) + (w2 h2 + w3 h3) over a quad's 4 values, as pair_sum does per lane.
+/// (w0 h0 + w1 h1) + (w2 h2 + w3 h3) over a quad's 4 values, as pair_sum does per lane: with
+/// FMA the scalar fused form, without it the products in lanes, then the sums.
 template <class L>
 TABLES_HOT double dot4(const double* w, const Quad<L>& h) noexcept {
-  const double h0 = quad_lane(h, 0), h1 = quad_lane(h, 1), h2 = quad_lane(h, 2),
-               h3 = quad_lane(h, 3);
-  return fast_math::madd<L::kFma>(w[1], h1, w[0] * h0) +
-         fast_math::madd<L::kFma>(w[3], h3, w[2] * h2);
+  if constexpr (L::kFma) {
+    const double h0 = quad_lane(h, 0), h1 = quad_lane(h, 1), h2 = quad_lane(h, 2),
+                 h3 = quad_lane(h, 3);
+    return std::fma(w[1], h1, w[0] * h0) + std::fma(w[3], h3, w[2] * h2);
+  } else {
+    Quad<L> p;
+    for (int i = 0; i < Quad<L>::kParts; ++i)
+      p.part[i] = L::mul(L::load(w + i * L::kWidth), h.part[i]);
+    return (quad_lane(p, 0) + quad_lane(p, 1)) + (quad_lane(p, 2) + quad_lane(p, 3));
+  }
 }
 
 // --- Axis coordinates. ---
@@ -147,61 +154,54 @@ TABLES_HOT bool axis_coordinates(const AxisMap& m, typename L::V v, typename L::
 
 // --- Weights. ---
 
-/// One 4-point Lagrange weight per lane, (t - a)(t - b) times the third factor: (t - c) e
-/// without FMA, (t c + e) with it (see lagrange4).
+/// One 4-point Lagrange weight per lane in lagrange4's FMA form: (t - a)(t - b) (t c + e).
 template <class L, class V>
 TABLES_HOT V lagrange_weight(V t, V a, V b, V c, V e) noexcept {
-  const V p = L::mul(L::sub(t, a), L::sub(t, b));
-  if constexpr (L::kFma) {
-    return L::mul(p, L::madd(t, c, e));
-  } else {
-    return L::mul(L::mul(p, L::sub(t, c)), e);
-  }
+  static_assert(L::kFma);
+  return L::mul(L::mul(L::sub(t, a), L::sub(t, b)), L::madd(t, c, e));
 }
 
 constexpr double kSixth = 1.0 / 6.0;
-// Weight j's factors: (t - a_j)(t - b_j)(t - c_j) e_j without FMA, (t - a_j)(t - b'_j)
-// (t c'_j + e'_j) with FMA.
+// Weight j's factors in the FMA form: (t - a_j)(t - b_j)(t c_j + e_j).
 constexpr double kWeightA[4] = {1.0, 0.0, 0.0, 0.0};
-constexpr double kWeightB[4] = {2.0, 2.0, 1.0, 1.0};
-constexpr double kWeightC[4] = {3.0, 3.0, 3.0, 2.0};
-constexpr double kWeightE[4] = {-kSixth, 0.5, -0.5, kSixth};
-constexpr double kFusedB[4] = {3.0, 2.0, 1.0, 1.0};
-constexpr double kFusedC[4] = {-kSixth, 0.5, -0.5, kSixth};
-constexpr double kFusedE[4] = {2.0 * kSixth, -1.5, 1.5, -2.0 * kSixth};
+constexpr double kWeightB[4] = {3.0, 2.0, 1.0, 1.0};
+constexpr double kWeightC[4] = {-kSixth, 0.5, -0.5, kSixth};
+constexpr double kWeightE[4] = {2.0 * kSixth, -1.5, 1.5, -2.0 * kSixth};
 
-/// 4-point Lagrange weights for nodes at 0, 1, 2, 3 evaluated at t (lane j = weight j):
+/// 4-point Lagrange weights for nodes at 0, 1, 2, 3 evaluated at t, into w[0, 4):
 ///   w = (t - {1,0,0,0}) (t - {2,2,1,1}) (t - {3,3,3,2}) {-1/6, 1/2, -1/2, 1/6}.
 /// At an integer t one factor is exactly 0 and the others small integers whose
 /// products are 0, ±2 or ±6, and 2 · 0.5 = 6 · fl(1/6) = 1 exactly: the weights
 /// are exactly 0 or 1 there, so lookups reproduce node values whenever t is
 /// exact (e.g. w = 0, the rupture nodes).
 ///
-/// The FMA form is one multiply shorter: one factor per lane takes the constant by an FMA,
-/// (t - e) c = t c - e c, with e c exact ({2, 3, 3, 2} times {-fl(1/6), 1/2, -1/2, fl(1/6)}:
-/// never 3 fl(1/6), which is not a double), so that factor is still exactly 0 at its node and
-/// the weights exactly 0 or 1 at integers.
+/// The FMA form (in lanes, lane j = weight j) is one multiply shorter: one factor per lane takes
+/// the constant by an FMA, (t - e) c = t c - e c, with e c exact ({2, 3, 3, 2} times {-fl(1/6),
+/// 1/2, -1/2, fl(1/6)}: never 3 fl(1/6), which is not a double), so that factor is still exactly 0
+/// at its node and the weights exactly 0 or 1 at integers.
 template <class L>
 TABLES_HOT void lagrange4(double t, double* w) noexcept {
-  const auto tv = L::broadcast(t);
-  for (int i = 0; i < 4; i += L::kWidth) {
-    if constexpr (L::kFma) {
-      L::store(w + i, lagrange_weight<L>(tv, L::load(kWeightA + i), L::load(kFusedB + i),
-                                         L::load(kFusedC + i), L::load(kFusedE + i)));
-    } else {
+  if constexpr (L::kFma) {
+    const auto tv = L::broadcast(t);
+    for (int i = 0; i < 4; i += L::kWidth) {
       L::store(w + i, lagrange_weight<L>(tv, L::load(kWeightA + i), L::load(kWeightB + i),
                                          L::load(kWeightC + i), L::load(kWeightE + i)));
     }
+  } else {
+    const double a = t, b = t - 1.0, c = t - 2.0, e = t - 3.0;
+    w[0] = (b * c * e) * -kSixth;
+    w[1] = (a * c * e) * 0.5;
+    w[2] = (a * b * e) * -0.5;
+    w[3] = (a * b * c) * kSixth;
   }
 }
 
 /// lagrange4 of kWidth points in lanes (lane = point): w[j] = weight j of every lane.
 template <class L>
 TABLES_HOT void lagrange4_lanes(typename L::V t, typename L::V* w) noexcept {
-  static_assert(L::kFma, "the point lanes are FMA lane types");
   for (int j = 0; j < 4; ++j) {
-    w[j] = lagrange_weight<L>(t, L::broadcast(kWeightA[j]), L::broadcast(kFusedB[j]),
-                              L::broadcast(kFusedC[j]), L::broadcast(kFusedE[j]));
+    w[j] = lagrange_weight<L>(t, L::broadcast(kWeightA[j]), L::broadcast(kWeightB[j]),
+                              L::broadcast(kWeightC[j]), L::broadcast(kWeightE[j]));
   }
 }
 

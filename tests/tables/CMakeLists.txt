@@ -3,6 +3,7 @@ add_executable(tables_test
   basics_test.cpp
   fast_math_test.cpp
   interpolator_test.cpp
+  kernel_sets_test.cpp
   reference_test.cpp
   table_file_test.cpp
 )
