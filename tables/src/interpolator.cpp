@@ -9,6 +9,7 @@
 #include <new>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 #include "fast_math.hpp"
 #include "interpolator_data.hpp"
@@ -95,8 +96,15 @@ template struct NodeAllocator<double>;
 
 }  // namespace detail
 
-Interpolator::Interpolator(const BridgeTable& table, FieldMask fields, ValueMapping mapping)
-    : t_(std::make_unique<detail::LookupData>()) {
+const detail::LookupData& Interpolator::data() const noexcept {
+  return *std::launder(reinterpret_cast<const detail::LookupData*>(data_));
+}
+
+detail::LookupData& Interpolator::data() noexcept {
+  return *std::launder(reinterpret_cast<detail::LookupData*>(data_));
+}
+
+Interpolator::Interpolator(const BridgeTable& table, FieldMask fields, ValueMapping mapping) {
   build(table,
         {table.ratio_axis().min(), table.ratio_axis().max(), table.suction_axis().min(),
          table.suction_axis().max()},
@@ -104,14 +112,27 @@ Interpolator::Interpolator(const BridgeTable& table, FieldMask fields, ValueMapp
 }
 
 Interpolator::Interpolator(const BridgeTable& table, const SceneRange& range, FieldMask fields,
-                           ValueMapping mapping)
-    : t_(std::make_unique<detail::LookupData>()) {
+                           ValueMapping mapping) {
   build(table, range, fields, mapping);
 }
 
-Interpolator::Interpolator(Interpolator&&) noexcept = default;
-Interpolator& Interpolator::operator=(Interpolator&&) noexcept = default;
-Interpolator::~Interpolator() = default;
+Interpolator::Interpolator(Interpolator&& other) noexcept
+    : theta_(other.theta_), fields_(other.fields_), avx2_(other.avx2_), avx512_(other.avx512_) {
+  new (data_) detail::LookupData(std::move(other.data()));
+}
+
+Interpolator& Interpolator::operator=(Interpolator&& other) noexcept {
+  theta_ = other.theta_;
+  fields_ = other.fields_;
+  avx2_ = other.avx2_;
+  avx512_ = other.avx512_;
+  data() = std::move(other.data());
+  return *this;
+}
+
+Interpolator::~Interpolator() {
+  data().~LookupData();
+}
 
 namespace {
 /// The axis map of the held nodes of `axis` for values in [lo, hi]: first and count the held
@@ -152,12 +173,25 @@ bool table_volume_includes_lens(const BridgeTable& table) {
 
 void Interpolator::build(const BridgeTable& table, const SceneRange& range, FieldMask fields,
                          ValueMapping mapping) {
+  static_assert(sizeof(detail::LookupData) <= kDataBytes &&
+                alignof(detail::LookupData) <= alignof(Interpolator));
+  detail::LookupData& t = *new (data_) detail::LookupData();
+  try {
+    fill(t, table, range, fields, mapping);
+  } catch (...) {
+    t.~LookupData();
+    throw;
+  }
+}
+
+void Interpolator::fill(detail::LookupData& t, const BridgeTable& table, const SceneRange& range,
+                        FieldMask fields, ValueMapping mapping) {
   table.validate();
   avx2_ = cpu_has_avx2_fma();
   avx512_ = avx2_ && cpu_has_avx512f();
   theta_ = table.theta();
-  t_->gap_min = table.gap_min();
-  t_->overlap_factor = table.overlap_factor();
+  t.gap_min = table.gap_min();
+  t.overlap_factor = table.overlap_factor();
   const Axis& ratio = table.ratio_axis();
   const Axis& suction = table.suction_axis();
   const bool ordered = range.ratio_min <= range.ratio_max && range.suction_min <= range.suction_max;
@@ -171,79 +205,76 @@ void Interpolator::build(const BridgeTable& table, const SceneRange& range, Fiel
   }
   int first_r = 0;
   int first_s = 0;
-  t_->map_r =
-      make_axis_map(ratio, range.ratio_min, range.ratio_max, avx2_, avx512_, first_r, t_->m_r);
-  t_->map_s = make_axis_map(suction, range.suction_min, range.suction_max, avx2_, avx512_, first_s,
-                            t_->m_s);
-  t_->n_w = table.w_size();
-  t_->inv_h_w = table.w_axis().inv_spacing();
-  t_->cell_u_max = (t_->n_w - 1) * (1.0 - 0x1p-44);
-  t_->w_base.clear();
-  if (t_->n_w <= 64) {
-    const int last = t_->n_w - 1;
-    t_->w_base.resize(static_cast<std::size_t>(last * last + 1));
+  t.map_r = make_axis_map(ratio, range.ratio_min, range.ratio_max, avx2_, avx512_, first_r, t.m_r);
+  t.map_s =
+      make_axis_map(suction, range.suction_min, range.suction_max, avx2_, avx512_, first_s, t.m_s);
+  t.n_w = table.w_size();
+  t.inv_h_w = table.w_axis().inv_spacing();
+  t.cell_u_max = (t.n_w - 1) * (1.0 - 0x1p-44);
+  t.w_base.clear();
+  if (t.n_w <= 64) {
+    const int last = t.n_w - 1;
+    t.w_base.resize(static_cast<std::size_t>(last * last + 1));
     int root = 0;  // floor(sqrt(q))
     for (int q = 0; q <= last * last; ++q) {
       while ((root + 1) * (root + 1) <= q) ++root;
-      t_->w_base[static_cast<std::size_t>(q)] =
-          static_cast<std::uint8_t>(std::clamp(root - 1, 0, t_->n_w - 4));
+      t.w_base[static_cast<std::size_t>(q)] =
+          static_cast<std::uint8_t>(std::clamp(root - 1, 0, t.n_w - 4));
     }
   }
 
   fields_ = fields.with(Field::kRuptureGap);
-  t_->packed_count = 0;
-  t_->force_slot = -1;
-  t_->volume_slot = -1;
+  t.packed_count = 0;
+  t.force_slot = -1;
+  t.volume_slot = -1;
   for (std::size_t i = 0; i < kQuantityCount; ++i) {
     const Field f = field_at(i);
     if (f == Field::kRuptureGap || !fields_.contains(f)) continue;
-    if (f == Field::kForce) t_->force_slot = t_->packed_count;
-    if (f == Field::kVolume && table_volume_includes_lens(table))
-      t_->volume_slot = t_->packed_count;
-    t_->packed_fields[t_->packed_count++] = static_cast<std::uint8_t>(i);
+    if (f == Field::kForce) t.force_slot = t.packed_count;
+    if (f == Field::kVolume && table_volume_includes_lens(table)) t.volume_slot = t.packed_count;
+    t.packed_fields[t.packed_count++] = static_cast<std::uint8_t>(i);
   }
   // Pad to the kernel's lane count (the padding slots hold zeros).
   const int lanes = avx2_ ? 4 : 2;
-  t_->packed_stride =
-      t_->packed_count <= 1 ? t_->packed_count : (t_->packed_count + lanes - 1) / lanes * lanes;
+  t.packed_stride =
+      t.packed_count <= 1 ? t.packed_count : (t.packed_count + lanes - 1) / lanes * lanes;
 
-  const auto m_r = static_cast<std::size_t>(t_->m_r);
-  const auto m_s = static_cast<std::size_t>(t_->m_s);
-  const auto n_w = static_cast<std::size_t>(t_->n_w);
-  const auto stride = static_cast<std::size_t>(t_->packed_stride);
-  const bool force_alone =
-      t_->packed_count == 1 && t_->force_slot == 0;  // then t_->packed is t_->force
-  t_->rupture.assign(m_r * m_s, 0.0);
-  t_->force.assign(t_->force_slot >= 0 ? m_r * m_s * n_w : 0, 0.0);
-  t_->packed.assign(force_alone ? 0 : m_r * m_s * n_w * stride, 0.0);
+  const auto m_r = static_cast<std::size_t>(t.m_r);
+  const auto m_s = static_cast<std::size_t>(t.m_s);
+  const auto n_w = static_cast<std::size_t>(t.n_w);
+  const auto stride = static_cast<std::size_t>(t.packed_stride);
+  const bool force_alone = t.packed_count == 1 && t.force_slot == 0;  // then t.packed is t.force
+  t.rupture.assign(m_r * m_s, 0.0);
+  t.force.assign(t.force_slot >= 0 ? m_r * m_s * n_w : 0, 0.0);
+  t.packed.assign(force_alone ? 0 : m_r * m_s * n_w * stride, 0.0);
   std::vector<std::uint8_t> node_bad(m_r * m_s * n_w, 0);
   std::vector<std::uint8_t> column_bad(m_r * m_s, 0);
-  t_->has_failures = false;
+  t.has_failures = false;
   for (std::size_t lr = 0; lr < m_r; ++lr) {
     for (std::size_t ls = 0; ls < m_s; ++ls) {
       const int gr = first_r + static_cast<int>(lr);
       const int gs = first_s + static_cast<int>(ls);
       const std::size_t column = lr * m_s + ls;
       const double d_rupt = table.rupture_gap(gr, gs);
-      t_->rupture[column] = std::isfinite(d_rupt) ? d_rupt : 0.0;
+      t.rupture[column] = std::isfinite(d_rupt) ? d_rupt : 0.0;
       column_bad[column] = !std::isfinite(d_rupt);
       for (std::size_t iw = 0; iw < n_w; ++iw) {
         const std::size_t node = column * n_w + iw;
         const int i_w = static_cast<int>(iw);
         if (table.node_status(gr, gs, i_w) != NodeStatus::kOk) {
           node_bad[node] = 1;  // values stay 0: never used, the failure map guards them
-          t_->has_failures = true;
+          t.has_failures = true;
           continue;
         }
         const BridgeQuantities& q = table.node_quantities(gr, gs, i_w);
-        if (t_->force_slot >= 0) t_->force[node] = q.force;
+        if (t.force_slot >= 0) t.force[node] = q.force;
         if (force_alone) continue;
-        for (int k = 0; k < t_->packed_count; ++k) {
-          t_->packed[node * stride + static_cast<std::size_t>(k)] =
-              q.*kQuantities[t_->packed_fields[k]].member;
+        for (int k = 0; k < t.packed_count; ++k) {
+          t.packed[node * stride + static_cast<std::size_t>(k)] =
+              q.*kQuantities[t.packed_fields[k]].member;
         }
-        if (t_->volume_slot >= 0) {
-          t_->packed[node * stride + static_cast<std::size_t>(t_->volume_slot)] -=
+        if (t.volume_slot >= 0) {
+          t.packed[node * stride + static_cast<std::size_t>(t.volume_slot)] -=
               lens_volume(table.ratio_axis().value(gr), table.gap_at(gr, gs, i_w));
         }
       }
@@ -254,7 +285,7 @@ void Interpolator::build(const BridgeTable& table, const SceneRange& range, Fiel
   // same strict sign.
   auto sign_of_field = [&](std::size_t field) -> std::int8_t {
     if (mapping == ValueMapping::kLinear) return 0;
-    const bool lens = field == field_index(Field::kVolume) && t_->volume_slot >= 0;
+    const bool lens = field == field_index(Field::kVolume) && t.volume_slot >= 0;
     bool positive = true;
     bool negative = true;
     for (int i_r = 0; i_r < table.ratio_size(); ++i_r) {
@@ -271,11 +302,11 @@ void Interpolator::build(const BridgeTable& table, const SceneRange& range, Fiel
     return positive ? 1 : negative ? -1 : 0;
   };
   auto to_log = [](double v, std::int8_t sign) { return std::log(sign * v); };
-  if (t_->force_slot >= 0) {
-    t_->force_log = sign_of_field(field_index(Field::kForce));
-    if (t_->force_log != 0) {
-      for (std::size_t node = 0; node < t_->force.size(); ++node) {
-        if (node_bad[node] == 0) t_->force[node] = to_log(t_->force[node], t_->force_log);
+  if (t.force_slot >= 0) {
+    t.force_log = sign_of_field(field_index(Field::kForce));
+    if (t.force_log != 0) {
+      for (std::size_t node = 0; node < t.force.size(); ++node) {
+        if (node_bad[node] == 0) t.force[node] = to_log(t.force[node], t.force_log);
       }
     }
   }
@@ -298,52 +329,50 @@ void Interpolator::build(const BridgeTable& table, const SceneRange& range, Fiel
     return positive ? 1 : negative ? -1 : 0;
   };
   const std::size_t columns = m_r * m_s;
-  t_->scale.clear();
+  t.scale.clear();
   if (!force_alone) {
-    for (int k = 0; k < t_->packed_count; ++k) {
+    for (int k = 0; k < t.packed_count; ++k) {
       const auto slot = static_cast<std::size_t>(k);
-      t_->packed_log[k] = sign_of_field(t_->packed_fields[k]);
-      t_->packed_scaled[k] =
-          t_->packed_log[k] == 0 ? rupture_sign_of_field(t_->packed_fields[k]) : 0;
-      if (t_->packed_scaled[k] != 0) {
-        t_->packed_scale_offset[k] = static_cast<std::uint32_t>(t_->scale.size());
-        t_->scale.resize(t_->scale.size() + columns, 0.0);
+      t.packed_log[k] = sign_of_field(t.packed_fields[k]);
+      t.packed_scaled[k] = t.packed_log[k] == 0 ? rupture_sign_of_field(t.packed_fields[k]) : 0;
+      if (t.packed_scaled[k] != 0) {
+        t.packed_scale_offset[k] = static_cast<std::uint32_t>(t.scale.size());
+        t.scale.resize(t.scale.size() + columns, 0.0);
         for (std::size_t column = 0; column < columns; ++column) {
           if (column_bad[column] != 0) continue;
-          const double v0 = t_->packed[column * n_w * stride + slot];
-          t_->scale[t_->packed_scale_offset[k] + column] = std::log(t_->packed_scaled[k] * v0);
+          const double v0 = t.packed[column * n_w * stride + slot];
+          t.scale[t.packed_scale_offset[k] + column] = std::log(t.packed_scaled[k] * v0);
           for (std::size_t iw = 0; iw < n_w; ++iw) {
             const std::size_t node = column * n_w + iw;
-            if (node_bad[node] == 0) t_->packed[node * stride + slot] /= v0;
+            if (node_bad[node] == 0) t.packed[node * stride + slot] /= v0;
           }
         }
       }
-      if (t_->packed_log[k] == 0) continue;
+      if (t.packed_log[k] == 0) continue;
       for (std::size_t node = 0; node < node_bad.size(); ++node) {
         if (node_bad[node] == 0) {
-          t_->packed[node * stride + slot] =
-              to_log(t_->packed[node * stride + slot], t_->packed_log[k]);
+          t.packed[node * stride + slot] = to_log(t.packed[node * stride + slot], t.packed_log[k]);
         }
       }
     }
   } else {
-    t_->packed_log[0] = t_->force_log;
+    t.packed_log[0] = t.force_log;
   }
   constexpr std::uint64_t kSignBit = 0x8000000000000000ULL;
-  t_->force_sign = t_->force_log < 0 ? kSignBit : 0;
-  t_->scaled_count = 0;
+  t.force_sign = t.force_log < 0 ? kSignBit : 0;
+  t.scaled_count = 0;
   for (int k = 0; k < detail::kMaxPackedStride; ++k) {
-    t_->log_lanes[k] = t_->packed_log[k] != 0 ? ~0ULL : 0;
-    t_->sign_lanes[k] = t_->packed_log[k] < 0 ? kSignBit : 0;
-    if (k < t_->packed_count && t_->packed_scaled[k] != 0) {
-      t_->scaled_slots[t_->scaled_count++] = static_cast<std::uint8_t>(k);
+    t.log_lanes[k] = t.packed_log[k] != 0 ? ~0ULL : 0;
+    t.sign_lanes[k] = t.packed_log[k] < 0 ? kSignBit : 0;
+    if (k < t.packed_count && t.packed_scaled[k] != 0) {
+      t.scaled_slots[t.scaled_count++] = static_cast<std::uint8_t>(k);
     }
   }
-  t_->rupture_log = mapping == ValueMapping::kLogWhereSigned;
-  for (double d_rupt : table.rupture_surface()) t_->rupture_log &= !(d_rupt <= 0.0);  // NaN: failed
-  if (t_->rupture_log) {
-    for (std::size_t c = 0; c < t_->rupture.size(); ++c) {
-      if (column_bad[c] == 0) t_->rupture[c] = std::log(t_->rupture[c]);
+  t.rupture_log = mapping == ValueMapping::kLogWhereSigned;
+  for (double d_rupt : table.rupture_surface()) t.rupture_log &= !(d_rupt <= 0.0);  // NaN: failed
+  if (t.rupture_log) {
+    for (std::size_t c = 0; c < t.rupture.size(); ++c) {
+      if (column_bad[c] == 0) t.rupture[c] = std::log(t.rupture[c]);
     }
   }
   // Failure maps per stencil start: one byte read tells whether a lookup's
@@ -351,19 +380,19 @@ void Interpolator::build(const BridgeTable& table, const SceneRange& range, Fiel
   const std::size_t c_r = m_r - 3;
   const std::size_t c_s = m_s - 3;
   const std::size_t c_w = n_w - 3;
-  t_->bad_rs.assign(t_->has_failures ? c_r * c_s : 0, 0);
-  t_->bad_rsw.assign(t_->has_failures ? c_r * c_s * c_w : 0, 0);
-  if (!t_->has_failures) return;
+  t.bad_rs.assign(t.has_failures ? c_r * c_s : 0, 0);
+  t.bad_rsw.assign(t.has_failures ? c_r * c_s * c_w : 0, 0);
+  if (!t.has_failures) return;
   for (std::size_t br = 0; br < c_r; ++br) {
     for (std::size_t bs = 0; bs < c_s; ++bs) {
       const std::size_t cell = br * c_s + bs;
       for (std::size_t i = 0; i < 4; ++i) {
         for (std::size_t j = 0; j < 4; ++j) {
           const std::size_t column = (br + i) * m_s + bs + j;
-          t_->bad_rs[cell] |= column_bad[column];
+          t.bad_rs[cell] |= column_bad[column];
           for (std::size_t bw = 0; bw < c_w; ++bw) {
             for (std::size_t k = 0; k < 4; ++k) {
-              t_->bad_rsw[cell * c_w + bw] |= node_bad[column * n_w + bw + k];
+              t.bad_rsw[cell * c_w + bw] |= node_bad[column * n_w + bw + k];
             }
           }
         }
@@ -373,39 +402,42 @@ void Interpolator::build(const BridgeTable& table, const SceneRange& range, Fiel
 }
 
 double Interpolator::gap_min() const {
-  return t_->gap_min;
+  return data().gap_min;
 }
 int Interpolator::ratio_nodes() const {
-  return t_->m_r;
+  return data().m_r;
 }
 int Interpolator::suction_nodes() const {
-  return t_->m_s;
+  return data().m_s;
 }
 int Interpolator::w_nodes() const {
-  return t_->n_w;
+  return data().n_w;
 }
 
 SceneRange Interpolator::range() const {
-  return {t_->map_r.lo, t_->map_r.hi, t_->map_s.lo, t_->map_s.hi};
+  const detail::LookupData& t = data();
+  return {t.map_r.lo, t.map_r.hi, t.map_s.lo, t.map_s.hi};
 }
 
 std::size_t Interpolator::memory_bytes() const {
-  return (t_->rupture.size() + t_->force.size() + t_->packed.size() + t_->scale.size()) *
-             sizeof(double) +
-         t_->w_base.size() + t_->bad_rs.size() + t_->bad_rsw.size();
+  const detail::LookupData& t = data();
+  return (t.rupture.size() + t.force.size() + t.packed.size() + t.scale.size()) * sizeof(double) +
+         t.w_base.size() + t.bad_rs.size() + t.bad_rsw.size();
 }
 
 bool Interpolator::covers(const SceneRange& r) const {
+  const detail::LookupData& t = data();
   return r.ratio_min <= r.ratio_max && r.suction_min <= r.suction_max &&
-         r.ratio_min >= t_->map_r.lo && r.ratio_max <= t_->map_r.hi &&
-         r.suction_min >= t_->map_s.lo && r.suction_max <= t_->map_s.hi;
+         r.ratio_min >= t.map_r.lo && r.ratio_max <= t.map_r.hi && r.suction_min >= t.map_s.lo &&
+         r.suction_max <= t.map_s.hi;
 }
 
 void Interpolator::require_covers(const SceneRange& r) const {
   if (covers(r)) return;
+  const detail::LookupData& t = data();
   throw std::runtime_error(concat("the bridge table for theta = ", theta_ * 180 / std::numbers::pi,
-                                  " deg covers r in [", t_->map_r.lo, ", ", t_->map_r.hi,
-                                  "] and s in [", t_->map_s.lo, ", ", t_->map_s.hi,
+                                  " deg covers r in [", t.map_r.lo, ", ", t.map_r.hi,
+                                  "] and s in [", t.map_s.lo, ", ", t.map_s.hi,
                                   "], but the scene needs r in [", r.ratio_min, ", ", r.ratio_max,
                                   "] and s in [", r.suction_min, ", ", r.suction_max, "]"));
 }
@@ -414,46 +446,46 @@ void Interpolator::require_covers(const SceneRange& r) const {
 
 PairPoint Interpolator::prepare(double r, double s) const noexcept {
   PairPoint p;
-  TABLES_DISPATCH(prepare_pair, *t_, r, s, p);
+  TABLES_DISPATCH(prepare_pair, data(), r, s, p);
   return p;
 }
 
 LookupStatus Interpolator::force(const PairPoint& pair, double d, double& force) const noexcept {
-  return TABLES_DISPATCH(force_pair, *t_, pair, d, force);
+  return TABLES_DISPATCH(force_pair, data(), pair, d, force);
 }
 
 LookupStatus Interpolator::force(const PairPoint& pair, GapCell& cell, double d,
                                  double& force) const noexcept {
-  return TABLES_DISPATCH(force_cell, *t_, pair, cell, d, force);
+  return TABLES_DISPATCH(force_cell, data(), pair, cell, d, force);
 }
 
 void Interpolator::force(int n, const PairPoint* const* pairs, GapCell* const* cells,
                          const double* d, double* force, LookupStatus* status) const noexcept {
-  TABLES_DISPATCH(force_cells, *t_, n, pairs, cells, d, force, status);
+  TABLES_DISPATCH(force_cells, data(), n, pairs, cells, d, force, status);
 }
 
 void Interpolator::force(int n, const double* r, const double* s, const double* d, double* force,
                          LookupStatus* status) const noexcept {
-  TABLES_DISPATCH(force_points, *t_, n, r, s, d, force, status);
+  TABLES_DISPATCH(force_points, data(), n, r, s, d, force, status);
 }
 
 LookupStatus Interpolator::force(double r, double s, double d, double& force) const noexcept {
-  return TABLES_DISPATCH(force_rsd, *t_, r, s, d, force);
+  return TABLES_DISPATCH(force_rsd, data(), r, s, d, force);
 }
 
 LookupStatus Interpolator::lookup(const PairPoint& pair, double d, FieldMask mask,
                                   BridgeQuantities& out) const noexcept {
-  return TABLES_DISPATCH(lookup_pair, *t_, fields_, pair, d, mask, out);
+  return TABLES_DISPATCH(lookup_pair, data(), fields_, pair, d, mask, out);
 }
 
 LookupStatus Interpolator::lookup(double r, double s, double d, FieldMask mask,
                                   BridgeQuantities& out) const noexcept {
-  return TABLES_DISPATCH(lookup_rsd, *t_, fields_, r, s, d, mask, out);
+  return TABLES_DISPATCH(lookup_rsd, data(), fields_, r, s, d, mask, out);
 }
 
 void Interpolator::lookup(int n, const double* r, const double* s, const double* d, FieldMask mask,
                           BridgeQuantities* out, LookupStatus* status) const noexcept {
-  TABLES_DISPATCH(lookup_points, *t_, fields_, n, r, s, d, mask, out, status);
+  TABLES_DISPATCH(lookup_points, data(), fields_, n, r, s, d, mask, out, status);
 }
 
 LookupStatus Interpolator::lookup(double r, double s, double d,

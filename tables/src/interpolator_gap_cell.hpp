@@ -5,6 +5,11 @@
 // (pair, interval) alone and the evaluation on (cell, d), with the same operations in the
 // scalar and lane forms, so a cell's force is a function of (pair, d), the same single or
 // batched, on every FMA kernel set.
+//
+// Measured fit errors (relative, 2·10⁶ random points): 2.5e-11 and 1.7e-11 on the paper
+// scenes' 40-w-node tables (|d ln F/du| <= 0.11, |g''| <= 0.003); 7e-7 on the tests' 8-w-node
+// synthetic table (|g'| <= 0.39, |g''| <= 0.2) and 6.5e-9 on the benchmarks' 25-w-node one
+// (|g'| <= 0.15, |g''| <= 0.03). A DEM bridge crosses an interval every 10²-10⁴ steps.
 
 #include <algorithm>
 #include <bit>

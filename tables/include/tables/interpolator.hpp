@@ -28,7 +28,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <memory>
 
 #include "tables/bridge_table.hpp"
 #include "tables/field_mask.hpp"
@@ -94,7 +93,7 @@ struct PairPoint {
 /// interpolant is a fixed function of u (its w stencil does not change there: the exp of a
 /// cubic, or the cubic itself with ValueMapping::kLinear); the polynomial interpolates it at
 /// the 5 Chebyshev nodes of [k, k + 1]. While the gap stays in the interval (a DEM bridge
-/// crosses one every 10²-10⁴ steps) a lookup is one sqrt and 4 FMAs: no weights, no exp, no
+/// stays in one for many steps) a lookup is one sqrt and 4 FMAs: no weights, no exp, no
 /// table read; otherwise the cell is refitted from the pair (the (r, s) contraction at the
 /// interval's 4 w nodes, 16 rows, then 5 exps).
 ///
@@ -121,7 +120,7 @@ struct alignas(64) GapCell {
 static_assert(sizeof(GapCell) == 64, "GapCell is one cache line");
 
 namespace detail {
-struct LookupData;  // the nodes and parameters lookups read (src/interpolator_data.hpp)
+struct LookupData;
 }  // namespace detail
 
 /// Holds, in a layout made for lookups, the nodes of a BridgeTable in an (r, s)
@@ -216,11 +215,19 @@ class Interpolator {
  private:
   void build(const BridgeTable& table, const SceneRange& range, FieldMask fields,
              ValueMapping mapping);
+  void fill(detail::LookupData& t, const BridgeTable& table, const SceneRange& range,
+            FieldMask fields, ValueMapping mapping);
+  const detail::LookupData& data() const noexcept;
+  detail::LookupData& data() noexcept;
+
   double theta_ = 0;
   FieldMask fields_;
   bool avx2_ = false;    // AVX2+FMA kernels (CPU check at construction)
   bool avx512_ = false;  // and AVX-512F for the all-fields contraction
-  std::unique_ptr<detail::LookupData> t_;  // never null (but after a move)
+  // The nodes and parameters the lookups read (detail::LookupData, built in place by the
+  // constructors): held inline, so that a lookup reaches them without an indirection.
+  static constexpr std::size_t kDataBytes = 1024;
+  alignas(64) std::byte data_[kDataBytes];
 };
 
 }  // namespace tables
