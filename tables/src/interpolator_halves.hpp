@@ -63,6 +63,7 @@ TABLES_HOT bool prepare_rs_lanes(const LookupData& t, const double* r, const dou
                                  PairPoint* p, double* x) noexcept {
   using V = typename L::V;
   using Q = typename Set::Quad;
+  static_assert(Q::kWidth == 4, "a point's quads in one register each");
   constexpr int kW = L::kWidth;
   const V rv = L::load(r), sv = L::load(s);
   const auto in_range =
@@ -280,6 +281,7 @@ TABLES_HOT bool force_argument_lanes(const LookupData& t, const PairPoint* p, ty
                                      double* x) noexcept {
   using V = typename L::V;
   using Q = typename Set::Quad;
+  static_assert(Q::kWidth == 4, "a point's quads in one register each");
   constexpr int kW = L::kWidth;
   if (t.force_slot < 0 || t.w_base.empty()) return false;
   int base[kW];
