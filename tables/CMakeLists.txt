@@ -13,6 +13,9 @@ add_library(tables
   src/interpolator.cpp
   src/lookup_status.cpp
   src/self_check.cpp
+  src/interpolator_avx2.cpp
+  src/interpolator_avx512.cpp
+  src/interpolator_sse2.cpp
   src/synthetic.cpp
   src/table_file.cpp
   src/table_set.cpp

@@ -17,6 +17,8 @@ pendular_tables_test(basics_test)
 pendular_tables_test(table_file_test)
 # Replaces the global operator new to count allocations.
 pendular_tables_test(alloc_test)
+# The kernel sets against each other: AVX-512 = AVX2 bit for bit, SSE2 to rounding.
+pendular_tables_test(kernel_sets_test)
 
 # The lookups again on the other kernel sets the CPU offers (tables/README.md "Cost"): the
 # SSE2 fallback, and AVX2 without the AVX-512 all-fields contraction. On a CPU without them
