@@ -44,12 +44,26 @@ target_include_directories(pendular_version INTERFACE ${CMAKE_BINARY_DIR}/genera
 # Modules can be switched off to build one alone while developing it.
 option(PENDULAR_WITH_BRIDGEGEN "Build bridgegen/" ON)
 option(PENDULAR_WITH_DEM "Build dem/" ON)
+# lammps/ needs LAMMPS (CMake package; PENDULAR_LAMMPS_ROOT names a user's install or build
+# tree) and MPI; it is on when both are found.
+set(PENDULAR_LAMMPS_ROOT "" CACHE PATH "LAMMPS install prefix or build tree (its CMake package)")
+set(PENDULAR_LAMMPS_SOURCE "" CACHE PATH "LAMMPS src/ directory with the full header set")
+find_package(LAMMPS CONFIG QUIET HINTS ${PENDULAR_LAMMPS_ROOT})
+find_package(MPI QUIET COMPONENTS CXX)
+if(LAMMPS_FOUND AND MPI_CXX_FOUND)
+  option(PENDULAR_WITH_LAMMPS "Build lammps/ (pair style pendular)" ON)
+else()
+  option(PENDULAR_WITH_LAMMPS "Build lammps/ (pair style pendular)" OFF)
+endif()
 add_subdirectory(tables)
 if(PENDULAR_WITH_BRIDGEGEN)
   add_subdirectory(bridgegen)
 endif()
 if(PENDULAR_WITH_DEM)
   add_subdirectory(dem)
+endif()
+if(PENDULAR_WITH_LAMMPS)
+  add_subdirectory(lammps)
 endif()
 
 if(PENDULAR_BUILD_TESTS)

@@ -1,0 +1,99 @@
+# Tests of lammps/: in-process LAMMPS (gtest, serial and mpirun -np 2) and lmp_pendular runs of
+# input scripts (bad input). The bridge table is generated once per CTest run by bridgegen.
+find_program(PENDULAR_MPIEXEC NAMES mpirun mpiexec)
+set(PENDULAR_MPI_FLAGS --oversubscribe)
+set(lammps_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
+
+set(table ${CMAKE_CURRENT_BINARY_DIR}/two_spheres.h5)
+# theta 10 and 20 deg, r to 1.6, s in [50, 400]; 120 gap nodes, so that the engine's cached
+# (polynomial) force and the Lagrange interpolation agree to ~1e-13.
+add_test(NAME lammps.make_table
+  COMMAND $<TARGET_FILE:bridgegen> table -o ${table} --theta 10,20 --ratio-max 1.6
+    --ratio-nodes 6 --suction-min 50 --suction-max 400 --suction-nodes 8 --gap-nodes 120
+    --threads 2)
+set_tests_properties(lammps.make_table PROPERTIES FIXTURES_SETUP lammps_table)
+
+function(pendular_lammps_test name)
+  add_executable(${name} ${name}.cpp lammps_test_main.cpp lammps_session.hpp)
+  target_link_libraries(${name} PRIVATE pendular_lammps tables ${ARGN} GTest::gmock GTest::gtest
+    pendular_options)
+  target_compile_options(${name} PRIVATE -Wno-unused-parameter)
+  target_compile_definitions(${name} PRIVATE PENDULAR_LAMMPS_TEST_TABLE="${table}")
+  add_test(NAME lammps.${name} COMMAND ${name})
+  set_tests_properties(lammps.${name} PROPERTIES FIXTURES_REQUIRED lammps_table
+    ENVIRONMENT "${lammps_env}")
+  if(PENDULAR_MPIEXEC)
+    add_test(NAME lammps.${name}_np2 COMMAND ${PENDULAR_MPIEXEC} ${PENDULAR_MPI_FLAGS} -np 2
+      $<TARGET_FILE:${name}>)
+    set_tests_properties(lammps.${name}_np2 PROPERTIES FIXTURES_REQUIRED lammps_table
+      ENVIRONMENT "${lammps_env}" PROCESSORS 2)
+  endif()
+endfunction()
+
+pendular_lammps_test(two_spheres_test bridgegen_core)
+
+# Bad input: each case a LAMMPS error naming the argument (exit 1, no crash), serially and on two
+# ranks. NAME | EXPECTED | PRE-COMMANDS | PAIR_STYLE ARGUMENTS (law: the contact keywords).
+set(law "kn_per_diameter 1e7 stiffness_ratio 0.5 friction 0.5")
+set(wet "theta 10 suction 1e4 surface_tension 0.073")
+set(corrupt ${CMAKE_CURRENT_BINARY_DIR}/corrupt.h5)
+set(bad_cases
+  "valid|OK||pendular ${table} ${wet} ${law}"
+  "valid_dry|OK||pendular none ${law}"
+  "valid_variable|OK|variable u equal 1e4+step|pendular ${table} theta 10 suction v_u surface_tension 0.073 ${law}"
+  "missing_table|table file 'nosuch.h5' does not exist||pendular nosuch.h5 ${wet} ${law}"
+  "corrupt_table|is not a valid bridge table||pendular ${corrupt} ${wet} ${law}"
+  "theta_not_in_file|theta 30 deg is not in table file||pendular ${table} theta 30 suction 1e4 surface_tension 0.073 ${law}"
+  "suction_outside_table|(r, s) outside the table||pendular ${table} theta 10 suction 1e6 surface_tension 0.073 ${law}"
+  "negative_suction|suction = -5 Pa is negative||pendular ${table} theta 10 suction -5 surface_tension 0.073 ${law}"
+  "negative_suction_variable|suction v_u = -1 Pa is negative|variable u equal -1|pendular ${table} theta 10 suction v_u surface_tension 0.073 ${law}"
+  "missing_suction_variable|suction variable v_nope does not exist||pendular ${table} theta 10 suction v_nope surface_tension 0.073 ${law}"
+  "missing_keyword_friction|missing keyword friction||pendular ${table} ${wet} kn_per_diameter 1e7 stiffness_ratio 0.5"
+  "missing_keyword_theta|missing keyword theta||pendular ${table} suction 1e4 surface_tension 0.073 ${law}"
+  "missing_value|keyword 'friction' needs a value||pendular ${table} ${wet} kn_per_diameter 1e7 stiffness_ratio 0.5 friction"
+  "unknown_keyword|unknown keyword 'frction'||pendular ${table} ${wet} kn_per_diameter 1e7 stiffness_ratio 0.5 frction 0.5"
+  "bad_number|kn_per_diameter = 'abc' is not a number||pendular ${table} ${wet} kn_per_diameter abc stiffness_ratio 0.5 friction 0.5"
+  "negative_friction|friction = '-1' is not a number >= 0||pendular ${table} ${wet} kn_per_diameter 1e7 stiffness_ratio 0.5 friction -1"
+  "zero_surface_tension|surface_tension must be > 0||pendular ${table} theta 10 suction 1e4 surface_tension 0 ${law}"
+)
+add_test(NAME lammps.make_corrupt_table
+  COMMAND sh -c "head -c 3000 ${table} > ${corrupt}")
+set_tests_properties(lammps.make_corrupt_table PROPERTIES FIXTURES_REQUIRED lammps_table
+  FIXTURES_SETUP lammps_corrupt_table)
+foreach(case IN LISTS bad_cases)
+  string(REPLACE "|" ";" fields "${case}")
+  list(GET fields 0 name)
+  list(GET fields 1 expected)
+  list(GET fields 2 pre)
+  list(GET fields 3 style)
+  add_test(NAME lammps.bad_input.${name}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:lmp_pendular> ${name}
+      "${expected}" "${pre}" "${style}"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(lammps.bad_input.${name} PROPERTIES
+    FIXTURES_REQUIRED "lammps_table;lammps_corrupt_table" ENVIRONMENT "${lammps_env}")
+  if(PENDULAR_MPIEXEC)
+    add_test(NAME lammps.bad_input.${name}_np2
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:lmp_pendular> ${name}_np2
+        "${expected}" "${pre}" "${style}"
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(lammps.bad_input.${name}_np2 PROPERTIES
+      FIXTURES_REQUIRED "lammps_table;lammps_corrupt_table" PROCESSORS 2
+      ENVIRONMENT "${lammps_env};LAUNCH=${PENDULAR_MPIEXEC} --oversubscribe -np 2")
+  endif()
+endforeach()
+# The packing's radii beyond the table's r (1.6): r = 2.
+add_test(NAME lammps.bad_input.radius_ratio_outside_table
+  COMMAND env D2=4e-3 bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:lmp_pendular>
+    radius_ratio "(r, s) outside the table" "" "pendular ${table} ${wet} ${law}"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME lammps.bad_input.not_atom_style_sphere
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:lmp_pendular>
+    atomic "requires atom_style sphere" "" "pendular ${table} ${wet} ${law}" atomic
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME lammps.bad_input.not_units_si
+  COMMAND env UNITS=cgs bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:lmp_pendular>
+    cgs "requires units si" "" "pendular ${table} ${wet} ${law}"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(lammps.bad_input.radius_ratio_outside_table lammps.bad_input.not_atom_style_sphere
+  lammps.bad_input.not_units_si PROPERTIES FIXTURES_REQUIRED lammps_table ENVIRONMENT "${lammps_env}")
