@@ -97,3 +97,13 @@ add_test(NAME lammps.bad_input.not_units_si
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(lammps.bad_input.radius_ratio_outside_table lammps.bad_input.not_atom_style_sphere
   lammps.bad_input.not_units_si PROPERTIES FIXTURES_REQUIRED lammps_table ENVIRONMENT "${lammps_env}")
+
+# Domain decomposition: 1, 2 and 4 ranks over 1,000 steps of a wet periodic packing.
+if(PENDULAR_MPIEXEC)
+  add_test(NAME lammps.decomposition_1_2_4_ranks
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/decomposition_test.sh $<TARGET_FILE:lmp_pendular>
+      ${PENDULAR_MPIEXEC} ${PROJECT_SOURCE_DIR}/lammps/examples ${table}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(lammps.decomposition_1_2_4_ranks PROPERTIES FIXTURES_REQUIRED lammps_table
+    ENVIRONMENT "${lammps_env}" PROCESSORS 2)
+endif()
