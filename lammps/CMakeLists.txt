@@ -43,7 +43,7 @@ set_target_properties(pendular_lammps_bridges tables PROPERTIES POSITION_INDEPEN
 # The pair style: LAMMPS headers (and only LAMMPS's bundled fmt) first on the include path; dem's
 # inline contact and bridge kernels (header only: no dem library is linked) with dem's flags.
 add_library(pendular_lammps SHARED src/pair_pendular.cpp src/register.cpp)
-target_include_directories(pendular_lammps PUBLIC src PRIVATE ${PROJECT_SOURCE_DIR}/dem/include)
+target_include_directories(pendular_lammps PUBLIC src ${PROJECT_SOURCE_DIR}/dem/include)
 target_link_libraries(pendular_lammps PUBLIC pendular_lammps_headers LAMMPS::lammps MPI::MPI_CXX
   PRIVATE pendular_lammps_bridges tables pendular_options)
 target_compile_options(pendular_lammps PRIVATE -fno-math-errno -ffp-contract=off -Wno-psabi
@@ -56,3 +56,9 @@ endif()
 add_executable(lmp_pendular driver/lmp_pendular.cpp)
 target_link_libraries(lmp_pendular PRIVATE pendular_lammps pendular_options)
 set_target_properties(lmp_pendular pendular_lammps PROPERTIES BUILD_RPATH "$<TARGET_FILE_DIR:pendular_lammps>")
+
+# dem_to_lammps: a dem state as LAMMPS input, with dem's reference results (needs dem/).
+if(TARGET dem_app)
+  add_executable(dem_to_lammps tools/dem_to_lammps.cpp)
+  target_link_libraries(dem_to_lammps PRIVATE dem_app fmt::fmt pendular_options)
+endif()

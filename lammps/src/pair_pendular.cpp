@@ -11,6 +11,7 @@
 #include <exception>
 #include <limits>
 #include <string>
+#include <unordered_map>
 #include <utility>
 
 #include "atom.h"
@@ -77,7 +78,7 @@ bool parse_number(const char *text, double &value) {
 }
 
 constexpr const char *kKeywords =
-    "theta, suction, surface_tension, kn_per_diameter, stiffness_ratio, friction";
+    "theta, suction, surface_tension, kn_per_diameter, stiffness_ratio, friction, read_history";
 
 }  // namespace
 
@@ -146,6 +147,7 @@ void PairPendular::settings(int narg, char **arg)
   bool have_theta = false, have_suction = false, have_gamma = false, have_kn = false,
        have_ratio = false, have_friction = false;
   suction_variable_.clear();
+  history_path_.clear();
   for (int k = 1; k < narg; k += 2) {
     const std::string key = arg[k];
     if (k + 1 >= narg) parse_error("keyword '" + key + "' needs a value");
@@ -183,6 +185,8 @@ void PairPendular::settings(int narg, char **arg)
     } else if (key == "stiffness_ratio") {
       stiffness_ratio_ = number(0.0, ">= 0");
       have_ratio = true;
+    } else if (key == "read_history") {
+      history_path_ = value;
     } else if (key == "friction") {
       if (std::strcmp(value, "inf") == 0)
         friction_ = std::numeric_limits<double>::infinity();
@@ -324,9 +328,93 @@ void PairPendular::init_style()
     error->all(FLERR, "pair_style pendular: a redefined style cannot switch between wet and dry "
                       "history; use a new input (or clear)");
   }
+  if (!history_path_.empty()) read_history_file();
   const int ifix = modify->find_fix("NEIGH_HISTORY_PENDULAR" + std::to_string(instance_me));
   if (ifix < 0) error->all(FLERR, "pair_style pendular: its fix neigh/history is missing");
   fix_history_ = dynamic_cast<FixNeighHistory *>(modify->fix[ifix]);
+}
+
+/* ----------------------------------------------------------------------
+   read_history FILE: lines "ID_I ID_J" then the PairState of the pair (i first): shear force
+   (3, N), normal (3), normal force (N), flags (1 contact, 2 bridge, 4 lookup error), bridge
+   force (N). Loaded into the neighbour history at the next force evaluation (e.g. a state
+   exported from dem). Read once: a later run does not load it again.
+------------------------------------------------------------------------- */
+
+void PairPendular::read_history_file()
+{
+  FILE *fp = fopen(history_path_.c_str(), "r");
+  if (!fp)
+    error->all(FLERR, "pair_style pendular: read_history file '" + history_path_ +
+                          "' cannot be opened");
+  imported_history_.clear();
+  char line[1024];
+  int lineno = 0;
+  while (fgets(line, sizeof line, fp)) {
+    ++lineno;
+    if (line[0] == '#' || line[0] == '\n') continue;
+    long long a = 0, b = 0;
+    unsigned long long flags = 0;
+    double v[9] = {};
+    const int n = sscanf(line, "%lld %lld %lg %lg %lg %lg %lg %lg %lg %llu %lg", &a, &b, &v[0],
+                         &v[1], &v[2], &v[3], &v[4], &v[5], &v[6], &flags, &v[8]);
+    if (n != 11 || a <= 0 || b <= 0 || a == b) {
+      fclose(fp);
+      error->all(FLERR, "pair_style pendular: read_history file '" + history_path_ + "' line " +
+                            std::to_string(lineno) + ": expected ID_I ID_J and 9 values");
+    }
+    PairState st;
+    st.shear_force = {v[0], v[1], v[2]};
+    st.normal = {v[3], v[4], v[5]};
+    st.normal_force = v[6];
+    st.flags = flags & (PairState::kInContact | PairState::kBridge | PairState::kBridgeError);
+    st.bridge_force = v[8];
+    imported_history_[(static_cast<unsigned long long>(a) << 32) |
+                      static_cast<unsigned long long>(b)] = st;
+  }
+  fclose(fp);
+  history_path_.clear();
+  imported_count_ = static_cast<bigint>(imported_history_.size());
+}
+
+void PairPendular::import_history()
+{
+  const tagint *tag = atom->tag;
+  bigint matched = 0;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = list->firstneigh[i][jj] & NEIGHMASK;
+      const auto ti = static_cast<unsigned long long>(tag[i]);
+      const auto tj = static_cast<unsigned long long>(tag[j]);
+      double *h = &fix_history_->firstvalue[i][size_history_ * jj];
+      auto it = imported_history_.find((ti << 32) | tj);
+      bool flip = false;
+      if (it == imported_history_.end()) {
+        it = imported_history_.find((tj << 32) | ti);
+        flip = true;
+      }
+      if (it == imported_history_.end()) continue;
+      for (int k = 0; k < size_history_; ++k) h[k] = 0.0;
+      store_state(h, it->second);
+      if (flip)
+        for (int k = 0; k < 3; ++k) {
+          h[kShear + k] = -h[kShear + k];
+          h[kNormal + k] = -h[kNormal + k];
+        }
+      if (bridge_model_) h[kKeySuction] = -1.0;  // lookup prepared at first use
+      fix_history_->firstflag[i][jj] = 1;
+      if (force->newton_pair || j < atom->nlocal || ti < tj) ++matched;
+    }
+  }
+  imported_history_.clear();
+  bigint total = 0;
+  MPI_Allreduce(&matched, &total, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (total != imported_count_)
+    error->all(FLERR, "pair_style pendular: read_history: " + std::to_string(total) + " of " +
+                          std::to_string(imported_count_) +
+                          " pairs found in the neighbour list (IDs unknown, or spheres too far "
+                          "apart for a bridge)");
 }
 
 /* ---------------------------------------------------------------------- */
@@ -375,9 +463,12 @@ void PairPendular::transfer_history(double *source, double *target)
 void PairPendular::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
-  // The setup evaluation (before a run's first step, at positions already evaluated or
-  // about to be) gives forces but keeps the history as it is, as the granular styles do.
+  // The setup evaluation (before a run's first step) gives the forces of the current history at
+  // the current positions: no spring increment (dt = 0) and nothing stored, so that the first
+  // step goes on from the history as it was (as the granular styles do).
   const bool store = update->setupflag == 0;
+  const double dt = store ? dt_ : 0.0;
+  if (!imported_history_.empty()) import_history();
   const bool wet = bridge_model_ != nullptr;
   if (wet && suction_ivar_ >= 0) update_suction();
   const bool tally = eflag_global != 0;  // pvector is wanted at this step
@@ -449,7 +540,7 @@ void PairPendular::compute(int eflag, int vflag)
           point.status = tables::LookupStatus::kOutOfRange;  // prepared by the kernel
           cell = tables::GapCell{};
         }
-        event = dem::sphere_sphere_wet(xi, xj, vi, vj, wi, wj, ri, rj, law, dt_, *table,
+        event = dem::sphere_sphere_wet(xi, xj, vi, vj, wi, wj, ri, rj, law, dt, *table,
                                        suction_per_radius, gamma, s, point, cell, out);
         if (s.has_bridge() && point.status == tables::LookupStatus::kOk) {
           const double r1 = ri < rj ? ri : rj;
@@ -458,7 +549,7 @@ void PairPendular::compute(int eflag, int vflag)
                               "cutoff (radii or suction outside the range seen at init)");
         }
       } else {
-        dem::sphere_sphere_contact(xi, xj, vi, vj, wi, wj, ri, rj, law, dt_, s, out);
+        dem::sphere_sphere_contact(xi, xj, vi, vj, wi, wj, ri, rj, law, dt, s, out);
       }
       if (store) {
         store_state(h, s);

@@ -6,8 +6,8 @@
 //   pair_style pendular none kn_per_diameter PA stiffness_ratio X friction MU|inf   (dry)
 //   pair_coeff * *
 //
-// docs/lammps.md is the command reference. This header includes LAMMPS headers only: the
-// project's fmt never reaches it (LAMMPS bundles its own).
+// docs/lammps.md is the command reference. Besides LAMMPS headers this header includes only
+// dem/model.hpp (no fmt): the project's fmt never reaches it (LAMMPS bundles its own).
 
 #ifdef PAIR_CLASS
 // clang-format off
@@ -20,6 +20,9 @@ PairStyle(pendular,PairPendular);
 
 #include <memory>
 #include <string>
+#include <unordered_map>
+
+#include "dem/model.hpp"
 
 #include "pair.h"
 
@@ -65,6 +68,8 @@ class PairPendular : public Pair {
   void allocate();
   void parse_error(const std::string &message);
   void update_suction();
+  void read_history_file();
+  void import_history();
 
   // Contact law.
   double kn_per_diameter_ = 0.0;  // k_n / D̄ (Pa)
@@ -85,6 +90,10 @@ class PairPendular : public Pair {
   int model_epoch_ = 0;       // bumped when the interpolator is rebuilt (cached lookups expire)
   int size_history_ = 9;        // doubles of history per pair
   int history_size_made_ = 0;  // size_history of the FixNeighHistory made
+
+  std::string history_path_;  // read_history FILE, until read
+  std::unordered_map<unsigned long long, dem::PairState> imported_history_;  // (ID_I, ID_J)
+  bigint imported_count_ = 0;
 
   double dt_ = 0.0;
   class FixDummy *fix_dummy_ = nullptr;

@@ -107,3 +107,15 @@ if(PENDULAR_MPIEXEC)
   set_tests_properties(lammps.decomposition_1_2_4_ranks PROPERTIES FIXTURES_REQUIRED lammps_table
     ENVIRONMENT "${lammps_env}" PROCESSORS 2)
 endif()
+
+# The same packing as dem: its wet fixture exported, per-pair forces and stresses at step 0,
+# then 1,000 steps (dem's fixture comes from tests/dem: dem.prepare_wet_packing).
+if(TARGET dem_to_lammps AND TARGET bridgegen_core AND PENDULAR_MPIEXEC)
+  add_test(NAME lammps.same_packing_as_dem
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dem_packing_test.sh $<TARGET_FILE:dem_to_lammps>
+      $<TARGET_FILE:lmp_pendular> ${PENDULAR_MPIEXEC} ${PROJECT_BINARY_DIR}/tests/dem
+      ${PROJECT_SOURCE_DIR}/tests/dem/small_wet.toml
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(lammps.same_packing_as_dem PROPERTIES FIXTURES_REQUIRED dem_wet_packing
+    ENVIRONMENT "${lammps_env}" PROCESSORS 2)
+endif()
