@@ -66,6 +66,13 @@ void write_stresses(std::FILE* f, const dem::Simulation& sim) {
   fmt::print(f, "sigma_cap {}\n", sym(dem::capillary_force_stress(sim)));
   fmt::print(f, "sigma_cont {}\n", sym(sphere_contact_stress(sim)));
   fmt::print(f, "sigma_cont_walls {}\n", sym(m.contact_stress));
+  if (sim.capillary_on()) {
+    std::vector<dem::BridgeSample> bridges = dem::collect_bridges(sim);
+    dem::evaluate_with_table(*sim.capillarity().table, bridges);
+    const dem::CapillaryMeasurement c = dem::measure_capillary(sim, m, bridges);
+    fmt::print(f, "sigma_cap_mu {}\n", sym(c.cap_stress));
+    fmt::print(f, "liquid_volume {:.17g}\n", c.water_volume);
+  }
 }
 
 int run(int argc, char** argv) {

@@ -23,6 +23,8 @@ def read_reference(path):
         v = line.split()
         if v[0].startswith("sigma"):
             stress[v[0]] = [float(x) for x in v[1:]]
+        elif v[0] == "liquid_volume":
+            stress[v[0]] = [float(v[1])]
         elif v[0] == "bridges":
             other = dict(zip(v[0::2], (int(x) for x in v[1::2])))
         elif len(v) == 5:
@@ -84,9 +86,12 @@ if worst > 1e-12 or extra:
 
 rows = thermo(log)
 t0, tn = rows[0], rows[steps]
-for name, col in (("sigma_cap", 0), ("sigma_cont", 6)):
-    e0 = rel_sym(t0[col:col + 6], ref0[name])
-    en = rel_sym(tn[col:col + 6], ref_end[name])
+# thermo columns: c_p[1-12] (stresses), c_p[13] bridges, c_p[14] contacts, c_p[17] liquid
+# volume, c_p[18-23] sigma^cap from the mu tensors (Eq. 4).
+for name, col, n in (("sigma_cap", 0, 6), ("sigma_cont", 6, 6), ("liquid_volume", 14, 1),
+                     ("sigma_cap_mu", 15, 6)):
+    e0 = rel_sym(t0[col:col + n], ref0[name])
+    en = rel_sym(tn[col:col + n], ref_end[name])
     print(f"{name}: step 0 rel. diff {e0:.3g}; step {steps} rel. diff {en:.3g}")
     if e0 > 1e-12:
         fail(f"{name} at step 0")
