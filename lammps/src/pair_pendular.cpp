@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <exception>
 #include <limits>
@@ -63,7 +65,8 @@ static_assert(sizeof(tables::PairPoint) % sizeof(double) == 0);
 static_assert(sizeof(PairState) == 9 * sizeof(double));
 
 // PairState offsets (dem/model.hpp): shear_force 0-2, normal 3-5, normal_force 6, flags 7.
-constexpr int kShear = 0, kNormal = 3;
+constexpr int kShear = 0, kNormal = 3, kFlags = 7;
+static_assert(offsetof(PairState, flags) == kFlags * sizeof(double));
 
 Vec3 vec(const double *a) { return {a[0], a[1], a[2]}; }
 
@@ -516,24 +519,29 @@ void PairPendular::compute(int eflag, int vflag)
       const double rj = radius[j];
       const double rsum = ri + rj;
       const double dist2 = dem::norm2(d);
-      PairState s;
-      load_state(h, s);
-      const bool bridged = s.flags & PairState::kBridge;
+      // Most listed pairs are apart without a bridge: only the flags are read for them.
+      std::uint64_t flags;
+      std::memcpy(&flags, h + kFlags, sizeof flags);
+      const bool bridged = flags & PairState::kBridge;
       // Apart and without a bridge: nothing acts (dem's separate(), without a call).
       if (wet ? (!bridged && dist2 > rsum * rsum) : dist2 >= rsum * rsum) {
-        if (store && s.flags) {
+        if (store && flags) {
           for (int k = 0; k < kStateSize; ++k) h[k] = 0.0;
           touch[jj] = 0;
         }
         continue;
       }
+      PairState s;
+      load_state(h, s);
       const Vec3 vi = vec(v[i]), vj = vec(v[j]), wi = vec(omega[i]), wj = vec(omega[j]);
       dem::PairForce out;
       unsigned event = 0;
       tables::PairPoint point;
       tables::GapCell cell;
+      bool cached = false;
       if (wet) {
-        if (bridged && h[kKeySuction] == suction_ && h[kKeyEpoch] == epoch) {
+        cached = bridged && h[kKeySuction] == suction_ && h[kKeyEpoch] == epoch;
+        if (cached) {
           std::memcpy(static_cast<void *>(&point), h + kPoint, sizeof point);
           std::memcpy(static_cast<void *>(&cell), h + kCell, sizeof cell);
         } else {
@@ -553,11 +561,21 @@ void PairPendular::compute(int eflag, int vflag)
       }
       if (store) {
         store_state(h, s);
-        if (wet) {
-          h[kKeySuction] = suction_;
-          h[kKeyEpoch] = epoch;
-          std::memcpy(h + kPoint, &point, sizeof point);
-          std::memcpy(h + kCell, &cell, sizeof cell);
+        // The lookup cache is written back only when it changed: a new point, or a cell
+        // refitted on another w interval (a bridge crosses one every 10^2-10^4 steps).
+        if (wet && s.has_bridge()) {
+          if (!cached) {
+            h[kKeySuction] = suction_;
+            h[kKeyEpoch] = epoch;
+            std::memcpy(h + kPoint, &point, sizeof point);
+            std::memcpy(h + kCell, &cell, sizeof cell);
+          } else {
+            std::int32_t interval;
+            std::memcpy(&interval,
+                        reinterpret_cast<const char *>(h + kCell) + offsetof(tables::GapCell, interval),
+                        sizeof interval);
+            if (interval != cell.interval) std::memcpy(h + kCell, &cell, sizeof cell);
+          }
         }
         touch[jj] = s.flags != 0;
       }
