@@ -1,8 +1,14 @@
 # Tests of lammps/: in-process LAMMPS (gtest, serial and mpirun -np 2) and lmp_pendular runs of
 # input scripts (bad input). The bridge table is generated once per CTest run by bridgegen.
+if(NOT TARGET bridgegen_core)
+  message(STATUS "tests/lammps: skipped (they need bridgegen for their table and exact solves)")
+  return()
+endif()
 find_program(PENDULAR_MPIEXEC NAMES mpirun mpiexec)
 set(PENDULAR_MPI_FLAGS --oversubscribe)
-set(lammps_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
+# LeakSanitizer off under PENDULAR_SANITIZE: MPI and LAMMPS keep allocations to the end.
+set(lammps_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+  OMPI_MCA_rmaps_base_oversubscribe=1 ASAN_OPTIONS=detect_leaks=0)
 
 set(table ${CMAKE_CURRENT_BINARY_DIR}/two_spheres.h5)
 # theta 10 and 20 deg, r to 1.6, s in [50, 400]; 120 gap nodes, so that the engine's cached
@@ -119,3 +125,10 @@ if(TARGET dem_to_lammps AND TARGET bridgegen_core AND PENDULAR_MPIEXEC)
   set_tests_properties(lammps.same_packing_as_dem PROPERTIES FIXTURES_REQUIRED dem_wet_packing
     ENVIRONMENT "${lammps_env}" PROCESSORS 2)
 endif()
+
+# The two-spheres example runs to rupture at the table's d_rupt (0.01092 for r = 1.2, s = 137).
+add_test(NAME lammps.example_two_spheres
+  COMMAND sh -c "$<TARGET_FILE:lmp_pendular> -in ${PROJECT_SOURCE_DIR}/lammps/examples/two_spheres.in -var table ${table} -log none > example_two_spheres.out 2>&1; rc=$?; tail -3 example_two_spheres.out; test $rc -eq 0 && grep -q 'bridge ruptured at d = 0.0109' example_two_spheres.out"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(lammps.example_two_spheres PROPERTIES FIXTURES_REQUIRED lammps_table
+  ENVIRONMENT "${lammps_env}")
