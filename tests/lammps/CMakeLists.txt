@@ -53,6 +53,7 @@ set(bad_cases
   "suction_outside_table|(r, s) outside the table||pendular ${table} theta 10 suction 1e6 surface_tension 0.073 ${law}"
   "negative_suction|suction = -5 Pa is negative||pendular ${table} theta 10 suction -5 surface_tension 0.073 ${law}"
   "negative_suction_variable|suction v_u = -1 Pa is negative|variable u equal -1|pendular ${table} theta 10 suction v_u surface_tension 0.073 ${law}"
+  "suction_variable_outside_table|puts (r, s) outside the table|variable u equal 3e4|pendular ${table} theta 10 suction v_u surface_tension 0.073 ${law}"
   "missing_suction_variable|suction variable v_nope does not exist||pendular ${table} theta 10 suction v_nope surface_tension 0.073 ${law}"
   "missing_keyword_friction|missing keyword friction||pendular ${table} ${wet} kn_per_diameter 1e7 stiffness_ratio 0.5"
   "missing_keyword_theta|missing keyword theta||pendular ${table} suction 1e4 surface_tension 0.073 ${law}"

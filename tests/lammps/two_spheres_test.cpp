@@ -40,7 +40,8 @@ std::string fmt_double(double v) {
 }
 
 // Two static spheres (no integrator: positions are set by the test), sphere 2 on the x axis.
-void setup(Session& s, const std::string& friction = "0.5", double x2 = kR1 + kR2) {
+void setup(Session& s, const std::string& friction = "0.5", double x2 = kR1 + kR2,
+           const std::string& suction = fmt_double(kSuction)) {
   s.cmd("units si");
   s.cmd("atom_style sphere");
   s.cmd("atom_modify map array");
@@ -52,7 +53,7 @@ void setup(Session& s, const std::string& friction = "0.5", double x2 = kR1 + kR
   s.cmd("create_atoms 1 single " + fmt_double(x2) + " 0 0");
   s.cmd("set atom 1 diameter " + fmt_double(2 * kR1) + " density 2500");
   s.cmd("set atom 2 diameter " + fmt_double(2 * kR2) + " density 2500");
-  s.cmd("pair_style pendular " + table_path() + " theta 10 suction " + fmt_double(kSuction) +
+  s.cmd("pair_style pendular " + table_path() + " theta 10 suction " + suction +
         " surface_tension 0.073 kn_per_diameter 1e7 stiffness_ratio 0.5 friction " + friction);
   s.cmd("pair_coeff * *");
   s.cmd("neighbor 1e-5 bin");
@@ -169,6 +170,29 @@ TEST(TwoSpheres, NoBridgeBeforeFirstContact) {
   s.cmd("run 1");
   EXPECT_EQ(s.extra(Extra::kBridges), 0.0);
   EXPECT_EQ(s.force(1)[0], 0.0);
+}
+
+// A suction variable: each step's u_c is the variable's value, and a bridge's cached lookup is
+// re-prepared when it changes (the force is the table's at the new s, to round-off).
+TEST(TwoSpheres, SuctionVariableSetsEachStepsSuction) {
+  Session s;
+  s.cmd("variable u equal 1e4");
+  setup(s, "0.5", kR1 + kR2, "v_u");
+  const Table t;
+  step_at(s, kR1 + kR2 - 0.001 * kR1);  // contact: the bridge forms
+  for (double u : {1e4, 1.3e4, 6e3, 1.3e4}) {
+    s.cmd("variable u equal " + fmt_double(u));
+    const double dist = kR1 + kR2 + 0.003 * kR1;
+    step_at(s, dist);
+    const double d = (s.position(2)[0] - (kR1 + kR2)) / kR1;
+    const tables::PairPoint point = t.interp.prepare(t.ratio, u / kGamma * kR1);
+    tables::GapCell cell;
+    double f = 0.0;
+    ASSERT_EQ(t.interp.force(point, cell, d, f), tables::LookupStatus::kOk) << u;
+    EXPECT_NEAR(s.force(1)[0], f * kGamma * kR1, 1e-13 * f * kGamma * kR1) << "u_c = " << u;
+  }
+  EXPECT_EQ(s.extra(Extra::kBridges), 1.0);
+  EXPECT_EQ(s.extra(Extra::kCreated), 1.0);
 }
 
 // The tangential spring: sphere 2 given a velocity +y (positions held: no integrator) loads the
