@@ -9,7 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-matplotlib
   # lammps/ (optional module): Debian's LAMMPS, MPI, and dpkg-dev to unpack its source package
-  lammps liblammps-dev openmpi-bin libopenmpi-dev dpkg-dev xz-utils
+  lammps liblammps-dev python3-lammps openmpi-bin libopenmpi-dev dpkg-dev xz-utils
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -8,7 +8,9 @@ find_program(PENDULAR_MPIEXEC NAMES mpirun mpiexec)
 set(PENDULAR_MPI_FLAGS --oversubscribe)
 # LeakSanitizer off under PENDULAR_SANITIZE: MPI and LAMMPS keep allocations to the end.
 set(lammps_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-  OMPI_MCA_rmaps_base_oversubscribe=1 ASAN_OPTIONS=detect_leaks=0)
+  OMPI_MCA_rmaps_base_oversubscribe=1 ASAN_OPTIONS=detect_leaks=0
+  # A serial run does not start an OpenMPI daemon (0.6 s less per lmp_pendular start).
+  OMPI_MCA_ess_singleton_isolated=1)
 
 set(table ${CMAKE_CURRENT_BINARY_DIR}/two_spheres.h5)
 # theta 10 and 20 deg, r to 1.6, s in [50, 400]; 120 gap nodes, so that the engine's cached
@@ -133,3 +135,17 @@ add_test(NAME lammps.example_two_spheres
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(lammps.example_two_spheres PROPERTIES FIXTURES_REQUIRED lammps_table
   ENVIRONMENT "${lammps_env}")
+
+# Registration from Python (Debian's python3-lammps, for the system Python that has it).
+find_program(PENDULAR_LAMMPS_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(PENDULAR_LAMMPS_PYTHON)
+  execute_process(COMMAND ${PENDULAR_LAMMPS_PYTHON} -c "import lammps"
+    RESULT_VARIABLE _no_python_lammps OUTPUT_QUIET ERROR_QUIET)
+  if(_no_python_lammps EQUAL 0)
+    add_test(NAME lammps.python_register
+      COMMAND ${PENDULAR_LAMMPS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python_register_test.py
+        $<TARGET_FILE:pendular_lammps> ${table})
+    set_tests_properties(lammps.python_register PROPERTIES FIXTURES_REQUIRED lammps_table
+      ENVIRONMENT "${lammps_env}")
+  endif()
+endif()

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # 1, 2 and 4 ranks (oversubscribed; 2 also with newton off) run the wet lattice example 1,000
 # steps: same bridge counts (created, ruptured, now), positions and velocities equal to
-# round-off, atoms migrating across the ranks' boundary. usage: decomposition_test.sh LMP_PENDULAR MPIRUN EXAMPLES_DIR TABLE
+# round-off, atoms migrating across the ranks' boundary.
+# usage: decomposition_test.sh LMP_PENDULAR MPIRUN EXAMPLES_DIR TABLE
 set -eu
 lmp=$1 mpirun=$2 examples=$3 table=$4
 "$lmp" -in "$examples/make_lattice.in" -var data lattice.data -log none > make_lattice.out
