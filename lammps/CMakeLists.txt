@@ -43,6 +43,10 @@ set_target_properties(pendular_lammps_bridges tables PROPERTIES POSITION_INDEPEN
 # The pair style: LAMMPS headers (and only LAMMPS's bundled fmt) first on the include path; dem's
 # inline contact and bridge kernels (header only: no dem library is linked) with dem's flags.
 add_library(pendular_lammps SHARED src/pair_pendular.cpp src/register.cpp)
+# `plugin load` entry point, where the headers have the plugin API (LAMMPS's PLUGIN package).
+if(EXISTS ${PENDULAR_LAMMPS_SOURCE}/lammpsplugin.h AND EXISTS ${PENDULAR_LAMMPS_SOURCE}/version.h)
+  target_sources(pendular_lammps PRIVATE src/plugin.cpp)
+endif()
 target_include_directories(pendular_lammps PUBLIC src ${PROJECT_SOURCE_DIR}/dem/include)
 target_link_libraries(pendular_lammps PUBLIC pendular_lammps_headers LAMMPS::lammps MPI::MPI_CXX
   PRIVATE pendular_lammps_bridges tables pendular_options)

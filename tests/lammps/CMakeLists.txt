@@ -8,9 +8,7 @@ find_program(PENDULAR_MPIEXEC NAMES mpirun mpiexec)
 set(PENDULAR_MPI_FLAGS --oversubscribe)
 # LeakSanitizer off under PENDULAR_SANITIZE: MPI and LAMMPS keep allocations to the end.
 set(lammps_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-  OMPI_MCA_rmaps_base_oversubscribe=1 ASAN_OPTIONS=detect_leaks=0
-  # A serial run does not start an OpenMPI daemon (0.6 s less per lmp_pendular start).
-  OMPI_MCA_ess_singleton_isolated=1)
+  OMPI_MCA_rmaps_base_oversubscribe=1 ASAN_OPTIONS=detect_leaks=0)
 
 set(table ${CMAKE_CURRENT_BINARY_DIR}/two_spheres.h5)
 # theta 10 and 20 deg, r to 1.6, s in [50, 400]; 120 gap nodes, so that the engine's cached
