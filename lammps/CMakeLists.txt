@@ -4,21 +4,7 @@
 # (scripts/install-deps.sh unpacks them under /var/cache/pendular/lammps-source/VERSION/src), or
 # from a user's own LAMMPS tree (PENDULAR_LAMMPS_SOURCE).
 
-# The header directory: the user's, else Debian's source package of the installed version.
-if(NOT PENDULAR_LAMMPS_SOURCE)
-  execute_process(COMMAND dpkg-query -W -f=\${source:Version} lammps
-    OUTPUT_VARIABLE _lammps_deb_version ERROR_QUIET OUTPUT_STRIP_TRAILING_WHITESPACE)
-  set(_lammps_candidates)
-  if(_lammps_deb_version)
-    list(APPEND _lammps_candidates /var/cache/pendular/lammps-source/${_lammps_deb_version}/src)
-  endif()
-  foreach(dir IN LISTS _lammps_candidates)
-    if(EXISTS ${dir}/neigh_request.h)
-      set(PENDULAR_LAMMPS_SOURCE ${dir})
-      break()
-    endif()
-  endforeach()
-endif()
+# The header directory (PENDULAR_LAMMPS_SOURCE) is found by the top-level CMakeLists.txt.
 foreach(header neigh_request.h fix_neigh_history.h fix_dummy.h fmt/format.h)
   if(NOT EXISTS ${PENDULAR_LAMMPS_SOURCE}/${header})
     message(FATAL_ERROR "lammps/: no ${header} in PENDULAR_LAMMPS_SOURCE='${PENDULAR_LAMMPS_SOURCE}'. "
