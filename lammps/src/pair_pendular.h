@@ -2,7 +2,7 @@
 // table-driven capillary bridges in one style, with per-pair history kept by FixNeighHistory.
 //
 //   pair_style pendular TABLE.h5 theta DEG suction PA|v_name surface_tension N/m &
-//              kn_per_diameter PA stiffness_ratio X friction MU|inf
+//              kn_per_diameter PA stiffness_ratio X friction MU|inf [read_history FILE]
 //   pair_style pendular none kn_per_diameter PA stiffness_ratio X friction MU|inf   (dry)
 //   pair_coeff * *
 //
