@@ -94,6 +94,7 @@ PairPendular::PairPendular(LAMMPS *ptr) : Pair(ptr)
   centroidstressflag = CENTROID_NOTAVAIL;
   finitecutflag = 1;
   nondefault_history_transfer = 1;  // the shear force and normal flip, the rest is copied
+  restartinfo = 0;  // restart files do not hold the style: it is given again after read_restart
   single_extra = 6;
   svector = new double[single_extra];
   nextra = kExtraCount;
