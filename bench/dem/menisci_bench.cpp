@@ -47,9 +47,9 @@ void BM_MenisciOverlaps(benchmark::State& state) {
   state.counters["bridges"] = static_cast<double>(bridges.size());
   state.counters["overlap_pairs"] = static_cast<double>(pairs);
   // Shown as time per bridge (e.g. "20n" = 20 ns).
-  state.counters["per_bridge"] =
-      benchmark::Counter(static_cast<double>(bridges.size()),
-                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_bridge"] = benchmark::Counter(
+      static_cast<double>(bridges.size()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_MenisciOverlaps)->Arg(1000)->Arg(20000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 

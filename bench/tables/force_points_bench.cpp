@@ -40,7 +40,8 @@ int main(int argc, char** argv) {
     for (int k = 0; k < std::stoi(argv[4]); ++k) {
       const auto t0 = std::chrono::steady_clock::now();
       table.force(static_cast<int>(n), r.data(), s.data(), d.data(), f.data(), st.data());
-      const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double dt =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       best = std::min(best, dt);
       checksum += f[n / 2];
     }

@@ -94,8 +94,9 @@ std::vector<Sample> draw_samples(const TableBenchArgs& args, BridgeSolver& solve
     const Rupture fold = solver.rupture(params);
     if (fold.status != Status::kOk) continue;
     for (int k = 0; k < 10 && static_cast<long>(samples.size()) < args.points; ++k) {
-      const Subset subset = k < 6 ? Subset::kUniform : k < 8 ? Subset::kNearContact
-                                                             : Subset::kNearRupture;
+      const Subset subset = k < 6   ? Subset::kUniform
+                            : k < 8 ? Subset::kNearContact
+                                    : Subset::kNearRupture;
       double gap = 0;
       switch (subset) {
         case Subset::kUniform: {
@@ -106,8 +107,12 @@ std::vector<Sample> draw_samples(const TableBenchArgs& args, BridgeSolver& solve
           gap = floor + unit(rng) * (0.999 * fold.gap - floor);
           break;
         }
-        case Subset::kNearContact: gap = (unit(rng) - 0.5) * 0.02 * fold.gap; break;
-        case Subset::kNearRupture: gap = fold.gap * (0.99 + 0.009 * unit(rng)); break;
+        case Subset::kNearContact:
+          gap = (unit(rng) - 0.5) * 0.02 * fold.gap;
+          break;
+        case Subset::kNearRupture:
+          gap = fold.gap * (0.99 + 0.009 * unit(rng));
+          break;
       }
       samples.push_back({{params, gap}, subset, gap / fold.gap});
     }
@@ -246,11 +251,12 @@ void run_table_bench(const TableBenchArgs& args) {
     }
   }
   BridgeSolver solver;
-  fmt::print("# table-bench: theta = {} deg, {} points (60% uniform in d in [deepest tabulated "
-             "overlap, 0.999 d_rupt], 20% |d| < 0.01 d_rupt, 20% d in [0.99, 0.999] d_rupt),\n"
-             "# r log-uniform in [1, {}], s log-uniform in [{}, {}]; errors relative to direct "
-             "solves (rel_tol 1e-12)\n",
-             args.theta_deg, args.points, args.ratio_max, args.suction_min, args.suction_max);
+  fmt::print(
+      "# table-bench: theta = {} deg, {} points (60% uniform in d in [deepest tabulated "
+      "overlap, 0.999 d_rupt], 20% |d| < 0.01 d_rupt, 20% d in [0.99, 0.999] d_rupt),\n"
+      "# r log-uniform in [1, {}], s log-uniform in [{}, {}]; errors relative to direct "
+      "solves (rel_tol 1e-12)\n",
+      args.theta_deg, args.points, args.ratio_max, args.suction_min, args.suction_max);
   const std::vector<Sample> samples = draw_samples(args, solver);
   std::vector<BatchPoint> points;
   points.reserve(samples.size());
@@ -259,8 +265,7 @@ void run_table_bench(const TableBenchArgs& args) {
   std::vector<MethodRow> rows;
   const auto solve_start = Clock::now();
   const std::vector<BridgeResult> exact = solve_batch(points, SolverOptions{}, threads);
-  const double solve_seconds =
-      std::chrono::duration<double>(Clock::now() - solve_start).count();
+  const double solve_seconds = std::chrono::duration<double>(Clock::now() - solve_start).count();
   long exact_ok = 0;
   for (const BridgeResult& r : exact) exact_ok += r.status == Status::kOk;
   {
@@ -400,8 +405,8 @@ void run_table_bench(const TableBenchArgs& args) {
     tables::TableSet set = generate_tables(options);
     MethodRow row;
     row.generation_s = std::chrono::duration<double>(Clock::now() - start).count();
-    const std::filesystem::path dir =
-        args.keep.empty() ? std::filesystem::temp_directory_path() : std::filesystem::path(args.keep);
+    const std::filesystem::path dir = args.keep.empty() ? std::filesystem::temp_directory_path()
+                                                        : std::filesystem::path(args.keep);
     const std::filesystem::path file = dir / fmt::format("table-bench-{}.h5", preset);
     tables::write_table_file(file, set);
     row.size_mb = static_cast<double>(std::filesystem::file_size(file)) / 1e6;
@@ -409,9 +414,10 @@ void run_table_bench(const TableBenchArgs& args) {
     bench_table(set.tables().front(), fmt::format("table {}", preset), row);
   }
 
-  fmt::print("# exact solutions: {} of {} points have a bridge; direct solves took {:.1f} s on "
-             "{} threads\n",
-             exact_ok, points.size(), solve_seconds, threads);
+  fmt::print(
+      "# exact solutions: {} of {} points have a bridge; direct solves took {:.1f} s on "
+      "{} threads\n",
+      exact_ok, points.size(), solve_seconds, threads);
   fmt::print("{:<30} {:>8} {:>7} | {:>9} {:>9} {:>9} {:>9} | ", "method", "size_MB", "gen_s",
              "ns_F_rnd", "ns_all_rnd", "ns_F_coh", "ns_all_coh");
   fmt::print("{:>8} {:>8} {:>8} | {:>8} {:>8} {:>8} | {:>8} {:>8} | {:>8}\n", "F_max", "F_p99",
@@ -422,12 +428,12 @@ void run_table_bench(const TableBenchArgs& args) {
     auto num = [](double v, const char* f) {
       return std::isfinite(v) ? fmt::format(fmt::runtime(f), v) : std::string("-");
     };
-    fmt::print("{:<30} {:>8} {:>7} | {:>9} {:>9} {:>9} {:>9} | ", r.method, num(r.size_mb, "{:.2f}"),
-               num(r.generation_s, "{:.1f}"), num(r.ns_force_random, "{:.1f}"),
-               num(r.ns_all_random, "{:.1f}"), num(r.ns_force_coherent, "{:.1f}"),
-               num(r.ns_all_coherent, "{:.1f}"));
-    fmt::print("{:>8.1e} {:>8.1e} {:>8.1e} | {:>8} {:>8} {:>8} | {:>8.1e} {:>8.1e} | {:>8}",
-               u.max, u.p99, u.rms, uv.count ? fmt::format("{:.1e}", uv.max) : "-",
+    fmt::print("{:<30} {:>8} {:>7} | {:>9} {:>9} {:>9} {:>9} | ", r.method,
+               num(r.size_mb, "{:.2f}"), num(r.generation_s, "{:.1f}"),
+               num(r.ns_force_random, "{:.1f}"), num(r.ns_all_random, "{:.1f}"),
+               num(r.ns_force_coherent, "{:.1f}"), num(r.ns_all_coherent, "{:.1f}"));
+    fmt::print("{:>8.1e} {:>8.1e} {:>8.1e} | {:>8} {:>8} {:>8} | {:>8.1e} {:>8.1e} | {:>8}", u.max,
+               u.p99, u.rms, uv.count ? fmt::format("{:.1e}", uv.max) : "-",
                uv.count ? fmt::format("{:.1e}", uv.p99) : "-",
                uv.count ? fmt::format("{:.1e}", uv.rms) : "-", r.force[1].max, r.force[2].max,
                num(r.rupture_error, "{:.1e}"));
@@ -435,9 +441,10 @@ void run_table_bench(const TableBenchArgs& args) {
     for (int k = 0; k < 3; ++k) missing += r.force[k].missing;
     fmt::print("{}\n", missing ? fmt::format("  ({} points without a value)", missing) : "");
   }
-  fmt::print("# F/V: force/volume relative error on the uniform subset; Fc/Fr: max force error "
-             "near contact / near rupture;\n# ns per lookup on one core; 'direct solve' ns is "
-             "per solve.\n");
+  fmt::print(
+      "# F/V: force/volume relative error on the uniform subset; Fc/Fr: max force error "
+      "near contact / near rupture;\n# ns per lookup on one core; 'direct solve' ns is "
+      "per solve.\n");
 
   if (!args.csv.empty()) {
     OutputFile output(args.csv, "--csv");

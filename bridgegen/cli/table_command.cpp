@@ -13,8 +13,8 @@
 #include <numbers>
 #include <optional>
 
-#include "bridgegen/table_generator.hpp"
 #include "bridgegen/progress_bar.hpp"
+#include "bridgegen/table_generator.hpp"
 #include "commands.hpp"
 #include "io.hpp"
 #include "options.hpp"
@@ -106,10 +106,10 @@ ResultRecord lookup_record(const tables::TableSet& set, const InputRow& row,
   }
   if (status == tables::LookupStatus::kOutOfRange) {
     const tables::SceneRange range = cache[index]->range();
-    record.reason = fmt::format("(ratio, suction) outside the table: ratio in [{}, {}], suction "
-                                "in [{}, {}]",
-                                range.ratio_min, range.ratio_max, range.suction_min,
-                                range.suction_max);
+    record.reason = fmt::format(
+        "(ratio, suction) outside the table: ratio in [{}, {}], suction "
+        "in [{}, {}]",
+        range.ratio_min, range.ratio_max, range.suction_min, range.suction_max);
   } else if (status == tables::LookupStatus::kGapBelowRange) {
     record.reason = "gap below the deepest overlap the table holds at this (ratio, suction)";
   } else if (status == tables::LookupStatus::kFailedNode) {
@@ -176,15 +176,17 @@ void run_info(const std::string& path) {
       check.datasets_verified, check.nodes_self_checked, check.identity_max,
       check.contact_force_max);
   for (const std::string& note : check.notes) fmt::print("note: {}\n", note);
-  for (const auto& [key, value] : set.attributes) fmt::print("  {}: {}\n", key, attribute_text(value));
+  for (const auto& [key, value] : set.attributes)
+    fmt::print("  {}: {}\n", key, attribute_text(value));
   for (const tables::BridgeTable& table : set.tables()) {
     fmt::print("table theta = {} deg\n", format_double(table.theta() * 180.0 / pi));
     fmt::print("  ratio:   {}\n", table.ratio_axis().describe());
     fmt::print("  suction: {}\n", table.suction_axis().describe());
-    fmt::print("  w:       {} (gap d = d_rupt - w^2 span, span = gap_span(d_rupt, gap_min = {}, "
-               "overlap_factor = {}))\n",
-               table.w_axis().describe(), format_double(table.gap_min()),
-               format_double(table.overlap_factor()));
+    fmt::print(
+        "  w:       {} (gap d = d_rupt - w^2 span, span = gap_span(d_rupt, gap_min = {}, "
+        "overlap_factor = {}))\n",
+        table.w_axis().describe(), format_double(table.gap_min()),
+        format_double(table.overlap_factor()));
     fmt::print("  nodes: {}, not ok: {}\n", table.node_count(), table.failed_node_count());
     const auto rupture = table.rupture_surface();
     double lo = std::numeric_limits<double>::infinity(),
@@ -213,8 +215,9 @@ void register_table_commands(CLI::App& app) {
   {
     auto args = std::make_shared<TableArgs>();
     CLI::App* command = app.add_subcommand(
-        "table", "Generate an HDF5 table (one group per contact angle) of exact bridges over "
-                 "(r, s, gap), in parallel");
+        "table",
+        "Generate an HDF5 table (one group per contact angle) of exact bridges over "
+        "(r, s, gap), in parallel");
     command->add_option("--output,-o", args->output, "HDF5 file to write")->required();
     command->add_option("--preset", args->preset, "resolution: coarse, default, fine")
         ->capture_default_str();
@@ -237,8 +240,8 @@ void register_table_commands(CLI::App& app) {
   }
   {
     auto args = std::make_shared<QueryArgs>();
-    CLI::App* command = app.add_subcommand(
-        "query", "Interpolate a table: same inputs and output names as `solve`");
+    CLI::App* command =
+        app.add_subcommand("query", "Interpolate a table: same inputs and output names as `solve`");
     command->add_option("--table", args->table, "HDF5 table file")->required();
     add_point_options(*command, args->row);
     command->add_option("--format", args->format, "output of a single query")

@@ -1,8 +1,7 @@
 #include "bridgegen/batch.hpp"
 
-#include <omp.h>
-
 #include <fmt/core.h>
+#include <omp.h>
 
 #include <cmath>
 #include <exception>

@@ -9,7 +9,8 @@
 namespace bridge {
 
 ProgressBar::ProgressBar(std::string label)
-    : label_(std::move(label)), tty_(isatty(fileno(stderr)) != 0),
+    : label_(std::move(label)),
+      tty_(isatty(fileno(stderr)) != 0),
       start_(std::chrono::steady_clock::now()) {}
 
 void ProgressBar::update(long done, long total) {

@@ -13,7 +13,6 @@
 #include <stdexcept>
 #include <system_error>
 
-
 namespace bridge {
 
 namespace {
@@ -22,8 +21,7 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kDegree = kPi / 180.0;
 
 std::string range_error(const char* name, double value, const char* range) {
-  return fmt::format("{} = {} is outside the allowed range {}", name, value,
-                     range);
+  return fmt::format("{} = {} is outside the allowed range {}", name, value, range);
 }
 
 // Initial guesses of the largest pressure u_c R2/γ per ratio, those of Yade's generator (from
@@ -125,8 +123,8 @@ YadeGrid yade_grid(double ratio, const YadeExportOptions& options, BridgeSolver&
   const Rupture fold = solver.rupture({ratio, theta, 0.0});
   if (fold.status != Status::kOk) {
     throw std::runtime_error(
-        fmt::format("r = {}, theta = {}: no rupture found at zero pressure: {}",
-                    ratio, options.theta_deg, fold.reason));
+        fmt::format("r = {}, theta = {}: no rupture found at zero pressure: {}", ratio,
+                    options.theta_deg, fold.reason));
   }
   grid.rupture_distance = fold.gap / ratio;
   grid.distances.resize(static_cast<std::size_t>(options.distances));
@@ -141,9 +139,9 @@ YadeGrid yade_grid(double ratio, const YadeExportOptions& options, BridgeSolver&
   double pressure = pressure_guess(ratio);
   double angle = contact_filling_angle(solver, ratio, theta, pressure);
   if (angle < 0.0) {
-    throw std::runtime_error(fmt::format(
-        "r = {}, theta = {}: no stable contact bridge at the initial pressure {}",
-        ratio, options.theta_deg, pressure));
+    throw std::runtime_error(
+        fmt::format("r = {}, theta = {}: no stable contact bridge at the initial pressure {}",
+                    ratio, options.theta_deg, pressure));
   }
   while (angle > options.contact_filling_angle) {
     const double next = std::floor(1.2 * pressure);

@@ -10,8 +10,8 @@ namespace {
 // One wetted cap on one sphere: the bridge it belongs to, its axis and half-angle.
 struct Cap {
   std::uint32_t bridge;
-  Vec3 axis;         // unit, from the sphere's centre towards the partner's
-  double half_angle;  // rad, the bridge's filling angle δ on this sphere
+  Vec3 axis;                  // unit, from the sphere's centre towards the partner's
+  double half_angle;          // rad, the bridge's filling angle δ on this sphere
   double cos_half, sin_half;  // cos δ, sin δ: cos(δ_a + δ_b) without a cos per pair
 };
 
@@ -52,8 +52,8 @@ MenisciOverlaps find_menisci_overlaps(std::size_t sphere_count,
         const Cap &ca = caps[a], &cc = caps[c];
         // angle(n_a, n_c) < δ_a + δ_c  <=>  n_a · n_c > cos(δ_a + δ_c), cos decreasing on [0, π].
         const double cos_sum = ca.cos_half * cc.cos_half - ca.sin_half * cc.sin_half;
-        const bool overlap = ca.half_angle + cc.half_angle >= std::numbers::pi ||
-                             dot(ca.axis, cc.axis) > cos_sum;
+        const bool overlap =
+            ca.half_angle + cc.half_angle >= std::numbers::pi || dot(ca.axis, cc.axis) > cos_sum;
         if (!overlap) continue;
         any = true;
         ++out.cap_pairs;

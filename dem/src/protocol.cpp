@@ -329,8 +329,8 @@ void Runner::set_suction(double suction) {
   if (!scene_.capillary.enabled)
     throw std::invalid_argument("set_suction: the scene is dry (it has no [capillary] section)");
   if (!(std::isfinite(suction) && suction >= 0.0 && suction <= kMaxSuction))
-    throw std::invalid_argument(fmt::format(
-        "suction = {:g} is out of range; allowed [0, {:g}] Pa", suction, kMaxSuction));
+    throw std::invalid_argument(
+        fmt::format("suction = {:g} is out of range; allowed [0, {:g}] Pa", suction, kMaxSuction));
   if (wet_.table) {
     // s = u_c R1/γ over the pair sizes of the packing, against the slice the table holds.
     const auto [r_min, r_max] = radius_range(sim_.particles());
@@ -616,9 +616,8 @@ bool Runner::run() {
               m.p_cont, c.p_cont_eq5, c.closure, c.closure_forces, c.identity_residual,
               k.created + k.created_at_start, k.ruptured, k.lost_on_rebuild, k.lookup_errors,
               k.deep_overlaps);
-          const double overlap_fraction =
-              static_cast<double>(c.spheres_with_overlaps) /
-              static_cast<double>(sim_.particles().size());
+          const double overlap_fraction = static_cast<double>(c.spheres_with_overlaps) /
+                                          static_cast<double>(sim_.particles().size());
           fmt::print(
               "[dem] stage {} menisci: {} pairs of overlapping caps, {} bridges in them, {} "
               "spheres ({:.2f} %) carry one\n",

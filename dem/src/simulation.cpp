@@ -160,5 +160,4 @@ std::int64_t Simulation::create_bridges_within_rupture() {
   return created;
 }
 
-
 }  // namespace dem

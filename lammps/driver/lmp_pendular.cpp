@@ -7,10 +7,9 @@
 #include "lammps.h"
 #include "register.h"
 
-int main(int argc, char **argv)
-{
+int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
-  auto *lmp = new LAMMPS_NS::LAMMPS(argc, argv, MPI_COMM_WORLD);
+  auto* lmp = new LAMMPS_NS::LAMMPS(argc, argv, MPI_COMM_WORLD);
   pendular_lammps_register(lmp);
   lmp->input->file();
   delete lmp;

@@ -47,9 +47,9 @@ BridgeFile read_bridge_file(const std::filesystem::path& path, double theta_deg)
   try {
     set = tables::read_table_file(path);
   } catch (const std::exception& e) {
-    throw std::runtime_error(fmt::format(
-        "pair_style pendular: table file '{}' is not a valid bridge table: {}", path.string(),
-        e.what()));
+    throw std::runtime_error(
+        fmt::format("pair_style pendular: table file '{}' is not a valid bridge table: {}",
+                    path.string(), e.what()));
   }
   const tables::BridgeTable* table = set.find(theta_deg * kDegree, 1e-6 * kDegree);
   if (!table) {
@@ -80,11 +80,10 @@ BridgeModel make_bridge_model(const BridgeFile& file, const PackingRange& p) {
   m.range = packing_range(p);
   const tables::BridgeTable& t = *file.table;
   if (!(p.radius_min > 0.0) || !(p.radius_max >= p.radius_min))
-    throw std::runtime_error(fmt::format(
-        "pair_style pendular: the atoms' radii must be positive (found {:g} to {:g} m)",
-        p.radius_min, p.radius_max));
-  if (m.range.ratio_max > t.ratio_axis().max() ||
-      m.range.suction_min < t.suction_axis().min() ||
+    throw std::runtime_error(
+        fmt::format("pair_style pendular: the atoms' radii must be positive (found {:g} to {:g} m)",
+                    p.radius_min, p.radius_max));
+  if (m.range.ratio_max > t.ratio_axis().max() || m.range.suction_min < t.suction_axis().min() ||
       m.range.suction_max > t.suction_axis().max())
     throw std::runtime_error(fmt::format(
         "pair_style pendular: (r, s) outside the table '{}': the packing needs r = R2/R1 in "
@@ -98,9 +97,9 @@ BridgeModel make_bridge_model(const BridgeFile& file, const PackingRange& p) {
   try {
     m.table = std::make_shared<const tables::Interpolator>(t, m.range, tables::FieldMask::all());
   } catch (const std::exception& e) {
-    throw std::runtime_error(fmt::format(
-        "pair_style pendular: (r, s) outside the table '{}' or table unusable: {}",
-        file.path.string(), e.what()));
+    throw std::runtime_error(
+        fmt::format("pair_style pendular: (r, s) outside the table '{}' or table unusable: {}",
+                    file.path.string(), e.what()));
   }
   m.rupture_distance_max = max_rupture_distance(*m.table, p);
   m.cell_fit_error = cell_fit_error(*m.table, m.range);

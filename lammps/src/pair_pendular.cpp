@@ -6,9 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <limits>
@@ -54,8 +54,8 @@ using dem::Vec3;
 // style adds the cache of the bridge's table lookup (its PairPoint and GapCell, valid for the
 // suction and interpolator they were made with: the two keys).
 constexpr int kStateSize = sizeof(PairState) / sizeof(double);  // 9
-constexpr int kKeySuction = kStateSize;                          // u_c of the cached lookup (Pa)
-constexpr int kKeyEpoch = kKeySuction + 1;                       // interpolator generation
+constexpr int kKeySuction = kStateSize;                         // u_c of the cached lookup (Pa)
+constexpr int kKeyEpoch = kKeySuction + 1;                      // interpolator generation
 constexpr int kPoint = kKeyEpoch + 1;
 constexpr int kPointSize = sizeof(tables::PairPoint) / sizeof(double);  // 14
 constexpr int kCell = kPoint + kPointSize;
@@ -68,27 +68,32 @@ static_assert(sizeof(PairState) == 9 * sizeof(double));
 constexpr int kShear = 0, kNormal = 3, kFlags = 7;
 static_assert(offsetof(PairState, flags) == kFlags * sizeof(double));
 
-Vec3 vec(const double *a) { return {a[0], a[1], a[2]}; }
+Vec3 vec(const double* a) {
+  return {a[0], a[1], a[2]};
+}
 
-void load_state(const double *h, PairState &s) { std::memcpy(static_cast<void *>(&s), h, sizeof s); }
-void store_state(double *h, const PairState &s) { std::memcpy(h, &s, sizeof s); }
+void load_state(const double* h, PairState& s) {
+  std::memcpy(static_cast<void*>(&s), h, sizeof s);
+}
+void store_state(double* h, const PairState& s) {
+  std::memcpy(h, &s, sizeof s);
+}
 
 // Strict numbers: the whole text, finite.
-bool parse_number(const char *text, double &value) {
-  char *end = nullptr;
+bool parse_number(const char* text, double& value) {
+  char* end = nullptr;
   value = std::strtod(text, &end);
   return end != text && *end == '\0' && std::isfinite(value);
 }
 
-constexpr const char *kKeywords =
+constexpr const char* kKeywords =
     "theta, suction, surface_tension, kn_per_diameter, stiffness_ratio, friction, read_history";
 
 }  // namespace
 
 /* ---------------------------------------------------------------------- */
 
-PairPendular::PairPendular(LAMMPS *ptr) : Pair(ptr)
-{
+PairPendular::PairPendular(LAMMPS* ptr) : Pair(ptr) {
   single_enable = 1;
   no_virial_fdotr_compute = 1;
   centroidstressflag = CENTROID_NOTAVAIL;
@@ -102,12 +107,11 @@ PairPendular::PairPendular(LAMMPS *ptr) : Pair(ptr)
   for (int k = 0; k < nextra; ++k) pvector[k] = 0.0;
   // Placeholder for the FixNeighHistory created in init_style(), so that it keeps this
   // position in the fix list (as the granular styles do).
-  fix_dummy_ = dynamic_cast<FixDummy *>(
+  fix_dummy_ = dynamic_cast<FixDummy*>(
       modify->add_fix("NEIGH_HISTORY_PENDULAR_DUMMY" + std::to_string(instance_me) + " all DUMMY"));
 }
 
-PairPendular::~PairPendular()
-{
+PairPendular::~PairPendular() {
   if (copymode) return;
   delete[] svector;
   delete[] pvector;
@@ -123,8 +127,7 @@ PairPendular::~PairPendular()
 
 /* ---------------------------------------------------------------------- */
 
-void PairPendular::allocate()
-{
+void PairPendular::allocate() {
   allocated = 1;
   const int n = atom->ntypes;
   memory->create(setflag, n + 1, n + 1, "pair:setflag");
@@ -133,8 +136,7 @@ void PairPendular::allocate()
   memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
 }
 
-void PairPendular::parse_error(const std::string &message)
-{
+void PairPendular::parse_error(const std::string& message) {
   error->all(FLERR, "pair_style pendular: " + message);
 }
 
@@ -142,8 +144,7 @@ void PairPendular::parse_error(const std::string &message)
    pair_style pendular TABLE|none keyword value ...
 ------------------------------------------------------------------------- */
 
-void PairPendular::settings(int narg, char **arg)
-{
+void PairPendular::settings(int narg, char** arg) {
   if (narg < 1)
     parse_error(std::string("missing arguments: expected TABLE.h5 (or none) then ") + kKeywords);
   table_path_ = arg[0];
@@ -155,9 +156,9 @@ void PairPendular::settings(int narg, char **arg)
   for (int k = 1; k < narg; k += 2) {
     const std::string key = arg[k];
     if (k + 1 >= narg) parse_error("keyword '" + key + "' needs a value");
-    const char *value = arg[k + 1];
+    const char* value = arg[k + 1];
     double x = 0.0;
-    auto number = [&](double lo, const char *range) {
+    auto number = [&](double lo, const char* range) {
       if (!parse_number(value, x) || !(x >= lo))
         parse_error(key + " = '" + value + "' is not a number " + range);
       return x;
@@ -201,7 +202,7 @@ void PairPendular::settings(int narg, char **arg)
       parse_error("unknown keyword '" + key + "' (expected " + kKeywords + ")");
     }
   }
-  auto require = [&](bool have, const char *key) {
+  auto require = [&](bool have, const char* key) {
     if (!have) parse_error(std::string("missing keyword ") + key);
   };
   require(have_kn, "kn_per_diameter");
@@ -220,15 +221,14 @@ void PairPendular::settings(int narg, char **arg)
   try {
     bridge_file_ = std::make_unique<pendular::lammps::BridgeFile>(
         pendular::lammps::read_bridge_file(table_path_, theta_deg_));
-  } catch (const std::exception &e) {
+  } catch (const std::exception& e) {
     error->all(FLERR, e.what());
   }
 }
 
 /* ---------------------------------------------------------------------- */
 
-void PairPendular::coeff(int narg, char **arg)
-{
+void PairPendular::coeff(int narg, char** arg) {
   if (narg != 2)
     error->all(FLERR, "pair_coeff for pendular takes only the two types: pair_coeff * *");
   if (!allocated) allocate();
@@ -246,12 +246,12 @@ void PairPendular::coeff(int narg, char **arg)
 
 /* ---------------------------------------------------------------------- */
 
-void PairPendular::init_style()
-{
+void PairPendular::init_style() {
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR, "pair_style pendular requires atom_style sphere (radius, rmass, omega)");
   if (comm->ghost_velocity == 0)
-    error->all(FLERR, "pair_style pendular requires ghost atoms store velocity: comm_modify vel yes");
+    error->all(FLERR,
+               "pair_style pendular requires ghost atoms store velocity: comm_modify vel yes");
   if (strcmp(update->unit_style, "si") != 0)
     error->all(FLERR, "pair_style pendular requires units si (tables are scaled in SI)");
 
@@ -281,12 +281,13 @@ void PairPendular::init_style()
         error->all(FLERR, "pair_style pendular: suction variable v_" + suction_variable_ +
                               " is not equal-style");
       // A schedule may take any suction the table holds for every radius of the packing.
-      const tables::Axis &s = bridge_file_->table->suction_axis();
+      const tables::Axis& s = bridge_file_->table->suction_axis();
       p.suction_min = s.min() * surface_tension_ / radius_min_ * (1.0 + 1e-8);
       p.suction_max = s.max() * surface_tension_ / radius_max_ * (1.0 - 1e-8);
       if (!(p.suction_min <= p.suction_max))
-        error->all(FLERR, "pair_style pendular: (r, s) outside the table: its s range cannot "
-                          "hold one suction for every radius of the packing");
+        error->all(FLERR,
+                   "pair_style pendular: (r, s) outside the table: its s range cannot "
+                   "hold one suction for every radius of the packing");
     } else {
       p.suction_min = p.suction_max = suction_;
     }
@@ -294,7 +295,7 @@ void PairPendular::init_style()
       auto model = std::make_unique<pendular::lammps::BridgeModel>(
           pendular::lammps::make_bridge_model(*bridge_file_, p));
       bridge_model_ = std::move(model);
-    } catch (const std::exception &e) {
+    } catch (const std::exception& e) {
       error->all(FLERR, e.what());
     }
     suction_min_ = p.suction_min;
@@ -324,18 +325,19 @@ void PairPendular::init_style()
   if (fix_history_ == nullptr) {
     const std::string cmd = "NEIGH_HISTORY_PENDULAR" + std::to_string(instance_me) +
                             " all NEIGH_HISTORY " + std::to_string(size_history_);
-    fix_history_ = dynamic_cast<FixNeighHistory *>(modify->replace_fix(
-        "NEIGH_HISTORY_PENDULAR_DUMMY" + std::to_string(instance_me), cmd, 1));
+    fix_history_ = dynamic_cast<FixNeighHistory*>(
+        modify->replace_fix("NEIGH_HISTORY_PENDULAR_DUMMY" + std::to_string(instance_me), cmd, 1));
     fix_history_->pair = this;
     history_size_made_ = size_history_;
   } else if (history_size_made_ != size_history_) {
-    error->all(FLERR, "pair_style pendular: a redefined style cannot switch between wet and dry "
-                      "history; use a new input (or clear)");
+    error->all(FLERR,
+               "pair_style pendular: a redefined style cannot switch between wet and dry "
+               "history; use a new input (or clear)");
   }
   if (!history_path_.empty()) read_history_file();
   const int ifix = modify->find_fix("NEIGH_HISTORY_PENDULAR" + std::to_string(instance_me));
   if (ifix < 0) error->all(FLERR, "pair_style pendular: its fix neigh/history is missing");
-  fix_history_ = dynamic_cast<FixNeighHistory *>(modify->fix[ifix]);
+  fix_history_ = dynamic_cast<FixNeighHistory*>(modify->fix[ifix]);
 }
 
 /* ----------------------------------------------------------------------
@@ -345,12 +347,11 @@ void PairPendular::init_style()
    exported from dem). Read once: a later run does not load it again.
 ------------------------------------------------------------------------- */
 
-void PairPendular::read_history_file()
-{
-  FILE *fp = fopen(history_path_.c_str(), "r");
+void PairPendular::read_history_file() {
+  FILE* fp = fopen(history_path_.c_str(), "r");
   if (!fp)
-    error->all(FLERR, "pair_style pendular: read_history file '" + history_path_ +
-                          "' cannot be opened");
+    error->all(FLERR,
+               "pair_style pendular: read_history file '" + history_path_ + "' cannot be opened");
   imported_history_.clear();
   char line[1024];
   int lineno = 0;
@@ -381,9 +382,8 @@ void PairPendular::read_history_file()
   imported_count_ = static_cast<bigint>(imported_history_.size());
 }
 
-void PairPendular::import_history()
-{
-  const tagint *tag = atom->tag;
+void PairPendular::import_history() {
+  const tagint* tag = atom->tag;
   bigint matched = 0;
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
@@ -391,7 +391,7 @@ void PairPendular::import_history()
       const int j = list->firstneigh[i][jj] & NEIGHMASK;
       const auto ti = static_cast<unsigned long long>(tag[i]);
       const auto tj = static_cast<unsigned long long>(tag[j]);
-      double *h = &fix_history_->firstvalue[i][size_history_ * jj];
+      double* h = &fix_history_->firstvalue[i][size_history_ * jj];
       auto it = imported_history_.find((ti << 32) | tj);
       bool flip = false;
       if (it == imported_history_.end()) {
@@ -423,20 +423,17 @@ void PairPendular::import_history()
 
 /* ---------------------------------------------------------------------- */
 
-double PairPendular::init_one(int, int)
-{
+double PairPendular::init_one(int, int) {
   return bridge_cut_;
 }
 
-void PairPendular::reset_dt()
-{
+void PairPendular::reset_dt() {
   dt_ = update->dt;
 }
 
 /* ---------------------------------------------------------------------- */
 
-void PairPendular::update_suction()
-{
+void PairPendular::update_suction() {
   const double u = input->variable->compute_equal(suction_ivar_);
   if (!std::isfinite(u) || u < 0.0)
     error->all(FLERR, fmt::format("pair_style pendular: suction v_{} = {} Pa is negative or not "
@@ -453,8 +450,7 @@ void PairPendular::update_suction()
    history of pair (i, j) seen as (j, i): the vectors flip, the rest is the same
 ------------------------------------------------------------------------- */
 
-void PairPendular::transfer_history(double *source, double *target)
-{
+void PairPendular::transfer_history(double* source, double* target) {
   for (int k = 0; k < size_history_; ++k) target[k] = source[k];
   for (int k = 0; k < 3; ++k) {
     target[kShear + k] = -source[kShear + k];
@@ -464,8 +460,7 @@ void PairPendular::transfer_history(double *source, double *target)
 
 /* ---------------------------------------------------------------------- */
 
-void PairPendular::compute(int eflag, int vflag)
-{
+void PairPendular::compute(int eflag, int vflag) {
   ev_init(eflag, vflag);
   // The setup evaluation (before a run's first step) gives the forces of the current history at
   // the current positions: no spring increment (dt = 0) and nothing stored, so that the first
@@ -479,15 +474,15 @@ void PairPendular::compute(int eflag, int vflag)
 
   double **x = atom->x, **v = atom->v, **f = atom->f;
   double **omega = atom->omega, **torque = atom->torque;
-  const double *radius = atom->radius;
+  const double* radius = atom->radius;
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
   const int inum = list->inum;
-  const int *ilist = list->ilist;
-  const int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
-  int **firsttouch = fix_history_->firstflag;
-  double **firsthistory = fix_history_->firstvalue;
+  const int* ilist = list->ilist;
+  const int* numneigh = list->numneigh;
+  int** firstneigh = list->firstneigh;
+  int** firsttouch = fix_history_->firstflag;
+  double** firsthistory = fix_history_->firstvalue;
   const int hsize = size_history_;
 
   dem::ContactLaw law;
@@ -495,7 +490,7 @@ void PairPendular::compute(int eflag, int vflag)
   law.stiffness_ratio = stiffness_ratio_;
   law.friction = friction_;
   law.wall_friction = 0.0;
-  const tables::Interpolator *table = wet ? bridge_model_->table.get() : nullptr;
+  const tables::Interpolator* table = wet ? bridge_model_->table.get() : nullptr;
   const double gamma = surface_tension_;
   const double suction_per_radius = wet ? suction_ / surface_tension_ : 0.0;
   const double epoch = static_cast<double>(model_epoch_);
@@ -507,14 +502,14 @@ void PairPendular::compute(int eflag, int vflag)
     const int i = ilist[ii];
     const Vec3 xi = vec(x[i]);
     const double ri = radius[i];
-    const int *jlist = firstneigh[i];
+    const int* jlist = firstneigh[i];
     const int jnum = numneigh[i];
-    int *touch = firsttouch[i];
-    double *allhistory = firsthistory[i];
+    int* touch = firsttouch[i];
+    double* allhistory = firsthistory[i];
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      double *h = &allhistory[hsize * jj];
+      double* h = &allhistory[hsize * jj];
       const Vec3 xj = vec(x[j]);
       const Vec3 d = xj - xi;
       const double rj = radius[j];
@@ -543,8 +538,8 @@ void PairPendular::compute(int eflag, int vflag)
       if (wet) {
         cached = bridged && h[kKeySuction] == suction_ && h[kKeyEpoch] == epoch;
         if (cached) {
-          std::memcpy(static_cast<void *>(&point), h + kPoint, sizeof point);
-          std::memcpy(static_cast<void *>(&cell), h + kCell, sizeof cell);
+          std::memcpy(static_cast<void*>(&point), h + kPoint, sizeof point);
+          std::memcpy(static_cast<void*>(&cell), h + kCell, sizeof cell);
         } else {
           point.status = tables::LookupStatus::kOutOfRange;  // prepared by the kernel
           cell = tables::GapCell{};
@@ -554,8 +549,9 @@ void PairPendular::compute(int eflag, int vflag)
         if (s.has_bridge() && point.status == tables::LookupStatus::kOk) {
           const double r1 = ri < rj ? ri : rj;
           if (rsum + point.rupture_gap * r1 > bridge_cut_)
-            error->one(FLERR, "pair_style pendular: a bridge reaches beyond the neighbour "
-                              "cutoff (radii or suction outside the range seen at init)");
+            error->one(FLERR,
+                       "pair_style pendular: a bridge reaches beyond the neighbour "
+                       "cutoff (radii or suction outside the range seen at init)");
         }
       } else {
         dem::sphere_sphere_contact(xi, xj, vi, vj, wi, wj, ri, rj, law, dt, s, out);
@@ -572,9 +568,10 @@ void PairPendular::compute(int eflag, int vflag)
             std::memcpy(h + kCell, &cell, sizeof cell);
           } else {
             std::int32_t interval;
-            std::memcpy(&interval,
-                        reinterpret_cast<const char *>(h + kCell) + offsetof(tables::GapCell, interval),
-                        sizeof interval);
+            std::memcpy(
+                &interval,
+                reinterpret_cast<const char*>(h + kCell) + offsetof(tables::GapCell, interval),
+                sizeof interval);
             if (interval != cell.interval) std::memcpy(h + kCell, &cell, sizeof cell);
           }
         }
@@ -634,8 +631,7 @@ void PairPendular::compute(int eflag, int vflag)
           if (st == tables::LookupStatus::kOk) {
             const double r1_2 = r1 * r1, r1_3 = r1_2 * r1;
             liquid += w * q.volume * r1_3;
-            const double free_volume =
-                (q.volume - dem::lens_volume(point.ratio, gap_eval)) * r1_3;
+            const double free_volume = (q.volume - dem::lens_volume(point.ratio, gap_eval)) * r1_3;
             const double axial = suction_ * (free_volume + q.mu_ssw_axial * r1_3) +
                                  gamma * (q.mu_snw_axial + q.mu_gamma_axial) * r1_2;
             const double transverse = suction_ * (free_volume + q.mu_ssw_transverse * r1_3) +
@@ -654,7 +650,7 @@ void PairPendular::compute(int eflag, int vflag)
   if (tally) {
     const double volume = domain->xprd * domain->yprd * domain->zprd;
     const double inv_v = 1.0 / volume;
-    auto put = [&](int at, const dem::Sym3 &t, double scale) {
+    auto put = [&](int at, const dem::Sym3& t, double scale) {
       pvector[at + 0] = scale * t.xx;
       pvector[at + 1] = scale * t.yy;
       pvector[at + 2] = scale * t.zz;
@@ -682,17 +678,16 @@ void PairPendular::compute(int eflag, int vflag)
    attractive), contact normal force (N), flags (1 contact, 2 bridge)
 ------------------------------------------------------------------------- */
 
-double PairPendular::single(int i, int j, int, int, double rsq, double, double, double &fforce)
-{
+double PairPendular::single(int i, int j, int, int, double rsq, double, double, double& fforce) {
   for (int m = 0; m < single_extra; m++) svector[m] = 0.0;
   fforce = 0.0;
   // The pair's history sits in i's list or, the other way round, in j's.
   int first = i, second = j;
-  const double *h = nullptr;
+  const double* h = nullptr;
   for (int pass = 0; pass < 2 && !h; ++pass) {
     if (first < list->inum || first < atom->nlocal) {
       const int jnum = list->numneigh[first];
-      const int *jlist = list->firstneigh[first];
+      const int* jlist = list->firstneigh[first];
       for (int jj = 0; jj < jnum; jj++)
         if ((jlist[jj] & NEIGHMASK) == second) {
           h = &fix_history_->firstvalue[first][size_history_ * jj];
@@ -706,7 +701,7 @@ double PairPendular::single(int i, int j, int, int, double rsq, double, double, 
   load_state(h, s);
   const bool wet = bridge_model_ != nullptr;
   double **x = atom->x, **v = atom->v, **omega = atom->omega;
-  const double *radius = atom->radius;
+  const double* radius = atom->radius;
   dem::ContactLaw law;
   law.normal_stiffness_per_diameter = kn_per_diameter_;
   law.stiffness_ratio = stiffness_ratio_;
@@ -725,8 +720,7 @@ double PairPendular::single(int i, int j, int, int, double rsq, double, double, 
                            point, cell, out);
   } else {
     dem::sphere_sphere_contact(xa, xb, vec(v[first]), vec(v[second]), vec(omega[first]),
-                               vec(omega[second]), radius[first], radius[second], law, 0.0, s,
-                               out);
+                               vec(omega[second]), radius[first], radius[second], law, 0.0, s, out);
   }
   // Force on i: on `first` it is out.force; flip if the history was held by j.
   const double sign = first == i ? 1.0 : -1.0;
@@ -744,13 +738,11 @@ double PairPendular::single(int i, int j, int, int, double rsq, double, double, 
 
 /* ---------------------------------------------------------------------- */
 
-double PairPendular::memory_usage()
-{
+double PairPendular::memory_usage() {
   return 0.0;
 }
 
-void *PairPendular::extract(const char *name, int &dim)
-{
+void* PairPendular::extract(const char* name, int& dim) {
   dim = 0;
   if (strcmp(name, "bridge_cut") == 0) return &bridge_cut_;
   return nullptr;

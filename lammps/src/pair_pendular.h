@@ -23,7 +23,6 @@ PairStyle(pendular,PairPendular);
 #include <unordered_map>
 
 #include "dem/model.hpp"
-
 #include "pair.h"
 
 namespace pendular::lammps {
@@ -35,19 +34,19 @@ namespace LAMMPS_NS {
 
 class PairPendular : public Pair {
  public:
-  explicit PairPendular(class LAMMPS *ptr);
+  explicit PairPendular(class LAMMPS* ptr);
   ~PairPendular() override;
   void compute(int eflag, int vflag) override;
-  void settings(int narg, char **arg) override;
-  void coeff(int narg, char **arg) override;
+  void settings(int narg, char** arg) override;
+  void coeff(int narg, char** arg) override;
   void init_style() override;
   double init_one(int i, int j) override;
   void reset_dt() override;
-  void transfer_history(double *source, double *target) override;
+  void transfer_history(double* source, double* target) override;
   double single(int i, int j, int itype, int jtype, double rsq, double factor_coul,
-                double factor_lj, double &fforce) override;
+                double factor_lj, double& fforce) override;
   double memory_usage() override;
-  void *extract(const char *name, int &dim) override;
+  void* extract(const char* name, int& dim) override;
 
   /// Entries of pvector (compute pair ID all pair pendular: c_ID[k + 1]).
   enum Extra {
@@ -66,7 +65,7 @@ class PairPendular : public Pair {
 
  protected:
   void allocate();
-  void parse_error(const std::string &message);
+  void parse_error(const std::string& message);
   void update_suction();
   void read_history_file();
   void import_history();
@@ -80,15 +79,15 @@ class PairPendular : public Pair {
   std::unique_ptr<pendular::lammps::BridgeModel> bridge_model_;
   std::string table_path_;
   double theta_deg_ = 0.0;
-  double suction_ = 0.0;  // u_c now (Pa)
+  double suction_ = 0.0;                          // u_c now (Pa)
   double suction_min_ = 0.0, suction_max_ = 0.0;  // what a variable may take (Pa)
   std::string suction_variable_;                  // equal-style variable name, or empty
   int suction_ivar_ = -1;
   double surface_tension_ = 0.0;  // γ (N/m)
   double radius_min_ = 0.0, radius_max_ = 0.0;
-  double bridge_cut_ = 0.0;  // m, largest centre distance a bridge reaches (list cutoff)
-  int model_epoch_ = 0;       // bumped when the interpolator is rebuilt (cached lookups expire)
-  int size_history_ = 9;        // doubles of history per pair
+  double bridge_cut_ = 0.0;    // m, largest centre distance a bridge reaches (list cutoff)
+  int model_epoch_ = 0;        // bumped when the interpolator is rebuilt (cached lookups expire)
+  int size_history_ = 9;       // doubles of history per pair
   int history_size_made_ = 0;  // size_history of the FixNeighHistory made
 
   std::string history_path_;  // read_history FILE, until read
@@ -96,8 +95,8 @@ class PairPendular : public Pair {
   bigint imported_count_ = 0;
 
   double dt_ = 0.0;
-  class FixDummy *fix_dummy_ = nullptr;
-  class FixNeighHistory *fix_history_ = nullptr;
+  class FixDummy* fix_dummy_ = nullptr;
+  class FixNeighHistory* fix_history_ = nullptr;
   int neighprev_ = 0;
 
   // Cumulative event counts of this rank (pvector adds the ranks).

@@ -6,14 +6,12 @@
 #include "version.h"
 
 namespace {
-void *create_pendular(void *lmp)
-{
-  return new LAMMPS_NS::PairPendular(static_cast<LAMMPS_NS::LAMMPS *>(lmp));
+void* create_pendular(void* lmp) {
+  return new LAMMPS_NS::PairPendular(static_cast<LAMMPS_NS::LAMMPS*>(lmp));
 }
 }  // namespace
 
-extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
-{
+extern "C" void lammpsplugin_init(void* lmp, void* handle, void* regfunc) {
   lammpsplugin_t plugin;
   plugin.version = LAMMPS_VERSION;
   plugin.style = "pair";

@@ -8,18 +8,15 @@
 #include "pair_pendular.h"
 
 namespace {
-LAMMPS_NS::Pair *create_pendular(LAMMPS_NS::LAMMPS *lmp)
-{
+LAMMPS_NS::Pair* create_pendular(LAMMPS_NS::LAMMPS* lmp) {
   return new LAMMPS_NS::PairPendular(lmp);
 }
 }  // namespace
 
-void pendular_lammps_register(LAMMPS_NS::LAMMPS *lmp)
-{
+void pendular_lammps_register(LAMMPS_NS::LAMMPS* lmp) {
   (*lmp->force->pair_map)["pendular"] = &create_pendular;
 }
 
-extern "C" void pendular_lammps_register_handle(void *handle)
-{
-  pendular_lammps_register(static_cast<LAMMPS_NS::LAMMPS *>(handle));
+extern "C" void pendular_lammps_register_handle(void* handle) {
+  pendular_lammps_register(static_cast<LAMMPS_NS::LAMMPS*>(handle));
 }

@@ -5,8 +5,8 @@ namespace LAMMPS_NS {
 class LAMMPS;
 }
 
-void pendular_lammps_register(LAMMPS_NS::LAMMPS *lmp);
+void pendular_lammps_register(LAMMPS_NS::LAMMPS* lmp);
 
 /// The same for a handle of LAMMPS's C library interface (lammps_open), e.g. from Python:
 /// ctypes.CDLL("libpendular_lammps.so").pendular_lammps_register_handle(lmp.lmp).
-extern "C" void pendular_lammps_register_handle(void *handle);
+extern "C" void pendular_lammps_register_handle(void* handle);

@@ -128,8 +128,8 @@ int run(int argc, char** argv) {
               box.walls[2 * a + 1].position, "xyz"[a], "xyz"[a]);
     f.print("\nAtoms # sphere\n\n");
     for (std::size_t p = 0; p < n; ++p) {
-      const double volume = 4.0 / 3.0 * std::numbers::pi * pa.radius[p] * pa.radius[p] *
-                            pa.radius[p];
+      const double volume =
+          4.0 / 3.0 * std::numbers::pi * pa.radius[p] * pa.radius[p] * pa.radius[p];
       f.print("{} 1 {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", p + 1, 2.0 * pa.radius[p],
               pa.mass[p] / volume, x0[p].x, x0[p].y, x0[p].z);
     }
@@ -154,24 +154,27 @@ int run(int argc, char** argv) {
       // Overlaps r - (x - lo) and r - (hi - x) (dem's side (x - wall) + r), positive part.
       f.print("variable lo_{0} atom c_radius-({0}-({1:.17g}))\n", c, box.walls[2 * a].position);
       f.print("variable hi_{0} atom c_radius-(({1:.17g})-{0})\n", c, box.walls[2 * a + 1].position);
-      f.print("variable wall_{0} atom ({1:.17g}*(2.0*c_radius))*((v_lo_{0}>0.0)*v_lo_{0})-"
-              "({1:.17g}*(2.0*c_radius))*((v_hi_{0}>0.0)*v_hi_{0})\n",
-              c, knd);
+      f.print(
+          "variable wall_{0} atom ({1:.17g}*(2.0*c_radius))*((v_lo_{0}>0.0)*v_lo_{0})-"
+          "({1:.17g}*(2.0*c_radius))*((v_hi_{0}>0.0)*v_hi_{0})\n",
+          c, knd);
     }
     f.print("fix walls all addforce v_wall_x v_wall_y v_wall_z\n");
     const std::string friction =
         std::isinf(law.friction) ? std::string("inf") : fmt::format("{:.17g}", law.friction);
     if (wet)
-      f.print("pair_style pendular {} theta {:.17g} suction {:.17g} surface_tension {:.17g} "
-              "kn_per_diameter {:.17g} stiffness_ratio {:.17g} friction {} read_history {}\n",
-              std::filesystem::absolute(setup.table_path).string(), cs.contact_angle,
-              cs.suction_at(0.0), cs.surface_tension, law.normal_stiffness_per_diameter,
-              law.stiffness_ratio, friction, (out / "history.txt").string());
+      f.print(
+          "pair_style pendular {} theta {:.17g} suction {:.17g} surface_tension {:.17g} "
+          "kn_per_diameter {:.17g} stiffness_ratio {:.17g} friction {} read_history {}\n",
+          std::filesystem::absolute(setup.table_path).string(), cs.contact_angle,
+          cs.suction_at(0.0), cs.surface_tension, law.normal_stiffness_per_diameter,
+          law.stiffness_ratio, friction, (out / "history.txt").string());
     else
-      f.print("pair_style pendular none kn_per_diameter {:.17g} stiffness_ratio {:.17g} friction "
-              "{} read_history {}\n",
-              law.normal_stiffness_per_diameter, law.stiffness_ratio, friction,
-              (out / "history.txt").string());
+      f.print(
+          "pair_style pendular none kn_per_diameter {:.17g} stiffness_ratio {:.17g} friction "
+          "{} read_history {}\n",
+          law.normal_stiffness_per_diameter, law.stiffness_ratio, friction,
+          (out / "history.txt").string());
     f.print("pair_coeff * *\ntimestep {:.17g}\n", dt);
     f.print("neighbor {:.17g} bin\nneigh_modify delay 0 every 1 check yes\n", 0.2 * r_min);
   }
@@ -219,8 +222,8 @@ int run(int argc, char** argv) {
                sim.capillary_counters().created, sim.capillary_counters().ruptured);
     std::fclose(f);
   }
-  fmt::print("exported {} spheres, {} pair states, dt = {:g} s, {} dem steps\n", n,
-             in.first.size(), dt, steps);
+  fmt::print("exported {} spheres, {} pair states, dt = {:g} s, {} dem steps\n", n, in.first.size(),
+             dt, steps);
   return 0;
 }
 

@@ -72,8 +72,8 @@ class Simulation {
     std::vector<std::string> names;
     for (const auto& c : runner_->columns()) names.push_back(c.name);
     const auto& rows = runner_->rows();
-    py::array_t<double> values({static_cast<py::ssize_t>(rows.size()),
-                                static_cast<py::ssize_t>(names.size())});
+    py::array_t<double> values(
+        {static_cast<py::ssize_t>(rows.size()), static_cast<py::ssize_t>(names.size())});
     double* p = values.mutable_data();
     for (const auto& r : rows)
       for (double v : r) *p++ = v;
@@ -84,7 +84,8 @@ class Simulation {
     const std::vector<dem::BridgeSample> b = runner_->evaluate_bridges();
     const dem::Interactions& in = runner_->simulation().interactions();
     const std::size_t n = b.size();
-    py::array_t<std::uint32_t> first(static_cast<py::ssize_t>(n)), second(static_cast<py::ssize_t>(n));
+    py::array_t<std::uint32_t> first(static_cast<py::ssize_t>(n)),
+        second(static_cast<py::ssize_t>(n));
     std::vector<double> force(n), volume(n), gap(n), delta1(n), delta2(n);
     for (std::size_t k = 0; k < n; ++k) {
       first.mutable_data()[k] = b[k].first;
@@ -139,8 +140,12 @@ void register_dem(py::module_& m) {
       .def_property_readonly("stage_count", &Simulation::stage_count)
       .def_property_readonly("step", &Simulation::step)
       .def_property_readonly("time", &Simulation::time)
-      .def_property_readonly("positions", [](const Simulation& s) { return vec3_array(s.particles().position); })
-      .def_property_readonly("velocities", [](const Simulation& s) { return vec3_array(s.particles().velocity); })
-      .def_property_readonly("forces", [](const Simulation& s) { return vec3_array(s.particles().force); })
-      .def_property_readonly("radii", [](const Simulation& s) { return read_only(s.particles().radius); });
+      .def_property_readonly("positions",
+                             [](const Simulation& s) { return vec3_array(s.particles().position); })
+      .def_property_readonly("velocities",
+                             [](const Simulation& s) { return vec3_array(s.particles().velocity); })
+      .def_property_readonly("forces",
+                             [](const Simulation& s) { return vec3_array(s.particles().force); })
+      .def_property_readonly("radii",
+                             [](const Simulation& s) { return read_only(s.particles().radius); });
 }

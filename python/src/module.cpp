@@ -5,12 +5,11 @@
 // project's field names plus "status" (the CLIs' status names). Bad values raise ValueError
 // (std::invalid_argument) naming the parameter, the element and the allowed range, before any
 // solving. Solves and lookups run without the GIL, in parallel (threads = 0: all cores).
+#include <fmt/core.h>
 #include <omp.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
-
-#include <fmt/core.h>
 
 #include <cmath>
 #include <cstddef>
@@ -43,9 +42,8 @@ constexpr int kThreadsMax = 1024;  // the CLIs' bound
 
 int thread_count(int threads) {
   if (threads < 0 || threads > kThreadsMax)
-    throw std::invalid_argument(
-        fmt::format("threads = {} is out of range; allowed [0, {}] (0: all cores)", threads,
-                    kThreadsMax));
+    throw std::invalid_argument(fmt::format(
+        "threads = {} is out of range; allowed [0, {}] (0: all cores)", threads, kThreadsMax));
   return threads == 0 ? omp_get_max_threads() : threads;
 }
 
@@ -63,7 +61,8 @@ Inputs inputs(std::initializer_list<std::pair<const char*, Array>> named) {
     if (a.ndim() != 1) throw std::invalid_argument(fmt::format("{} must be one-dimensional", name));
     if (first) in.n = static_cast<std::size_t>(a.shape(0));
     if (static_cast<std::size_t>(a.shape(0)) != in.n)
-      throw std::invalid_argument(fmt::format("{} has {} elements, expected {}", name, a.shape(0), in.n));
+      throw std::invalid_argument(
+          fmt::format("{} has {} elements, expected {}", name, a.shape(0), in.n));
     first = false;
     in.arrays.push_back(a);
   }
@@ -79,7 +78,9 @@ Inputs inputs(std::initializer_list<std::pair<const char*, Array>> named) {
   throw std::invalid_argument(message);
 }
 
-py::array_t<double> new_array(std::size_t n) { return py::array_t<double>(static_cast<py::ssize_t>(n)); }
+py::array_t<double> new_array(std::size_t n) {
+  return py::array_t<double>(static_cast<py::ssize_t>(n));
+}
 
 py::array status_array(const std::vector<const char*>& names) {
   py::list list;
@@ -100,7 +101,8 @@ py::dict quantity_dict(std::size_t n, const Get& get) {
   return out;
 }
 
-bridge::SolverOptions solver_options(const std::string& integrator, double rel_tol, double abs_tol) {
+bridge::SolverOptions solver_options(const std::string& integrator, double rel_tol,
+                                     double abs_tol) {
   bridge::SolverOptions o;
   o.integrator = bridge::parse_integrator(integrator);
   o.rel_tol = rel_tol;
@@ -113,7 +115,8 @@ bridge::SolverOptions solver_options(const std::string& integrator, double rel_t
 
 py::dict solve(const Array& ratio, const Array& theta_deg, const Array& suction, const Array& gap,
                int threads, const std::string& integrator, double rel_tol, double abs_tol) {
-  const Inputs in = inputs({{"ratio", ratio}, {"theta", theta_deg}, {"suction", suction}, {"gap", gap}});
+  const Inputs in =
+      inputs({{"ratio", ratio}, {"theta", theta_deg}, {"suction", suction}, {"gap", gap}});
   const bridge::SolverOptions options = solver_options(integrator, rel_tol, abs_tol);
   const int nthreads = thread_count(threads);
   std::vector<bridge::BatchPoint> points(in.n);
@@ -198,7 +201,8 @@ py::dict family(double ratio, double theta_deg, double suction, int samples,
   const bridge::BridgeParams params{ratio, theta_deg * kDegree, suction};
   params.validate();
   if (samples < 2 || samples > 1000000)
-    throw std::invalid_argument(fmt::format("samples = {} is out of range; allowed [2, 1e6]", samples));
+    throw std::invalid_argument(
+        fmt::format("samples = {} is out of range; allowed [2, 1e6]", samples));
   const bridge::SolverOptions options = solver_options(integrator, rel_tol, abs_tol);
   std::vector<bridge::FamilyPoint> points;
   {
@@ -240,16 +244,26 @@ void generate_table(const std::string& path, const std::vector<double>& thetas,
   for (const auto& [key, value] : overrides) {
     const std::string k = py::str(key);
     if (value.is_none()) continue;
-    if (k == "ratio_max") o.ratio_max = value.cast<double>();
-    else if (k == "ratio_nodes") o.ratio_nodes = value.cast<int>();
-    else if (k == "suction_min") o.suction_min = value.cast<double>();
-    else if (k == "suction_max") o.suction_max = value.cast<double>();
-    else if (k == "suction_offset") o.suction_offset = value.cast<double>();
-    else if (k == "suction_nodes") o.suction_nodes = value.cast<int>();
-    else if (k == "gap_nodes") o.gap_nodes = value.cast<int>();
-    else if (k == "gap_min") o.gap_min = value.cast<double>();
-    else if (k == "overlap_factor") o.overlap_factor = value.cast<double>();
-    else throw std::invalid_argument(fmt::format("generate_table() has no option '{}'", k));
+    if (k == "ratio_max")
+      o.ratio_max = value.cast<double>();
+    else if (k == "ratio_nodes")
+      o.ratio_nodes = value.cast<int>();
+    else if (k == "suction_min")
+      o.suction_min = value.cast<double>();
+    else if (k == "suction_max")
+      o.suction_max = value.cast<double>();
+    else if (k == "suction_offset")
+      o.suction_offset = value.cast<double>();
+    else if (k == "suction_nodes")
+      o.suction_nodes = value.cast<int>();
+    else if (k == "gap_nodes")
+      o.gap_nodes = value.cast<int>();
+    else if (k == "gap_min")
+      o.gap_min = value.cast<double>();
+    else if (k == "overlap_factor")
+      o.overlap_factor = value.cast<double>();
+    else
+      throw std::invalid_argument(fmt::format("generate_table() has no option '{}'", k));
   }
   o.threads = thread_count(threads);
   o.validate();
@@ -290,10 +304,10 @@ class Table {
     return out;
   }
 
-  py::dict query(const Array& ratio, const Array& theta_deg, const Array& suction,
-                 const Array& gap, const std::optional<std::vector<std::string>>& fields,
-                 int threads) {
-    const Inputs in = inputs({{"ratio", ratio}, {"theta", theta_deg}, {"suction", suction}, {"gap", gap}});
+  py::dict query(const Array& ratio, const Array& theta_deg, const Array& suction, const Array& gap,
+                 const std::optional<std::vector<std::string>>& fields, int threads) {
+    const Inputs in =
+        inputs({{"ratio", ratio}, {"theta", theta_deg}, {"suction", suction}, {"gap", gap}});
     tables::FieldMask mask = tables::FieldMask::all();
     if (fields) {
       std::string list;
@@ -337,7 +351,8 @@ class Table {
   /// The force alone, through the interpolator's batched force path (NaN where no bridge).
   py::array_t<double> force(const Array& ratio, const Array& theta_deg, const Array& suction,
                             const Array& gap, int threads) {
-    const Inputs in = inputs({{"ratio", ratio}, {"theta", theta_deg}, {"suction", suction}, {"gap", gap}});
+    const Inputs in =
+        inputs({{"ratio", ratio}, {"theta", theta_deg}, {"suction", suction}, {"gap", gap}});
     const std::vector<std::size_t> table = table_of(in[1], in.n);
     py::array_t<double> out = new_array(in.n);
     double* f = out.mutable_data();
@@ -356,11 +371,15 @@ class Table {
           // Runs of one contact angle go through one batched call.
           for (long s = b; s < e;) {
             long t = s + 1;
-            while (t < e && table[static_cast<std::size_t>(t)] == table[static_cast<std::size_t>(s)]) ++t;
+            while (t < e &&
+                   table[static_cast<std::size_t>(t)] == table[static_cast<std::size_t>(s)])
+              ++t;
             interpolators_[table[static_cast<std::size_t>(s)]]->force(
-                static_cast<int>(t - s), in[0] + s, in[2] + s, in[3] + s, f + s, st.data() + (s - b));
+                static_cast<int>(t - s), in[0] + s, in[2] + s, in[3] + s, f + s,
+                st.data() + (s - b));
             for (long k = s; k < t; ++k)
-              if (st[static_cast<std::size_t>(k - b)] != tables::LookupStatus::kOk) f[k] = std::nan("");
+              if (st[static_cast<std::size_t>(k - b)] != tables::LookupStatus::kOk)
+                f[k] = std::nan("");
             s = t;
           }
         }
@@ -369,11 +388,14 @@ class Table {
     return out;
   }
 
-  const std::string& path() const { return path_; }
+  const std::string& path() const {
+    return path_;
+  }
 
  private:
   const tables::Interpolator& interpolator(std::size_t k) {
-    if (!interpolators_[k]) interpolators_[k] = std::make_unique<tables::Interpolator>(set_.tables()[k]);
+    if (!interpolators_[k])
+      interpolators_[k] = std::make_unique<tables::Interpolator>(set_.tables()[k]);
     return *interpolators_[k];
   }
 
@@ -388,7 +410,8 @@ class Table {
         const tables::BridgeTable* t = set_.find(theta_deg[k] * kDegree, 1e-9);
         if (t == nullptr) {
           std::string available;
-          for (double a : thetas()) available += fmt::format("{}{}", available.empty() ? "" : ", ", a);
+          for (double a : thetas())
+            available += fmt::format("{}{}", available.empty() ? "" : ", ", a);
           throw std::invalid_argument(fmt::format(
               "theta{} = {} is not in the table {} (available: {} degrees)",
               n > 1 ? fmt::format("[{}]", k) : std::string(), theta_deg[k], path_, available));

@@ -1,8 +1,6 @@
 // Overlapping wetted caps on a grain (menisci_overlaps.hpp), on hand-built bridge samples:
 // the criterion angle(n_a, n_b) < δ_a + δ_b at its threshold, the filling angle each sphere
 // takes, and the three counts.
-#include "dem/menisci_overlaps.hpp"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -10,6 +8,8 @@
 #include <numbers>
 #include <string>
 #include <vector>
+
+#include "dem/menisci_overlaps.hpp"
 
 namespace dem {
 namespace {
@@ -75,8 +75,8 @@ TEST(CapsOnTheMiddleSphere, TakeTheFillingAngleOfTheirOwnSphere) {
                                             bridge(0, 2, angle, 0.6, 0.3, false)};
   EXPECT_EQ(find_menisci_overlaps(3, larger).cap_pairs, 0);
   // The same, with the middle sphere listed second (the direction points to it).
-  const std::vector<BridgeSample> larger_second = {bridge(1, 0, std::numbers::pi, 0.6, 0.3),
-                                                   bridge(2, 0, angle + std::numbers::pi, 0.6, 0.3)};
+  const std::vector<BridgeSample> larger_second = {
+      bridge(1, 0, std::numbers::pi, 0.6, 0.3), bridge(2, 0, angle + std::numbers::pi, 0.6, 0.3)};
   EXPECT_EQ(find_menisci_overlaps(3, larger_second).cap_pairs, 0);
   // Middle sphere smaller than both: δ1 + δ1 = 1.2 > 0.65, overlap.
   const std::vector<BridgeSample> smaller = {bridge(0, 1, 0.0, 0.6, 0.3, true),

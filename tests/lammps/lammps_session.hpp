@@ -22,21 +22,21 @@ namespace pendular::lammps::test {
 class Session {
  public:
   Session() {
-    std::vector<char *> argv;
-    for (const char *a : {"lammps_test", "-log", "none", "-screen", "none", "-nocite"})
-      argv.push_back(const_cast<char *>(a));
+    std::vector<char*> argv;
+    for (const char* a : {"lammps_test", "-log", "none", "-screen", "none", "-nocite"})
+      argv.push_back(const_cast<char*>(a));
     lmp_ = new LAMMPS_NS::LAMMPS(static_cast<int>(argv.size()), argv.data(), MPI_COMM_WORLD);
     pendular_lammps_register(lmp_);
   }
   ~Session() { delete lmp_; }
-  Session(const Session &) = delete;
-  Session &operator=(const Session &) = delete;
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
 
-  void cmd(const std::string &line) { lmp_->input->one(line); }
-  LAMMPS_NS::LAMMPS *lmp() { return lmp_; }
+  void cmd(const std::string& line) { lmp_->input->one(line); }
+  LAMMPS_NS::LAMMPS* lmp() { return lmp_; }
 
   /// Per-atom vector (x, v, f, omega, torque) of the atom with this tag, on every rank.
-  std::array<double, 3> vec(double **field, int tag) {
+  std::array<double, 3> vec(double** field, int tag) {
     std::array<double, 3> local{0, 0, 0}, out{0, 0, 0};
     const int i = lmp_->atom->map(tag);
     if (i >= 0 && i < lmp_->atom->nlocal)
@@ -56,7 +56,7 @@ class Session {
   }
 
  private:
-  LAMMPS_NS::LAMMPS *lmp_ = nullptr;
+  LAMMPS_NS::LAMMPS* lmp_ = nullptr;
 };
 
 }  // namespace pendular::lammps::test

@@ -22,16 +22,18 @@ namespace {
 using pendular::lammps::test::Session;
 using Extra = LAMMPS_NS::PairPendular::Extra;
 
-constexpr double kR1 = 1.0e-3;     // m
-constexpr double kR2 = 1.2e-3;     // m (r = 1.2)
-constexpr double kGamma = 0.073;   // N/m
-constexpr double kSuction = 1e4;   // Pa
+constexpr double kR1 = 1.0e-3;    // m
+constexpr double kR2 = 1.2e-3;    // m (r = 1.2)
+constexpr double kGamma = 0.073;  // N/m
+constexpr double kSuction = 1e4;  // Pa
 constexpr double kThetaDeg = 10.0;
-constexpr double kKnPerD = 1e7;    // Pa
+constexpr double kKnPerD = 1e7;  // Pa
 constexpr double kRatio = 0.5;
-constexpr double kDt = 1e-7;       // s
+constexpr double kDt = 1e-7;  // s
 
-std::string table_path() { return PENDULAR_LAMMPS_TEST_TABLE; }
+std::string table_path() {
+  return PENDULAR_LAMMPS_TEST_TABLE;
+}
 
 std::string fmt_double(double v) {
   char buf[64];
@@ -131,9 +133,10 @@ TEST(TwoSpheres, BridgeForceEqualsTheTableInterpolationAlongThePull) {
     }
     EXPECT_EQ(s.extra(Extra::kBridges), 1.0);
   }
-  std::printf("two spheres: worst |F_lammps - F_table| / F = %.3g, cached vs Lagrange %.3g, "
-              "|F_table - F_exact| / F = %.3g\n",
-              worst_table, worst_fit, worst_exact);
+  std::printf(
+      "two spheres: worst |F_lammps - F_table| / F = %.3g, cached vs Lagrange %.3g, "
+      "|F_table - F_exact| / F = %.3g\n",
+      worst_table, worst_fit, worst_exact);
 }
 
 TEST(TwoSpheres, BridgeRupturesAtTheInterpolatedRuptureGap) {
@@ -233,12 +236,11 @@ TEST_P(TangentialSpring, GrowsByKtDtVPerStepUpToMuFn) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Friction, TangentialSpring,
-                         testing::Values(SpringCase{"0.5", 10, false},
-                                         SpringCase{"0.5", 200, true},
+                         testing::Values(SpringCase{"0.5", 10, false}, SpringCase{"0.5", 200, true},
                                          SpringCase{"inf", 200, false}),
                          [](const auto& p) {
                            return std::string(p.param.friction == std::string("inf") ? "inf"
-                                                                                   : "mu0p5") +
+                                                                                     : "mu0p5") +
                                   "_" + std::to_string(p.param.steps) + "_steps";
                          });
 

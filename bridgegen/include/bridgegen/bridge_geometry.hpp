@@ -14,8 +14,8 @@ inline constexpr double kGapMin = -0.1;
 /// Profile state where it meets sphere 2.
 struct ProfileEnd {
   double x_from_pole = 0;  ///< axial position /R1 minus 1 (sphere 1 centred at 0, pole at 1)
-  double y = 0;    ///< distance from the axis /R1
-  double phi = 0;  ///< tangent angle to the axis [rad]
+  double y = 0;            ///< distance from the axis /R1
+  double phi = 0;          ///< tangent angle to the axis [rad]
 };
 
 /// Integrals along the profile (arclength σ /R1).
@@ -43,7 +43,8 @@ double gap_at_end(const BridgeParams& params, const ProfileEnd& end);
 /// All quantities of the bridge that leaves sphere 1 at `delta1` and ends at `end`
 /// (rupture_gap left at 0).
 tables::BridgeQuantities bridge_quantities(const BridgeParams& params, double delta1,
-                                           const ProfileEnd& end, const ProfileIntegrals& integrals);
+                                           const ProfileEnd& end,
+                                           const ProfileIntegrals& integrals);
 
 /// Residuals of the per-bridge μUNSAT identity (physics.md §2),
 /// s (μ_Vw + μ_Ssw) + (μ_Snw + μ_Γ) − F L e1⊗e1, relative to its largest term.

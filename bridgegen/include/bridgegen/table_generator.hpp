@@ -16,19 +16,19 @@ namespace bridge {
 /// Axes and resolution of generated tables (dimensionless, physics.md §1).
 struct TableOptions {
   std::vector<double> theta_deg{10.0};  ///< contact angles [degrees], each in [0, 80]
-  double ratio_max = 10.0;    ///< r axis is [1, ratio_max], uniform in ln r; (1, 1000]
-  int ratio_nodes = 20;       ///< [4, 4096]
-  double suction_min = 0.0;   ///< s axis [suction_min, suction_max], uniform in ln(s + offset)
-  double suction_max = 1e4;   ///< (suction_min, 1e5]
+  double ratio_max = 10.0;              ///< r axis is [1, ratio_max], uniform in ln r; (1, 1000]
+  int ratio_nodes = 20;                 ///< [4, 4096]
+  double suction_min = 0.0;      ///< s axis [suction_min, suction_max], uniform in ln(s + offset)
+  double suction_max = 1e4;      ///< (suction_min, 1e5]
   double suction_offset = 1e-2;  ///< > 0 when suction_min = 0; sets where the axis stops being log
-  int suction_nodes = 128;    ///< [4, 4096]
-  int gap_nodes = 64;         ///< nodes in w = sqrt((d_rupt − d)/span), [4, 4096]
-  double gap_min = -0.05;     ///< deepest overlap tabulated (D/R1), [-0.1, 0)
+  int suction_nodes = 128;       ///< [4, 4096]
+  int gap_nodes = 64;            ///< nodes in w = sqrt((d_rupt − d)/span), [4, 4096]
+  double gap_min = -0.05;        ///< deepest overlap tabulated (D/R1), [-0.1, 0)
   /// Overlaps of small bridges are tabulated down to about −k d_rupt only
   /// (tables::gap_span), [0, 1000]; 0 tabulates every column down to gap_min.
   double overlap_factor = 4.0;
-  SolverOptions solver;       ///< tolerances of every node's solve
-  int threads = 0;            ///< 0: all cores
+  SolverOptions solver;  ///< tolerances of every node's solve
+  int threads = 0;       ///< 0: all cores
 
   /// Named resolutions: "coarse", "default", "fine". Throws std::invalid_argument otherwise.
   static TableOptions preset(const std::string& name);

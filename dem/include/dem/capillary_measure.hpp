@@ -17,13 +17,13 @@ namespace dem {
 
 /// One bridge at an output step, in the dimensionless variables of its table (physics.md §1).
 struct BridgeSample {
-  std::uint32_t pair = 0;  ///< index in Interactions::first / second / state
+  std::uint32_t pair = 0;               ///< index in Interactions::first / second / state
   std::uint32_t first = 0, second = 0;  ///< the pair's spheres; `direction` points first -> second
   bool first_is_smaller = true;  ///< sphere `first` has the radius R1 (and the filling angle δ1)
-  double r1 = 0.0;         ///< m, the smaller radius R1
-  double ratio = 1.0;      ///< r = R2/R1 >= 1
-  double suction = 0.0;    ///< s = u_c R1/γ
-  double gap = 0.0;        ///< d = D/R1 at the current positions (negative: overlap)
+  double r1 = 0.0;               ///< m, the smaller radius R1
+  double ratio = 1.0;            ///< r = R2/R1 >= 1
+  double suction = 0.0;          ///< s = u_c R1/γ
+  double gap = 0.0;              ///< d = D/R1 at the current positions (negative: overlap)
   /// d at which q was evaluated: gap, or the deepest tabulated (solvable) gap for a deeper
   /// overlap. The μ_Vw lens and the identity's F L use it, so that they match q.
   double evaluated_gap = 0.0;
@@ -53,15 +53,15 @@ struct CapillaryMeasurement {
   /// Bridges deeper in overlap than the table (or the solver) covers, evaluated at its
   /// deepest gap, as their force is held there: 0 unless the table's gap_min is too shallow.
   long long deep_bridges = 0;
-  double water_volume = 0.0;        ///< V_w, m^3: sum of the bridge liquid volumes
-  double void_volume = 0.0;         ///< V_v = V - V_s, m^3
-  double saturation = 0.0;          ///< S_w = V_w / (V_w + V_n), V_n = V_v - V_w (Eq. 6)
-  Sym3 cap_stress;                  ///< Pa, σ^cap from the μ tensors, Eq. 4
-  Sym3 cap_stress_forces;           ///< Pa, σ^cap as Love-Weber of the applied forces
-  double p_cap = 0.0, q_cap = 0.0;  ///< Pa, invariants of σ^cap (Eq. 4)
-  double q_cap_mises = 0.0;         ///< Pa, sqrt(3 J2) of σ^cap
+  double water_volume = 0.0;              ///< V_w, m^3: sum of the bridge liquid volumes
+  double void_volume = 0.0;               ///< V_v = V - V_s, m^3
+  double saturation = 0.0;                ///< S_w = V_w / (V_w + V_n), V_n = V_v - V_w (Eq. 6)
+  Sym3 cap_stress;                        ///< Pa, σ^cap from the μ tensors, Eq. 4
+  Sym3 cap_stress_forces;                 ///< Pa, σ^cap as Love-Weber of the applied forces
+  double p_cap = 0.0, q_cap = 0.0;        ///< Pa, invariants of σ^cap (Eq. 4)
+  double q_cap_mises = 0.0;               ///< Pa, sqrt(3 J2) of σ^cap
   std::array<double, 3> principal_cap{};  ///< Pa, principal values of σ^cap, descending
-  Sym3 contact_stress_eq5;          ///< Pa, σ^cont = Σ - u_n δ - σ^cap (Eq. 5)
+  Sym3 contact_stress_eq5;                ///< Pa, σ^cont = Σ - u_n δ - σ^cap (Eq. 5)
   double p_cont_eq5 = 0.0, q_cont_eq5 = 0.0;
   /// max_ij |Σ - u_n δ - σ^cont(Eq. 3) - σ^cap(Eq. 4)|_ij / max(|p|, |p_cont|, |p_cap|)
   double closure = 0.0;
