@@ -19,7 +19,6 @@ import sys
 # Pages written on other branches at the same time as the index that links them: a missing one
 # is reported but does not fail. Empty this set once they are all merged.
 PENDING = {
-    "docs/lammps.md",
     "docs/paper/README.md",
 }
 

@@ -285,9 +285,8 @@ void register_bench_command(CLI::App& app) {
   command->add_option("--seed", args->seed, "random seed")->capture_default_str();
   add_solver_options(*command, args->stress_options);
   command->callback([args] {
-    // Up front, before any table runs: negative or NaN values used to skip their table
-    // silently, and inf seconds never returns. The upper bounds keep a typo from running for
-    // days.
+    // Up front, before any table runs: a negative or NaN value would skip its table silently,
+    // and inf seconds would never return. The upper bounds keep a typo from running for days.
     check_range("--min-seconds", args->min_seconds, 0, 3600, "[0, 3600] seconds");
     check_range("--accuracy-points", args->accuracy_points, 0, 1e5, "[0, 1e5]");
     check_range("--stress", static_cast<double>(args->stress_points), 0, 1e7, "[0, 1e7]");

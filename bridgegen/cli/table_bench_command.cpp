@@ -195,8 +195,8 @@ TableOptions parse_preset(const std::string& item) {
   return options;
 }
 
-// Every option, before the minutes of solving: out-of-range values used to surface as an
-// error about a random sample, or not at all.
+// Every option, before the minutes of solving: an out-of-range value would otherwise surface
+// as an error about a random sample, or not at all.
 void check_options(const TableBenchArgs& args) {
   check_range("--theta", args.theta_deg, 0, 80, "[0, 80] degrees");
   check_range("--points", static_cast<double>(args.points), 100, 1e7, "[100, 1e7]");
