@@ -279,7 +279,7 @@ std::vector<YadeFile> export_yade(const YadeExportOptions& options,
 }
 
 std::string yade_file_name(double ratio, const std::string& suffix) {
-  return "M(r=" + ratio + ")" + suffix;
+  return fmt::format("M(r={}){}", ratio, suffix);
 }
 
 void write_yade_file(const YadeFile& file, std::ostream& out) {
