@@ -9,6 +9,7 @@
 #include "bridgegen/yade_export.hpp"
 #include "commands.hpp"
 #include "io.hpp"
+#include "options.hpp"
 
 namespace bridge::cli {
 
@@ -88,8 +89,7 @@ void register_export_yade_command(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--suffix", args->options.suffix,
                       "appended to every file name (Yade's suffCapFiles)");
-  command->add_option("--threads", args->threads, "OpenMP threads, 0 = all cores")
-      ->capture_default_str();
+  add_threads_option(*command, args->threads);
   command->add_flag("--quiet,-q", args->quiet, "no progress bar");
   add_solver_options(*command, args->options.solver);
   command->callback([args] { run_export(*args); });
