@@ -19,6 +19,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bridgegen/batch.hpp"
@@ -82,9 +83,9 @@ py::array_t<double> new_array(std::size_t n) {
   return py::array_t<double>(static_cast<py::ssize_t>(n));
 }
 
-py::array status_array(const std::vector<const char*>& names) {
+py::array status_array(const std::vector<std::string_view>& names) {
   py::list list;
-  for (const char* s : names) list.append(py::str(s));
+  for (std::string_view s : names) list.append(py::str(s.data(), s.size()));
   return py::module_::import("numpy").attr("array")(list, "U");
 }
 
@@ -139,7 +140,7 @@ py::dict solve(const Array& ratio, const Array& theta_deg, const Array& suction,
                        (info.name == "rupture_gap" && r.status == bridge::Status::kNoBridge);
     return known ? r.quantities.*info.member : std::nan("");
   });
-  std::vector<const char*> status(in.n);
+  std::vector<std::string_view> status(in.n);
   py::list reasons;
   py::array_t<long> profiles(static_cast<py::ssize_t>(in.n)), steps(static_cast<py::ssize_t>(in.n));
   py::array_t<double> drift = new_array(in.n);
@@ -218,7 +219,7 @@ py::dict family(double ratio, double theta_deg, double suction, int samples,
     return known ? p.quantities.*info.member : std::nan("");
   });
   py::array_t<double> gap = new_array(n), slope = new_array(n);
-  std::vector<const char*> branch(n), status(n);
+  std::vector<std::string_view> branch(n), status(n);
   for (std::size_t k = 0; k < n; ++k) {
     const bridge::Profile& p = points[k].profile;
     const bool ok = p.status == bridge::Status::kOk;
@@ -342,7 +343,7 @@ class Table {
       }
       out[py::str(std::string(info.name))] = a;
     }
-    std::vector<const char*> status(in.n);
+    std::vector<std::string_view> status(in.n);
     for (std::size_t k = 0; k < in.n; ++k) status[k] = tables::status_name(st[k]);
     out["status"] = status_array(status);
     return out;
