@@ -83,8 +83,9 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
     const std::size_t comma = text.find(',', start);
     const std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
     if (item.empty()) {
-      throw UsageError(option + ": item " + std::to_string(values.size() + 1) + " of '" + text +
-                       "' is empty (expected comma-separated numbers, e.g. 1,10,100)");
+      throw UsageError(fmt::format(
+          "{}: item {} of '{}' is empty (expected comma-separated numbers, e.g. 1,10,100)", option,
+          values.size() + 1, text));
     }
     values.push_back(parse_number(item, option));
     if (comma == std::string::npos) break;

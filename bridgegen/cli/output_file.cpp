@@ -55,17 +55,17 @@ class OutputFile::Buffer : public std::streambuf {
 
  protected:
   int_type overflow(int_type c) override {
-    if (!drain()) return traits_type::eof();
+    if (!drain_()) return traits_type::eof();
     if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
     *pptr() = traits_type::to_char_type(c);
     pbump(1);
     return c;
   }
-  int sync() override { return drain() ? 0 : -1; }
+  int sync() override { return drain_() ? 0 : -1; }
 
  private:
   // Writes the buffered bytes, retrying short writes and interruptions.
-  bool drain() {
+  bool drain_() {
     if (error_ != 0) return false;
     const char* next = pbase();
     while (next < pptr()) {

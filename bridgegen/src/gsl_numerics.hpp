@@ -39,7 +39,7 @@ template <class F>
 class GslFunction {
  public:
   explicit GslFunction(F& f) : f_(f) {
-    function_.function = &GslFunction::call;
+    function_.function = &GslFunction::call_;
     function_.params = this;
   }
   GslFunction(const GslFunction&) = delete;
@@ -51,7 +51,7 @@ class GslFunction {
   }
 
  private:
-  static double call(double x, void* params) noexcept {
+  static double call_(double x, void* params) noexcept {
     auto* self = static_cast<GslFunction*>(params);
     try {
       return self->f_(x);

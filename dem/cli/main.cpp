@@ -14,7 +14,9 @@
 #include "dem/scene.hpp"
 #include "dem/wet.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{
       "dem: discrete element engine for dry or wet (pendular) sphere packings in a box of rigid "
       "walls"};
@@ -195,6 +197,19 @@ int main(int argc, char** argv) {
     return 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "dem: error: {}\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (...) {
+    // What run() cannot report itself: a failure while setting up the options, or while
+    // printing a message (a closed stderr, std::bad_alloc).
+    std::fputs("dem: failure: unexpected exception\n", stderr);
     return 1;
   }
 }

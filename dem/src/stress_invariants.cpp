@@ -19,7 +19,7 @@ StressInvariants stress_invariants(const Sym3& s) {
   // QR iterations (compute), not the closed form (computeDirect), which loses digits when two
   // principal stresses nearly coincide, as in an isotropic packing.
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(m, Eigen::EigenvaluesOnly);
-  const Eigen::Vector3d values = solver.eigenvalues();  // ascending
+  const Eigen::Vector3d& values = solver.eigenvalues();  // ascending
   inv.principal = {values[2], values[1], values[0]};
   return inv;
 }

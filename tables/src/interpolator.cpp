@@ -96,24 +96,24 @@ template struct NodeAllocator<double>;
 
 }  // namespace detail
 
-const detail::LookupData& Interpolator::data() const noexcept {
+const detail::LookupData& Interpolator::lookup_data_() const noexcept {
   return *std::launder(reinterpret_cast<const detail::LookupData*>(data_));
 }
 
-detail::LookupData& Interpolator::data() noexcept {
+detail::LookupData& Interpolator::lookup_data_() noexcept {
   return *std::launder(reinterpret_cast<detail::LookupData*>(data_));
 }
 
 Interpolator::Interpolator(const BridgeTable& table, FieldMask fields, ValueMapping mapping) {
-  build(table,
-        {table.ratio_axis().min(), table.ratio_axis().max(), table.suction_axis().min(),
-         table.suction_axis().max()},
-        fields, mapping);
+  build_(table,
+         {table.ratio_axis().min(), table.ratio_axis().max(), table.suction_axis().min(),
+          table.suction_axis().max()},
+         fields, mapping);
 }
 
 Interpolator::Interpolator(const BridgeTable& table, const SceneRange& range, FieldMask fields,
                            ValueMapping mapping) {
-  build(table, range, fields, mapping);
+  build_(table, range, fields, mapping);
 }
 
 Interpolator::Interpolator(Interpolator&& other) noexcept
@@ -126,12 +126,12 @@ Interpolator& Interpolator::operator=(Interpolator&& other) noexcept {
   fields_ = other.fields_;
   avx2_ = other.avx2_;
   avx512_ = other.avx512_;
-  data() = std::move(other.data());
+  lookup_data_() = std::move(other.data());
   return *this;
 }
 
 Interpolator::~Interpolator() {
-  data().~LookupData();
+  lookup_data_().~LookupData();
 }
 
 namespace {
@@ -171,21 +171,21 @@ bool table_volume_includes_lens(const BridgeTable& table) {
 }
 }  // namespace
 
-void Interpolator::build(const BridgeTable& table, const SceneRange& range, FieldMask fields,
-                         ValueMapping mapping) {
+void Interpolator::build_(const BridgeTable& table, const SceneRange& range, FieldMask fields,
+                          ValueMapping mapping) {
   static_assert(sizeof(detail::LookupData) <= kDataBytes &&
                 alignof(detail::LookupData) <= alignof(Interpolator));
   detail::LookupData& t = *new (data_) detail::LookupData();
   try {
-    fill(t, table, range, fields, mapping);
+    fill_(t, table, range, fields, mapping);
   } catch (...) {
     t.~LookupData();
     throw;
   }
 }
 
-void Interpolator::fill(detail::LookupData& t, const BridgeTable& table, const SceneRange& range,
-                        FieldMask fields, ValueMapping mapping) {
+void Interpolator::fill_(detail::LookupData& t, const BridgeTable& table, const SceneRange& range,
+                         FieldMask fields, ValueMapping mapping) {
   table.validate();
   avx2_ = cpu_has_avx2_fma();
   avx512_ = avx2_ && cpu_has_avx512f();
@@ -214,7 +214,7 @@ void Interpolator::fill(detail::LookupData& t, const BridgeTable& table, const S
   t.w_base.clear();
   if (t.n_w <= 64) {
     const int last = t.n_w - 1;
-    t.w_base.resize(static_cast<std::size_t>(last * last + 1));
+    t.w_base.resize(static_cast<std::size_t>(last) * static_cast<std::size_t>(last) + 1);
     int root = 0;  // floor(sqrt(q))
     for (int q = 0; q <= last * last; ++q) {
       while ((root + 1) * (root + 1) <= q) ++root;
@@ -299,7 +299,7 @@ void Interpolator::fill(detail::LookupData& t, const BridgeTable& table, const S
         }
       }
     }
-    return positive ? 1 : negative ? -1 : 0;
+    return static_cast<std::int8_t>(positive ? 1 : negative ? -1 : 0);
   };
   auto to_log = [](double v, std::int8_t sign) { return std::log(sign * v); };
   if (t.force_slot >= 0) {
@@ -326,7 +326,7 @@ void Interpolator::fill(detail::LookupData& t, const BridgeTable& table, const S
         negative &= v < 0.0;
       }
     }
-    return positive ? 1 : negative ? -1 : 0;
+    return static_cast<std::int8_t>(positive ? 1 : negative ? -1 : 0);
   };
   const std::size_t columns = m_r * m_s;
   t.scale.clear();
@@ -334,7 +334,8 @@ void Interpolator::fill(detail::LookupData& t, const BridgeTable& table, const S
     for (int k = 0; k < t.packed_count; ++k) {
       const auto slot = static_cast<std::size_t>(k);
       t.packed_log[k] = sign_of_field(t.packed_fields[k]);
-      t.packed_scaled[k] = t.packed_log[k] == 0 ? rupture_sign_of_field(t.packed_fields[k]) : 0;
+      t.packed_scaled[k] =
+          t.packed_log[k] == 0 ? rupture_sign_of_field(t.packed_fields[k]) : std::int8_t{0};
       if (t.packed_scaled[k] != 0) {
         t.packed_scale_offset[k] = static_cast<std::uint32_t>(t.scale.size());
         t.scale.resize(t.scale.size() + columns, 0.0);
@@ -402,31 +403,31 @@ void Interpolator::fill(detail::LookupData& t, const BridgeTable& table, const S
 }
 
 double Interpolator::gap_min() const {
-  return data().gap_min;
+  return lookup_data_().gap_min;
 }
 int Interpolator::ratio_nodes() const {
-  return data().m_r;
+  return lookup_data_().m_r;
 }
 int Interpolator::suction_nodes() const {
-  return data().m_s;
+  return lookup_data_().m_s;
 }
 int Interpolator::w_nodes() const {
-  return data().n_w;
+  return lookup_data_().n_w;
 }
 
 SceneRange Interpolator::range() const {
-  const detail::LookupData& t = data();
+  const detail::LookupData& t = lookup_data_();
   return {t.map_r.lo, t.map_r.hi, t.map_s.lo, t.map_s.hi};
 }
 
 std::size_t Interpolator::memory_bytes() const {
-  const detail::LookupData& t = data();
+  const detail::LookupData& t = lookup_data_();
   return (t.rupture.size() + t.force.size() + t.packed.size() + t.scale.size()) * sizeof(double) +
          t.w_base.size() + t.bad_rs.size() + t.bad_rsw.size();
 }
 
 bool Interpolator::covers(const SceneRange& r) const {
-  const detail::LookupData& t = data();
+  const detail::LookupData& t = lookup_data_();
   return r.ratio_min <= r.ratio_max && r.suction_min <= r.suction_max &&
          r.ratio_min >= t.map_r.lo && r.ratio_max <= t.map_r.hi && r.suction_min >= t.map_s.lo &&
          r.suction_max <= t.map_s.hi;
@@ -434,7 +435,7 @@ bool Interpolator::covers(const SceneRange& r) const {
 
 void Interpolator::require_covers(const SceneRange& r) const {
   if (covers(r)) return;
-  const detail::LookupData& t = data();
+  const detail::LookupData& t = lookup_data_();
   throw std::runtime_error(concat("the bridge table for theta = ", theta_ * 180 / std::numbers::pi,
                                   " deg covers r in [", t.map_r.lo, ", ", t.map_r.hi,
                                   "] and s in [", t.map_s.lo, ", ", t.map_s.hi,
@@ -446,46 +447,46 @@ void Interpolator::require_covers(const SceneRange& r) const {
 
 PairPoint Interpolator::prepare(double r, double s) const noexcept {
   PairPoint p;
-  TABLES_DISPATCH(prepare_pair, data(), r, s, p);
+  TABLES_DISPATCH(prepare_pair, lookup_data_(), r, s, p);
   return p;
 }
 
 LookupStatus Interpolator::force(const PairPoint& pair, double d, double& force) const noexcept {
-  return TABLES_DISPATCH(force_pair, data(), pair, d, force);
+  return TABLES_DISPATCH(force_pair, lookup_data_(), pair, d, force);
 }
 
 LookupStatus Interpolator::force(const PairPoint& pair, GapCell& cell, double d,
                                  double& force) const noexcept {
-  return TABLES_DISPATCH(force_cell, data(), pair, cell, d, force);
+  return TABLES_DISPATCH(force_cell, lookup_data_(), pair, cell, d, force);
 }
 
 void Interpolator::force(int n, const PairPoint* const* pairs, GapCell* const* cells,
                          const double* d, double* force, LookupStatus* status) const noexcept {
-  TABLES_DISPATCH(force_cells, data(), n, pairs, cells, d, force, status);
+  TABLES_DISPATCH(force_cells, lookup_data_(), n, pairs, cells, d, force, status);
 }
 
 void Interpolator::force(int n, const double* r, const double* s, const double* d, double* force,
                          LookupStatus* status) const noexcept {
-  TABLES_DISPATCH(force_points, data(), n, r, s, d, force, status);
+  TABLES_DISPATCH(force_points, lookup_data_(), n, r, s, d, force, status);
 }
 
 LookupStatus Interpolator::force(double r, double s, double d, double& force) const noexcept {
-  return TABLES_DISPATCH(force_rsd, data(), r, s, d, force);
+  return TABLES_DISPATCH(force_rsd, lookup_data_(), r, s, d, force);
 }
 
 LookupStatus Interpolator::lookup(const PairPoint& pair, double d, FieldMask mask,
                                   BridgeQuantities& out) const noexcept {
-  return TABLES_DISPATCH(lookup_pair, data(), fields_, pair, d, mask, out);
+  return TABLES_DISPATCH(lookup_pair, lookup_data_(), fields_, pair, d, mask, out);
 }
 
 LookupStatus Interpolator::lookup(double r, double s, double d, FieldMask mask,
                                   BridgeQuantities& out) const noexcept {
-  return TABLES_DISPATCH(lookup_rsd, data(), fields_, r, s, d, mask, out);
+  return TABLES_DISPATCH(lookup_rsd, lookup_data_(), fields_, r, s, d, mask, out);
 }
 
 void Interpolator::lookup(int n, const double* r, const double* s, const double* d, FieldMask mask,
                           BridgeQuantities* out, LookupStatus* status) const noexcept {
-  TABLES_DISPATCH(lookup_points, data(), fields_, n, r, s, d, mask, out, status);
+  TABLES_DISPATCH(lookup_points, lookup_data_(), fields_, n, r, s, d, mask, out, status);
 }
 
 LookupStatus Interpolator::lookup(double r, double s, double d,

@@ -218,12 +218,12 @@ class Interpolator {
                       BridgeQuantities& out) const noexcept;
 
  private:
-  void build(const BridgeTable& table, const SceneRange& range, FieldMask fields,
-             ValueMapping mapping);
-  void fill(detail::LookupData& t, const BridgeTable& table, const SceneRange& range,
-            FieldMask fields, ValueMapping mapping);
-  const detail::LookupData& data() const noexcept;
-  detail::LookupData& data() noexcept;
+  void build_(const BridgeTable& table, const SceneRange& range, FieldMask fields,
+              ValueMapping mapping);
+  void fill_(detail::LookupData& t, const BridgeTable& table, const SceneRange& range,
+             FieldMask fields, ValueMapping mapping);
+  const detail::LookupData& lookup_data_() const noexcept;
+  detail::LookupData& lookup_data_() noexcept;
 
   double theta_ = 0;
   FieldMask fields_;
