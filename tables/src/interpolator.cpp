@@ -118,7 +118,7 @@ Interpolator::Interpolator(const BridgeTable& table, const SceneRange& range, Fi
 
 Interpolator::Interpolator(Interpolator&& other) noexcept
     : theta_(other.theta_), fields_(other.fields_), avx2_(other.avx2_), avx512_(other.avx512_) {
-  new (data_) detail::LookupData(std::move(other.data()));
+  new (data_) detail::LookupData(std::move(other.lookup_data_()));
 }
 
 Interpolator& Interpolator::operator=(Interpolator&& other) noexcept {
@@ -126,7 +126,7 @@ Interpolator& Interpolator::operator=(Interpolator&& other) noexcept {
   fields_ = other.fields_;
   avx2_ = other.avx2_;
   avx512_ = other.avx512_;
-  lookup_data_() = std::move(other.data());
+  lookup_data_() = std::move(other.lookup_data_());
   return *this;
 }
 
