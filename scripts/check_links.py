@@ -16,12 +16,6 @@ import re
 import subprocess
 import sys
 
-# Pages written on other branches at the same time as the index that links them: a missing one
-# is reported but does not fail. Empty this set once they are all merged.
-PENDING = {
-    "docs/paper/README.md",
-}
-
 LINK = re.compile(r"!?\[(?:[^\[\]]|\[[^\]]*\])*\]\(\s*<?([^)\s>]+)>?(?:\s+\"[^\"]*\")?\s*\)")
 DEFINITION = re.compile(r"^\s{0,3}\[[^\]]+\]:\s*<?(\S+?)>?(?:\s+.*)?$")
 FENCE = re.compile(r"^\s{0,3}(```|~~~)")
@@ -118,12 +112,8 @@ def check(root):
             if os.path.commonpath([resolved, root]) != root:
                 defects.append(f"{where}: leaves the repository")
                 continue
-            relative = os.path.relpath(resolved, root)
             if not os.path.exists(resolved):
-                if relative in PENDING:
-                    notes.append(f"{where}: pending (written on another branch)")
-                else:
-                    defects.append(f"{where}: no such file")
+                defects.append(f"{where}: no such file")
                 continue
             if fragment and resolved.endswith(".md") and fragment not in anchors(resolved):
                 defects.append(f"{where}: no heading with anchor #{fragment}")
