@@ -4,6 +4,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"
 "$root/scripts/build.sh" "$@"
-# Style first: every C++ source in .clang-format's layout (a few seconds; scripts/lint.sh).
-"$root/scripts/lint.sh" format
+# Style: every C++ source in .clang-format's layout, and clang-tidy with .clang-tidy over the
+# modules' translation units, warnings as errors (scripts/lint.sh; about 4 minutes on 2 cores).
+BUILD_DIR="${BUILD_DIR:-$root/build}" "$root/scripts/lint.sh"
 ctest --test-dir "${BUILD_DIR:-$root/build}" --output-on-failure -j"$(nproc)"
