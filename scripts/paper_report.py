@@ -602,8 +602,7 @@ class Report:
                  "difference counts as a difference when it exceeds twice the ratio's standard "
                  "deviation.")
         self.add("")
-        self.add("| packing | ||ε|| | q_cont dry (kPa) | q_cont wet (kPa) | wet/dry | seeds |")
-        self.add("|---|---|---|---|---|---|")
+        rows = []
         self.scatter_stats = {}
         for pack in ("dense_A", "loose_A"):
             for s in STRAINS:
@@ -623,11 +622,18 @@ class Report:
                     continue
                 sd = statistics.stdev(ratios) if len(ratios) > 1 else math.nan
                 self.scatter_stats[(pack, s)] = (statistics.mean(ratios) if ratios else math.nan, sd)
-                self.add(f"| {pack} | {100 * s:g} % | {statistics.mean(dry_v):.3g} ± "
-                         f"{statistics.stdev(dry_v):.2g} | {statistics.mean(wet_v):.3g} ± "
-                         f"{statistics.stdev(wet_v):.2g} | "
-                         f"{fmt(statistics.mean(ratios)) if ratios else '–'} ± {fmt(sd, 2)} | "
-                         f"{len(dry_v)} |")
+                rows.append(f"| {pack} | {100 * s:g} % | {statistics.mean(dry_v):.3g} ± "
+                            f"{statistics.stdev(dry_v):.2g} | {statistics.mean(wet_v):.3g} ± "
+                            f"{statistics.stdev(wet_v):.2g} | "
+                            f"{fmt(statistics.mean(ratios)) if ratios else '–'} ± {fmt(sd, 2)} | "
+                            f"{len(dry_v)} |")
+        if rows:
+            self.add("| packing | ||ε|| | q_cont dry (kPa) | q_cont wet (kPa) | wet/dry | seeds |")
+            self.add("|---|---|---|---|---|---|")
+            for r in rows:
+                self.add(r)
+        else:
+            self.add("No two seeds of one packing have both R = 1 tests in this campaign.")
         self.add("")
 
     def comparison(self):
@@ -650,11 +656,13 @@ class Report:
                         "both vanish"
                 else:
                     ratio = qw / qd
-                    tol = 2 * mean_sd[1] if mean_sd and not math.isnan(mean_sd[1]) else 0.05
-                    tol = max(tol, 0.05)
+                    scattered = bool(mean_sd) and not math.isnan(mean_sd[1])
+                    tol = max(2 * mean_sd[1], 0.05) if scattered else 0.05
+                    band = (f"±{tol:.2f}, twice the seeds' scatter" if scattered
+                            else f"±{tol:.2f}, a fixed band: no seed scatter in this campaign")
                     verdict = (f"wet/dry q_cont {ratio:.2f}: "
-                               + ("within the scatter (agrees)" if abs(ratio - 1) <= tol
-                                  else f"beyond ±{tol:.2f} (differs)"))
+                               + (f"within {band} (agrees)" if abs(ratio - 1) <= tol
+                                  else f"beyond {band} (differs)"))
                 lines.append(f"- {pack} R = {rname[1:]} at ||ε|| = 3 %: {verdict}; p_cont wet/dry "
                              f"{fmt(pw / pd if abs(pd) > 100 else math.nan)}.")
         if lines:
