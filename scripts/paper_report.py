@@ -689,6 +689,10 @@ class Report:
         if provenance:
             header += [f"Commit: `{provenance.get('commit', 'unknown')}`. Runs: "
                        f"{len(self.runs)}.", ""]
+        unfinished = sorted(n for n, f in self.facts.items() if not f.get("finished", True))
+        if unfinished:
+            header += ["Still running when the report was written (their curves stop where the run "
+                       "was): " + ", ".join(f"`{m}`" for m in unfinished) + ".", ""]
         if self.missing:
             header += ["Not run (or not in this campaign): " +
                        ", ".join(f"`{m}`" for m in sorted(self.missing)) + ".", ""]
