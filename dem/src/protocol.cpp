@@ -312,16 +312,20 @@ std::vector<BridgeSample> Runner::evaluate_bridges() const {
   return b;
 }
 
-std::vector<double> Runner::current_row() const {
-  const Measurement m = measure(sim_);
-  CapillaryMeasurement cm;
+SeriesContext Runner::row_context_(const Measurement& m, CapillaryMeasurement& cm) const {
   SeriesContext ctx{sim_, m, static_cast<int>(proto_.stage), strain_(),
                     std::numeric_limits<double>::quiet_NaN()};
   if (scene_.capillary.enabled) {
     cm = measure_capillary(sim_, m, evaluate_bridges());
     ctx.cap = &cm;
   }
-  return series_.values(ctx);
+  return ctx;
+}
+
+std::vector<double> Runner::current_row() const {
+  const Measurement m = measure(sim_);
+  CapillaryMeasurement cm;
+  return series_.values(row_context_(m, cm));
 }
 
 void Runner::set_suction(double suction) {
@@ -353,12 +357,7 @@ void Runner::write_row_() {
   const double t0 = wall_seconds();
   const Measurement m = measure(sim_);
   CapillaryMeasurement cm;
-  SeriesContext ctx{sim_, m, static_cast<int>(proto_.stage), strain_(),
-                    std::numeric_limits<double>::quiet_NaN()};
-  if (scene_.capillary.enabled) {
-    cm = measure_capillary(sim_, m, evaluate_bridges());
-    ctx.cap = &cm;
-  }
+  SeriesContext ctx = row_context_(m, cm);
   if (proto_.last_row_step >= 0) {
     double work = 0.0;  // Σ : dε over the interval, trapezoidal in Σ (J/m^3)
     for (int a = 0; a < 3; ++a)
