@@ -20,7 +20,7 @@ add_test(NAME lammps.make_table
 set_tests_properties(lammps.make_table PROPERTIES FIXTURES_SETUP lammps_table)
 
 function(pendular_lammps_test name)
-  add_executable(${name} ${name}.cpp lammps_test_main.cpp lammps_session.hpp)
+  add_executable(${name} ${name}.cpp lammps_test_main.cpp lammps_instance.hpp)
   target_link_libraries(${name} PRIVATE pendular_lammps tables ${ARGN} GTest::gmock GTest::gtest
     pendular_options)
   target_compile_options(${name} PRIVATE -Wno-unused-parameter)

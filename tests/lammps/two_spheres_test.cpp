@@ -12,14 +12,14 @@
 #include <string>
 
 #include "bridgegen/bridge_solver.hpp"
-#include "lammps_session.hpp"
+#include "lammps_instance.hpp"
 #include "pair_pendular.h"
 #include "tables/interpolator.hpp"
 #include "tables/table_file.hpp"
 
 namespace {
 
-using pendular::lammps::test::Session;
+using pendular::lammps::test::LammpsInstance;
 using Extra = LAMMPS_NS::PairPendular::Extra;
 
 constexpr double kR1 = 1.0e-3;    // m
@@ -42,7 +42,7 @@ std::string fmt_double(double v) {
 }
 
 // Two static spheres (no integrator: positions are set by the test), sphere 2 on the x axis.
-void setup(Session& s, const std::string& friction = "0.5", double x2 = kR1 + kR2,
+void setup(LammpsInstance& s, const std::string& friction = "0.5", double x2 = kR1 + kR2,
            const std::string& suction = fmt_double(kSuction)) {
   s.cmd("units si");
   s.cmd("atom_style sphere");
@@ -64,7 +64,7 @@ void setup(Session& s, const std::string& friction = "0.5", double x2 = kR1 + kR
 }
 
 // One step at centre distance `dist` (sphere 2 moved there; the state carries over).
-void step_at(Session& s, double dist) {
+void step_at(LammpsInstance& s, double dist) {
   s.cmd("set atom 2 x " + fmt_double(dist));
   s.cmd("run 1");
 }
@@ -77,7 +77,7 @@ struct Table {
 };
 
 TEST(TwoSpheres, BridgeForceEqualsTheTableInterpolationAlongThePull) {
-  Session s;
+  LammpsInstance s;
   setup(s);
   const Table t;
   const tables::PairPoint point = t.interp.prepare(t.ratio, t.s);
@@ -140,7 +140,7 @@ TEST(TwoSpheres, BridgeForceEqualsTheTableInterpolationAlongThePull) {
 }
 
 TEST(TwoSpheres, BridgeRupturesAtTheInterpolatedRuptureGap) {
-  Session s;
+  LammpsInstance s;
   setup(s);
   const Table t;
   double d_rupt = 0.0;
@@ -168,7 +168,7 @@ TEST(TwoSpheres, BridgeRupturesAtTheInterpolatedRuptureGap) {
 }
 
 TEST(TwoSpheres, NoBridgeBeforeFirstContact) {
-  Session s;
+  LammpsInstance s;
   setup(s, "0.5", kR1 + kR2 + 0.001 * kR1);
   s.cmd("run 1");
   EXPECT_EQ(s.extra(Extra::kBridges), 0.0);
@@ -178,7 +178,7 @@ TEST(TwoSpheres, NoBridgeBeforeFirstContact) {
 // A suction variable: each step's u_c is the variable's value, and a bridge's cached lookup is
 // re-prepared when it changes (the force is the table's at the new s, to round-off).
 TEST(TwoSpheres, SuctionVariableSetsEachStepsSuction) {
-  Session s;
+  LammpsInstance s;
   s.cmd("variable u equal 1e4");
   setup(s, "0.5", kR1 + kR2, "v_u");
   const Table t;
@@ -209,7 +209,7 @@ class TangentialSpring : public testing::TestWithParam<SpringCase> {};
 
 TEST_P(TangentialSpring, GrowsByKtDtVPerStepUpToMuFn) {
   const SpringCase c = GetParam();
-  Session s;
+  LammpsInstance s;
   const double overlap = 1e-3 * kR1;
   setup(s, c.friction, kR1 + kR2 - overlap);
   constexpr double kV = 0.1;  // m/s

@@ -19,18 +19,18 @@
 
 namespace pendular::lammps::test {
 
-class Session {
+class LammpsInstance {
  public:
-  Session() {
+  LammpsInstance() {
     std::vector<char*> argv;
     for (const char* a : {"lammps_test", "-log", "none", "-screen", "none", "-nocite"})
       argv.push_back(const_cast<char*>(a));
     lmp_ = new LAMMPS_NS::LAMMPS(static_cast<int>(argv.size()), argv.data(), MPI_COMM_WORLD);
     pendular_lammps_register(lmp_);
   }
-  ~Session() { delete lmp_; }
-  Session(const Session&) = delete;
-  Session& operator=(const Session&) = delete;
+  ~LammpsInstance() { delete lmp_; }
+  LammpsInstance(const LammpsInstance&) = delete;
+  LammpsInstance& operator=(const LammpsInstance&) = delete;
 
   void cmd(const std::string& line) { lmp_->input->one(line); }
   LAMMPS_NS::LAMMPS* lmp() { return lmp_; }
