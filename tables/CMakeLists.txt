@@ -9,6 +9,7 @@ add_library(tables
   src/bridge_table.cpp
   src/digest.cpp
   src/field_mask.cpp
+  src/gap_cell_check.cpp
   src/hdf5_util.cpp
   src/interpolator.cpp
   src/lookup_status.cpp

@@ -15,6 +15,7 @@
 
 #include "dem/capillary.hpp"
 #include "dem/output_file.hpp"
+#include "tables/gap_cell_check.hpp"
 #include "tables/stated_accuracy.hpp"
 #include "tables/table_file.hpp"
 
@@ -121,30 +122,6 @@ double max_rupture_distance(const tables::Interpolator& table, const CapillarySp
   return best;
 }
 
-namespace {
-// The GapCell force against force(pair, d) at 4096 points of the range (fixed seed: the
-// same number every time), d uniform between the deepest tabulated gap and rupture.
-double cell_fit_error(const tables::Interpolator& table, const tables::SceneRange& range) {
-  std::mt19937_64 rng(12345);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  double worst = 0.0;
-  for (int k = 0; k < 4096; ++k) {
-    const double r = range.ratio_min + (range.ratio_max - range.ratio_min) * unit(rng);
-    const double s = range.suction_min + (range.suction_max - range.suction_min) * unit(rng);
-    const tables::PairPoint point = table.prepare(r, s);
-    if (point.status != tables::LookupStatus::kOk) continue;
-    const double d = point.rupture_gap - point.span * unit(rng);
-    tables::GapCell cell;
-    double exact = 0.0, cached = 0.0;
-    if (table.force(point, d, exact) != tables::LookupStatus::kOk ||
-        table.force(point, cell, d, cached) != tables::LookupStatus::kOk || exact == 0.0)
-      continue;
-    worst = std::max(worst, std::abs(cached - exact) / std::abs(exact));
-  }
-  return worst;
-}
-}  // namespace
-
 CapillarySetup setup_capillarity(const CapillarySpec& spec, double radius_min, double radius_max,
                                  const std::filesystem::path& default_dir,
                                  [[maybe_unused]] bool verbose) {
@@ -219,7 +196,7 @@ CapillarySetup setup_capillarity(const CapillarySpec& spec, double radius_min, d
         e.what()));
   }
   out.rupture_distance_max = max_rupture_distance(*out.table, spec, radius_min, radius_max);
-  out.cell_fit_error = cell_fit_error(*out.table, out.range);
+  out.cell_fit_error = tables::gap_cell_fit_error(*out.table, out.range);
   if (out.cell_fit_error > kMaxCellFitError)
     throw SceneError(fmt::format(
         "{}: its gap resolution is too coarse for the engine's cached bridge force (a "

@@ -9,33 +9,13 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "tables/gap_cell_check.hpp"
 #include "tables/table_file.hpp"
 
 namespace pendular::lammps {
 
 namespace {
 constexpr double kDegree = std::numbers::pi / 180.0;
-
-// The GapCell force against force(pair, d) at 4096 fixed points of the range (dem's check).
-double cell_fit_error(const tables::Interpolator& table, const tables::SceneRange& range) {
-  std::mt19937_64 rng(12345);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  double worst = 0.0;
-  for (int k = 0; k < 4096; ++k) {
-    const double r = range.ratio_min + (range.ratio_max - range.ratio_min) * unit(rng);
-    const double s = range.suction_min + (range.suction_max - range.suction_min) * unit(rng);
-    const tables::PairPoint point = table.prepare(r, s);
-    if (point.status != tables::LookupStatus::kOk) continue;
-    const double d = point.rupture_gap - point.span * unit(rng);
-    tables::GapCell cell;
-    double exact = 0.0, cached = 0.0;
-    if (table.force(point, d, exact) != tables::LookupStatus::kOk ||
-        table.force(point, cell, d, cached) != tables::LookupStatus::kOk || exact == 0.0)
-      continue;
-    worst = std::max(worst, std::abs(cached - exact) / std::abs(exact));
-  }
-  return worst;
-}
 }  // namespace
 
 BridgeFile read_bridge_file(const std::filesystem::path& path, double theta_deg) {
@@ -102,7 +82,7 @@ BridgeModel make_bridge_model(const BridgeFile& file, const PackingRange& p) {
                     file.path.string(), e.what()));
   }
   m.rupture_distance_max = max_rupture_distance(*m.table, p);
-  m.cell_fit_error = cell_fit_error(*m.table, m.range);
+  m.cell_fit_error = tables::gap_cell_fit_error(*m.table, m.range);
   if (m.cell_fit_error > kMaxCellFitError)
     throw std::runtime_error(fmt::format(
         "pair_style pendular: table '{}' is too coarse in the gap for the cached bridge force "
