@@ -139,7 +139,7 @@ Simulation& packing(std::size_t n) {
 // use (cached next to the binary), switched on at the contacts of the same packing; the
 // interaction margin covers the largest rupture distance as in the scenes. range(2) = 0: the
 // dry reference; range(3) = 1: the dry reference with the wet run's margin (the list-size
-// effect; now nil, as only pairs with a bridge are listed beyond contact reach).
+// effect, nil by design: only pairs with a bridge are listed beyond contact reach).
 const dem_bench::WetSetup& wet_setup(const Simulation& sim, double suction_kpa) {
   static std::map<double, std::unique_ptr<dem_bench::WetSetup>> cache;
   auto& slot = cache[suction_kpa];

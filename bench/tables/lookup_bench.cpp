@@ -7,7 +7,7 @@
 // Counters: MB = heap bytes of the interpolator, file_MB = data bytes of the table (≈ HDF5 file).
 //
 // This machine is shared: run with --benchmark_repetitions=5 and compare
-// medians of runs made in the same session.
+// medians of runs made alternately in one sitting.
 
 #include <benchmark/benchmark.h>
 
