@@ -10,14 +10,22 @@
 # whose output holds final.state (or prepared.state) is skipped; one that holds a checkpoint
 # resumes from it (with one thread: a checkpoint of a run on more threads continues validly,
 # but not with the bits of an uninterrupted one-thread run); so the script can be stopped and
-# started again. Logs: runs/paper/logs/.
+# started again. Logs: runs/paper/logs/ (campaign.log: the script's own lines).
+#
+# Wall time: each start of a run appends "START END EXIT" (epoch seconds, dem's exit code) to
+# OUT/wall_segments; a finished run's OUT/wall_seconds is the sum over its segments, resumptions
+# included. A segment cut short by a killed script is closed, at the next start, at the last
+# write of the run's log. Each start of the script appends "START END JOBS EXIT" to
+# runs/SCENES/logs/campaign_wall: the campaign's elapsed time is the sum of its lines.
 #
 # SCENES=NAME runs the scene set dem/scenes/NAME/ into runs/NAME/ (default: paper, the 20,000
 # spheres; paper5k is the reduced campaign, scripts/dem_make_paper_scenes.py --count 5000 --set
 # paper5k). EXTRA=1 adds Fig. 8's mu = inf tests (loose R = 5, dry and wet) and the two extra
-# sample seeds of dense A and loose A with their R = 1 tests, dry and wet.
+# sample seeds of dense A and loose A with their R = 1 tests, dry and wet. SUCTION=1 (with WET=1)
+# adds dense A and loose A prepared under suction (compressed wet from the cloud) and their
+# R = 1 wet tests.
 #
-# Usage: [JOBS=N] [WET=0|1] [TABLE4=0|1] [EXTRA=0|1] [SCENES=NAME]
+# Usage: [JOBS=N] [WET=0|1] [TABLE4=0|1] [EXTRA=0|1] [SUCTION=0|1] [SCENES=NAME]
 #        scripts/dem_paper_campaign.sh [BUILD_DIR] [dense_A ...]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -37,29 +45,56 @@ cd "$root"
 [ -d "dem/scenes/$scenes" ] || { echo "no scene set dem/scenes/$scenes" >&2; exit 2; }
 mkdir -p "runs/$scenes/logs"
 
+# say LINE: a line on stdout and in the campaign's log.
+say() { echo "$*" | tee -a "runs/$scenes/logs/campaign.log"; }
+
 # run_scene NAME[=OUT]: dem/scenes/SCENES/NAME.toml into runs/SCENES/OUT (default NAME), skipped
-# when finished, resumed from its checkpoint when interrupted.
+# when finished, resumed from its checkpoint when interrupted; its wall time recorded.
 run_scene() {
   local name=${1%%=*} out=runs/$scenes/${1#*=} log=runs/$scenes/logs/${1%%=*}.log
   if [ -f "$out/final.state" ] || [ -f "$out/prepared.state" ]; then
-    echo "[campaign] $name: done before"
+    say "[campaign] $name: done before"
     return 0
+  fi
+  mkdir -p "$out"
+  # A segment whose script was killed: it ended at the last write of the log.
+  if [ -f "$out/wall_started" ]; then
+    local end=$(date +%s)
+    [ -f "$log" ] && end=$(stat -c %Y "$log")
+    echo "$(cat "$out/wall_started") $end killed" >> "$out/wall_segments"
+    rm -f "$out/wall_started"
   fi
   local restart=()
   [ -f "$out/checkpoint.state" ] && restart=(--restart "$out/checkpoint.state")
-  echo "[campaign] $name: ${restart:+resumed, }started $(date +%H:%M)"
-  local rc=0
+  say "[campaign] $name: ${restart:+resumed, }started $(date +%H:%M)"
+  local rc=0 start=$(date +%s)
+  echo "$start" > "$out/wall_started"
   "$dem" run "dem/scenes/$scenes/$name.toml" --output "$out" --threads 1 "${restart[@]}" \
     >> "$log" 2>&1 || rc=$?
+  echo "$start $(date +%s) $rc" >> "$out/wall_segments"
+  rm -f "$out/wall_started"
+  if [ "$rc" = 0 ] || [ "$rc" = 3 ]; then
+    awk '{ s += $2 - $1 } END { print s }' "$out/wall_segments" > "$out/wall_seconds.tmp" &&
+      mv "$out/wall_seconds.tmp" "$out/wall_seconds"
+  fi
   case $rc in
-    0) echo "[campaign] $name: finished $(date +%H:%M)" ;;
+    0) say "[campaign] $name: finished $(date +%H:%M)" ;;
     # dem's 3: a stage stopped at max_steps before its criterion; the run is complete.
-    3) echo "[campaign] $name: finished $(date +%H:%M), a stage stopped at max_steps (see $log)" ;;
-    *) echo "[campaign] $name: FAILED (exit $rc), see $log" >&2; return 1 ;;
+    3) say "[campaign] $name: finished $(date +%H:%M), a stage stopped at max_steps (see $log)" ;;
+    *) say "[campaign] $name: FAILED (exit $rc), see $log" >&2; return 1 ;;
   esac
 }
-export -f run_scene
+export -f run_scene say
 export dem scenes
+
+# The campaign's elapsed time: one line per start of this script, however it ends.
+campaign_start=$(date +%s)
+campaign_wall() {
+  echo "$campaign_start $(date +%s) $jobs $1" >> "runs/$scenes/logs/campaign_wall"
+}
+trap 'campaign_wall $?' EXIT
+trap 'exit 143' TERM
+trap 'exit 130' INT
 
 # run_level LEVEL RUN...: the runs of one dependency level, JOBS at a time. All of them run;
 # if one fails, the campaign stops after the level (later levels need its outputs).
@@ -68,7 +103,7 @@ run_level() {
   shift
   (($#)) || return 0
   if ! printf '%s\0' "$@" | xargs -0 -n 1 -P "$jobs" bash -c 'run_scene "$1"' _; then
-    echo "[campaign] level $level: a run failed; later levels not started" >&2
+    say "[campaign] level $level: a run failed; later levels not started" >&2
     exit 1
   fi
 }
@@ -102,6 +137,16 @@ if [ "${EXTRA:-0}" = 1 ]; then
             level3+=("${p}_seed${k}_wet_R1")
           fi
         done
+        ;;
+    esac
+  done
+fi
+if [ "${SUCTION:-0}" = 1 ] && [ "$wet" = 1 ]; then
+  for p in "${packings[@]}"; do
+    case $p in
+      dense_A | loose_A)
+        level1+=("prepare_${p}_suction=${p}_suction")
+        level2+=("${p}_suction_R1")
         ;;
     esac
   done

@@ -4,7 +4,10 @@
 # 1. Every scene runs once, one thread each, a level's runs before the next level's; a run with
 #    final.state is skipped, one with a checkpoint resumes from it; dem's exit 3 (max_steps)
 #    counts as finished. 2. A second start runs nothing. 3. A failed run stops the campaign
-#    after its level, with a message and a non-zero exit. 4. JOBS=0 is refused.
+#    after its level, with a message and a non-zero exit. 4. JOBS=0 is refused. Wall times: a
+#    finished run's wall_seconds is the sum of its segments (a resumed run's earlier segments,
+#    one of them cut short by a killed script, included); each start of the script adds a line
+#    to logs/campaign_wall.
 set -u
 script=$1
 fail() {
@@ -44,6 +47,12 @@ make_tree t1
 mkdir -p t1/runs/paper/dense_B t1/runs/paper/loose_A_R0
 touch t1/runs/paper/dense_B/prepared.state t1/runs/paper/dense_B/final.state
 touch t1/runs/paper/loose_A_R0/checkpoint.state
+echo 7 > t1/runs/paper/dense_B/wall_seconds
+# loose_A_R0's earlier life: a 40 s segment that failed, then one of a killed script (started at
+# 1000, its log last written at 1025).
+echo "100 140 1" > t1/runs/paper/loose_A_R0/wall_segments
+echo 1000 > t1/runs/paper/loose_A_R0/wall_started
+mkdir -p t1/runs/paper/logs && touch -d @1025 t1/runs/paper/logs/loose_A_R0.log
 JOBS=2 TABLE4=1 bash t1/scripts/dem_paper_campaign.sh t1/build > t1/out.txt 2>&1 ||
   fail "the campaign failed: $(cat t1/out.txt)"
 calls=t1/build/dem/calls.log
@@ -67,11 +76,30 @@ awk -v n1=4 -v n2=22 'BEGIN { total[1] = n1; total[2] = n2 }
      END { exit bad }' t1/build/dem/events.log ||
   fail "a run started before the level it needs had ended"
 
+# Wall times: every run that ran has one, the resumed one adds its 65 s of earlier segments,
+# the skipped preparation keeps its own.
+for d in dense_A dense_A_R1 loose_B_wet_R5 dense_T4_R5; do
+  w=$(cat "t1/runs/paper/$d/wall_seconds" 2> /dev/null) || fail "no wall_seconds in $d"
+  [[ $w =~ ^[0-9]+$ ]] && [ "$w" -le 5 ] || fail "$d: wall_seconds '$w', expected 0-5 s"
+done
+w=$(cat t1/runs/paper/loose_A_R0/wall_seconds)
+[ "$w" -ge 65 ] && [ "$w" -le 70 ] || fail "resumed run: wall_seconds $w, expected 65-70 s"
+[ "$(wc -l < t1/runs/paper/loose_A_R0/wall_segments)" -eq 3 ] || fail "resumed run: not 3 segments"
+grep -q "^1000 1025 killed$" t1/runs/paper/loose_A_R0/wall_segments ||
+  fail "the killed segment was not closed at its log's last write"
+[ ! -e t1/runs/paper/loose_A_R0/wall_started ] || fail "wall_started left behind"
+[ "$(cat t1/runs/paper/dense_B/wall_seconds)" = 7 ] || fail "the skipped run's wall time changed"
+[ "$(wc -l < t1/runs/paper/logs/campaign_wall)" -eq 1 ] || fail "no campaign_wall line"
+read -r c0 c1 cj crc < t1/runs/paper/logs/campaign_wall
+[ "$cj" = 2 ] && [ "$crc" = 0 ] && [ $((c1 - c0)) -ge 1 ] || fail "campaign_wall: '$c0 $c1 $cj $crc'"
+grep -q "dense_A_R1: finished" t1/runs/paper/logs/campaign.log || fail "no campaign.log"
+
 # 2. Started again: everything is done.
 : > "$calls"
 JOBS=2 TABLE4=1 bash t1/scripts/dem_paper_campaign.sh t1/build > t1/out2.txt 2>&1 ||
   fail "the second start failed"
 [ ! -s "$calls" ] || fail "the second start ran $(wc -l < "$calls") scenes"
+[ "$(wc -l < t1/runs/paper/logs/campaign_wall)" -eq 2 ] || fail "the second start left no line"
 
 # 3. A failure in level 2 stops the campaign after that level.
 make_tree t3
@@ -79,6 +107,9 @@ FAIL_SCENE=dense_A_R1 JOBS=2 bash t3/scripts/dem_paper_campaign.sh t3/build dens
   > t3/out.txt 2>&1 && fail "a failed run went unreported"
 grep -q "dense_A_R1: FAILED (exit 1)" t3/out.txt || fail "no message for the failed run"
 grep -q "level 2: a run failed" t3/out.txt || fail "no message for the stopped campaign"
+[ ! -e t3/runs/paper/dense_A_R1/wall_seconds ] || fail "a failed run has a wall_seconds"
+grep -q " 1$" t3/runs/paper/dense_A_R1/wall_segments || fail "the failed segment not recorded"
+grep -q " 2 1$" t3/runs/paper/logs/campaign_wall || fail "the failed campaign's exit not recorded"
 grep -q "_wet_R" t3/build/dem/calls.log && fail "a wet test ran after the failure"
 [ "$(grep -c "^dense_A_R" t3/build/dem/calls.log)" -eq 4 ] || fail "level 2 did not finish"
 
@@ -102,4 +133,15 @@ grep -q "^loose_B_wet_R5_muinf run dem/scenes/paper5k/loose_B_wet_R5_muinf.toml 
 grep -q "^prepare_dense_A_seed3 .*--output runs/paper5k/dense_A_seed3 " "$calls5" ||
   fail "a seed's preparation did not write runs/paper5k/PACKING_seedK"
 grep -q "^dense_A_seed2_wet_R1 " "$calls5" || fail "a seed's wet test did not run"
+
+# 6. SUCTION=1: dense A and loose A prepared under suction, with their R = 1 wet tests.
+make_tree t6
+SUCTION=1 JOBS=2 bash t6/scripts/dem_paper_campaign.sh t6/build dense_A loose_A dense_B \
+  > t6/out.txt 2>&1 || fail "the SUCTION campaign failed: $(cat t6/out.txt)"
+calls6=t6/build/dem/calls.log
+[ "$(wc -l < "$calls6")" -eq 34 ] || fail "SUCTION=1: expected 34 runs, got $(wc -l < "$calls6")"
+grep -q "^prepare_dense_A_suction .*--output runs/paper/dense_A_suction " "$calls6" ||
+  fail "the suction preparation of dense A did not write runs/paper/dense_A_suction"
+grep -q "^loose_A_suction_R1 " "$calls6" || fail "loose A's suction test did not run"
+grep -q "dense_B_suction" "$calls6" && fail "dense B has no suction scenes"
 echo "campaign script: ok"
