@@ -23,7 +23,8 @@
 # paper5k). EXTRA=1 adds Fig. 8's mu = inf tests (loose R = 5, dry and wet) and the two extra
 # sample seeds of dense A and loose A with their R = 1 tests, dry and wet. SUCTION=1 (with WET=1)
 # adds dense A and loose A prepared under suction (compressed wet from the cloud) and their
-# R = 1 wet tests.
+# R = 1 wet tests, and dense A's dry packing made wet with bridges at every pair within its
+# rupture gap (dense_A_wetnear) and its R = 1 wet test.
 #
 # Usage: [JOBS=N] [WET=0|1] [TABLE4=0|1] [EXTRA=0|1] [SUCTION=0|1] [SCENES=NAME]
 #        scripts/dem_paper_campaign.sh [BUILD_DIR] [dense_A ...]
@@ -149,6 +150,10 @@ if [ "${SUCTION:-0}" = 1 ] && [ "$wet" = 1 ]; then
         level2+=("${p}_suction_R1")
         ;;
     esac
+    if [ "$p" = dense_A ]; then
+      level2+=("prepare_${p}_wetnear=${p}_wetnear")
+      level3+=("${p}_wetnear_R1")
+    fi
   done
 fi
 if [ "${TABLE4:-0}" = 1 ]; then

@@ -9,12 +9,54 @@
 #include <exception>
 #include <new>
 #include <pendular/version.hpp>
+#include <string>
+#include <vector>
 
+#include "dem/coordination.hpp"
 #include "dem/protocol.hpp"
 #include "dem/scene.hpp"
 #include "dem/wet.hpp"
 
 namespace {
+
+/// `dem coordination`: the table (or JSON object) of coordination_within over the gaps
+/// eps D_mean, and of coordination_with_bridges.
+int print_coordination(const std::string& path, const std::vector<double>& eps, bool json) {
+  const dem::Simulation sim = dem::load_state_file(path);
+  const double d_mean = dem::mean_diameter(sim.particles());
+  std::vector<double> gaps;
+  for (double e : eps) gaps.push_back(e * d_mean);
+  const auto rows = dem::coordination_within(sim, gaps);
+  const dem::DetectionCoordination bridged = dem::coordination_with_bridges(sim);
+  if (json) {
+    auto object = [](const dem::DetectionCoordination& d) {
+      return fmt::format(
+          "\"pairs\": {}, \"wall_pairs\": {}, \"rattlers\": {}, \"z\": {:.17g}, "
+          "\"z_walls\": {:.17g}",
+          d.pairs, d.wall_pairs, d.rattlers, d.coordination, d.coordination_walls);
+    };
+    std::string items;
+    for (std::size_t k = 0; k < rows.size(); ++k)
+      items += fmt::format("{}{{\"eps\": {:.17g}, \"gap\": {:.17g}, {}}}", k ? ", " : "", eps[k],
+                           rows[k].gap, object(rows[k]));
+    fmt::print(
+        "{{\"state\": \"{}\", \"spheres\": {}, \"mean_diameter\": {:.17g}, \"within\": [{}], "
+        "\"bridged\": {{{}}}}}\n",
+        path, sim.particles().size(), d_mean, items, object(bridged));
+    return 0;
+  }
+  fmt::print("{}: {} spheres, D_mean = {:.6g} m\n", path, sim.particles().size(), d_mean);
+  fmt::print("  {:>8}  {:>11}  {:>8}  {:>6}  {:>8}  {:>7}  {:>9}\n", "eps", "gap (m)", "pairs",
+             "walls", "rattlers", "z_c", "z_c Yade");
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    fmt::print("  {:>8g}  {:>11.4g}  {:>8}  {:>6}  {:>8}  {:>7.4f}  {:>9.4f}\n", eps[k],
+               rows[k].gap, rows[k].pairs, rows[k].wall_pairs, rows[k].rattlers,
+               rows[k].coordination, rows[k].coordination_walls);
+  fmt::print("  {:>8}  {:>11}  {:>8}  {:>6}  {:>8}  {:>7.4f}  {:>9.4f}\n", "bridged", "", bridged.pairs,
+             bridged.wall_pairs, bridged.rattlers, bridged.coordination,
+             bridged.coordination_walls);
+  return 0;
+}
 
 int run(int argc, char** argv) {
   CLI::App app{
@@ -82,11 +124,36 @@ int run(int argc, char** argv) {
                    "file (read by the wet tests)")
       ->needs(check_samples);
 
+  std::string state_path;
+  std::vector<double> detection_eps{0.0, 1e-3, 5e-3, 1e-2, 2e-2};
+  bool json = false;
+  auto* coordination_cmd = app.add_subcommand(
+      "coordination",
+      "z_c of a saved state counting the pairs whose gap is below eps D_mean, for each eps, in "
+      "this project's convention and Yade's (wall contacts counted), and counting bridged pairs");
+  coordination_cmd->add_option("STATE", state_path, "state file (prepared.state, final.state)")
+      ->required();
+  coordination_cmd
+      ->add_option("--eps", detection_eps,
+                   "detection gaps as fractions of the mean diameter (comma-separated)")
+      ->delimiter(',')
+      ->check(CLI::Range(0.0, 1.0));
+  coordination_cmd->add_flag("--json", json, "one JSON object on stdout");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
+  }
+
+  if (coordination_cmd->parsed()) {
+    try {
+      return print_coordination(state_path, detection_eps, json);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "dem: error: {}\n", e.what());
+      return 1;
+    }
   }
 
   dem::Scene scene;

@@ -97,6 +97,12 @@ Simulation load_named(std::istream& in, const std::string& path) {
 }
 }  // namespace
 
+Simulation load_state_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot open state file " + path);
+  return load_named(in, path);
+}
+
 Simulation make_simulation(const Scene& scene, const std::string& state_override,
                            bool check_memory_first) {
   const std::string state = state_override.empty() ? scene.state_file : state_override;

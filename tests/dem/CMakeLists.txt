@@ -36,6 +36,10 @@ add_test(NAME dem.prepare_small_packing
   COMMAND $<TARGET_FILE:dem> run ${CMAKE_CURRENT_SOURCE_DIR}/small_packing.toml
     --output ${CMAKE_CURRENT_BINARY_DIR}/fixture --quiet -j1)
 set_tests_properties(dem.prepare_small_packing PROPERTIES FIXTURES_SETUP dem_small_packing)
+# Coordination numbers within a detection distance: a lattice, and the small packing's contacts.
+pendular_dem_test(dem_coordination_test dem_app)
+gtest_discover_tests(dem_coordination_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem."
+  PROPERTIES FIXTURES_REQUIRED dem_small_packing)
 pendular_dem_test(dem_protocol_test dem_app)
 gtest_discover_tests(dem_protocol_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem."
   PROPERTIES FIXTURES_REQUIRED dem_small_packing ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)

@@ -134,14 +134,17 @@ grep -q "^prepare_dense_A_seed3 .*--output runs/paper5k/dense_A_seed3 " "$calls5
   fail "a seed's preparation did not write runs/paper5k/PACKING_seedK"
 grep -q "^dense_A_seed2_wet_R1 " "$calls5" || fail "a seed's wet test did not run"
 
-# 6. SUCTION=1: dense A and loose A prepared under suction, with their R = 1 wet tests.
+# 6. SUCTION=1: dense A and loose A prepared under suction, with their R = 1 wet tests, and dense
+# A made wet with near-contact bridges, with its R = 1 wet test.
 make_tree t6
 SUCTION=1 JOBS=2 bash t6/scripts/dem_paper_campaign.sh t6/build dense_A loose_A dense_B \
   > t6/out.txt 2>&1 || fail "the SUCTION campaign failed: $(cat t6/out.txt)"
 calls6=t6/build/dem/calls.log
-[ "$(wc -l < "$calls6")" -eq 34 ] || fail "SUCTION=1: expected 34 runs, got $(wc -l < "$calls6")"
+[ "$(wc -l < "$calls6")" -eq 36 ] || fail "SUCTION=1: expected 36 runs, got $(wc -l < "$calls6")"
 grep -q "^prepare_dense_A_suction .*--output runs/paper/dense_A_suction " "$calls6" ||
   fail "the suction preparation of dense A did not write runs/paper/dense_A_suction"
 grep -q "^loose_A_suction_R1 " "$calls6" || fail "loose A's suction test did not run"
-grep -q "dense_B_suction" "$calls6" && fail "dense B has no suction scenes"
+grep -q "^dense_A_wetnear_R1 .*--output runs/paper/dense_A_wetnear_R1 " "$calls6" ||
+  fail "the near-contact wet test of dense A did not run"
+grep -q "dense_B_suction\|loose_A_wetnear" "$calls6" && fail "a packing without such scenes ran one"
 echo "campaign script: ok"

@@ -52,6 +52,10 @@ struct ProtocolState {
 Simulation make_simulation(const Scene& scene, const std::string& state_override = "",
                            bool check_memory_first = true);
 
+/// A saved state as it was written (the saved material and numerics), for inspection. Throws
+/// std::runtime_error naming the file when it cannot be opened or read.
+Simulation load_state_file(const std::string& path);
+
 /// Smallest and largest sphere radius (m).
 std::pair<double, double> radius_range(const Particles& particles);
 
