@@ -1,14 +1,27 @@
 #!/usr/bin/python3
 """The paper campaign's report: tables and figures beside the paper's, from the series files.
 
-    scripts/paper_report.py RUNS_DIR OUT_DIR [--title TEXT] [--commit HASH]
+    scripts/paper_report.py RUNS_DIR [RUNS_DIR ...] OUT_DIR [--title TEXT] [--commit HASH]
+        [--campaign-log FILE ...] [--dem PATH]
 
-RUNS_DIR is a campaign's output (runs/paper or runs/paper5k: one directory per run with its
-series.csv, and logs/). Writes OUT_DIR/README.md, its figures (PNG), OUT_DIR/data/RUN.csv (each
-run's series decimated to at most 300 rows, the report's columns, 7 significant digits) and
-OUT_DIR/provenance.json (commit, table slices and their generation options, each run's steps
-and compute time). Runs that are missing are listed as such; the report covers what exists.
-`--from-data OUT_DIR` redraws the report from its committed data alone.
+Each RUNS_DIR is a campaign's output (runs/paper or runs/paper5k: one directory per run with its
+series.csv, and logs/); several are merged (a run in two of them: the first one's). Writes
+OUT_DIR/README.md, its figures (PNG), OUT_DIR/data/RUN.csv (each run's series decimated to at
+most 300 rows, the report's columns, 7 significant digits) and OUT_DIR/provenance.json (commit,
+table slices and their generation options, each run's steps, wall and compute time, the
+preparations' coordination numbers within detection distances). Runs that are missing are
+listed as such; the report covers what exists. `--from-data OUT_DIR` redraws the report from its
+committed data alone.
+
+Wall time: a run's wall_seconds (scripts/dem_paper_campaign.sh), else its start and finish in a
+campaign script's output (each RUNS_DIR's logs/campaign.log and the files given with
+--campaign-log; minutes), else none (its compute time, the sum of dem's time split, is always
+given). The campaign's elapsed time: the sum of the lines of
+each RUNS_DIR's logs/campaign_wall, else the time during which at least one run of the
+--campaign-log files was running.
+
+z_c within a detection distance: `dem coordination --json` (default: this checkout's
+build/dem/dem) on each preparation's prepared.state.
 """
 import argparse
 import csv
@@ -56,6 +69,8 @@ def read_series(path):
         rows = list(csv.DictReader(handle))
     out = []
     for r in rows:
+        if None in r.values():  # the partial last line of a running run
+            continue
         out.append({k: float(v) for k, v in r.items() if k in COLUMNS and v not in ("", None)})
     return out
 
@@ -100,7 +115,99 @@ def log_facts(log):
     return facts
 
 
-def load_runs(runs_dir, out_dir, from_data):
+def read_wall_seconds(run_dir):
+    """A run's wall_seconds and its number of segments (wall_segments), or (None, 0)."""
+    try:
+        seconds = float((run_dir / "wall_seconds").read_text().split()[0])
+    except (OSError, ValueError, IndexError):
+        return None, 0
+    try:
+        segments = len((run_dir / "wall_segments").read_text().split("\n")) - 1
+    except OSError:
+        segments = 0
+    return seconds, segments
+
+
+def campaign_log_times(paths):
+    """Per run, the minutes between each "started HH:MM" and the next "finished HH:MM" of the
+    campaign script's output lines; and the busy intervals (minutes). A start with no finish
+    (a stopped script) counts nowhere. Clock times are taken in file order, a step back of
+    more than 12 h being the next day."""
+    runs, intervals = {}, []
+    for path in paths:
+        day, last, open_at = 0, None, {}
+        for line in pathlib.Path(path).read_text(errors="replace").splitlines():
+            m = re.match(r"\[campaign\] (\S+): (?:resumed, )?(started|finished) (\d\d):(\d\d)", line)
+            if not m:
+                continue
+            t = int(m.group(3)) * 60 + int(m.group(4))
+            if last is not None and t + day < last - 12 * 60:
+                day += 24 * 60
+            t += day
+            last = t
+            name = m.group(1)
+            if m.group(2) == "started":
+                open_at[name] = t
+            elif name in open_at:
+                start = open_at.pop(name)
+                runs.setdefault(name, []).append(t - start)
+                intervals.append((start, t))
+    busy, end = 0, None
+    for a, b in sorted(intervals):
+        if end is None or a > end:
+            busy += b - a
+            end = b
+        elif b > end:
+            busy += b - end
+            end = b
+    return runs, busy
+
+
+def campaign_wall(runs_dir):
+    """Seconds of the lines of RUNS_DIR/logs/campaign_wall (one per start of the script), and
+    how many lines; (None, 0) without the file."""
+    try:
+        lines = (runs_dir / "logs" / "campaign_wall").read_text().split("\n")
+    except OSError:
+        return None, 0
+    total, count = 0.0, 0
+    for line in lines:
+        parts = line.split()
+        if len(parts) >= 2:
+            total += float(parts[1]) - float(parts[0])
+            count += 1
+    return total, count
+
+
+# Preparations whose final state goes into the detection-distance table (Tables 2-4).
+COORDINATION_STATES = tuple(
+    f"{p}{k}" for p in PACKINGS for k in ("", "_wet")) + (
+    "dense_T4", "dense_A_wetnear", "dense_A_suction", "loose_A_suction")
+DETECTION_EPS = (0.0, 1e-3, 5e-3, 1e-2, 2e-2)
+
+
+def coordination(dem, state):
+    """`dem coordination --json` of a state file, or None (with a note) when it fails."""
+    eps = ",".join(f"{e:g}" for e in DETECTION_EPS)
+    try:
+        out = subprocess.run([str(dem), "coordination", "--json", "--eps", eps, str(state)],
+                             capture_output=True, text=True, check=True).stdout
+        return json.loads(out)
+    except (OSError, subprocess.CalledProcessError, json.JSONDecodeError) as e:
+        print(f"paper_report.py: no coordination of {state}: {e}", file=sys.stderr)
+        return None
+
+
+def shown(path):
+    """A runs directory as provenance names it: relative to the checkout, or its last two parts."""
+    path = pathlib.Path(path).resolve()
+    try:
+        return str(path.relative_to(ROOT))
+    except ValueError:
+        return str(pathlib.Path(*path.parts[-2:]))
+
+
+def load_runs(runs_dirs, out_dir, from_data, campaign_logs=(), dem=None):
     """Every run's decimated rows, by name; writes the data files unless redrawing from them."""
     data_dir = out_dir / "data"
     runs, facts = {}, {}
@@ -110,22 +217,67 @@ def load_runs(runs_dir, out_dir, from_data):
         prov = json.loads((out_dir / "provenance.json").read_text())
         return runs, prov.get("runs", {}), prov
     data_dir.mkdir(parents=True, exist_ok=True)
-    for series in sorted(runs_dir.glob("*/series.csv")):
-        name = series.parent.name
-        rows = read_series(series)
-        if not rows:
-            continue
-        finished = (series.parent / "final.state").exists()
-        f = log_facts(runs_dir / "logs" / f"{name}.log")
-        if not f:  # preparations log under their scene name
-            f = log_facts(runs_dir / "logs" / f"prepare_{name}.log")
-        f["finished"] = finished
-        f["rows"] = len(rows)
-        f["steps"] = int(rows[-1]["step"])
-        facts[name] = f
-        runs[name] = decimate(rows)
-        write_data(runs[name], data_dir / f"{name}.csv")
-    return runs, facts, None
+    for stale in data_dir.glob("*.csv"):
+        stale.unlink()
+    # The script's own copy of its output lines, then the ones given.
+    campaign_logs = [d / "logs" / "campaign.log" for d in runs_dirs
+                     if (d / "logs" / "campaign.log").is_file()] + list(campaign_logs)
+    log_minutes, busy_minutes = campaign_log_times(campaign_logs)
+    prov = {"runs_dirs": [shown(d) for d in runs_dirs], "coordination": {}}
+    for runs_dir in runs_dirs:
+        for series in sorted(runs_dir.glob("*/series.csv")):
+            name = series.parent.name
+            if name in runs:
+                continue
+            rows = read_series(series)
+            if not rows:
+                continue
+            finished = (series.parent / "final.state").exists()
+            f = log_facts(runs_dir / "logs" / f"{name}.log")
+            scene = name
+            if not f:  # preparations log under their scene name
+                scene = f"prepare_{name}"
+                f = log_facts(runs_dir / "logs" / f"{scene}.log")
+            wall, segments = read_wall_seconds(series.parent)
+            if wall is not None:
+                f["wall_seconds"] = round(wall)
+                f["wall_source"] = "wall_seconds"
+                f["wall_segments"] = segments
+            elif scene in log_minutes:
+                f["wall_seconds"] = 60 * sum(log_minutes[scene])
+                f["wall_source"] = "campaign log (minutes)"
+            f["finished"] = finished
+            f["rows"] = len(rows)
+            f["steps"] = int(rows[-1]["step"])
+            f["runs_dir"] = shown(runs_dir)
+            facts[name] = f
+            runs[name] = decimate(rows)
+            write_data(runs[name], data_dir / f"{name}.csv")
+    elapsed, starts = 0.0, 0
+    for runs_dir in runs_dirs:
+        seconds, count = campaign_wall(runs_dir)
+        if seconds is not None:
+            elapsed += seconds
+            starts += count
+    if starts:
+        prov["elapsed_seconds"] = round(elapsed)
+        prov["elapsed_source"] = f"logs/campaign_wall ({starts} starts of the campaign script)"
+    elif campaign_logs:
+        prov["elapsed_seconds"] = 60 * busy_minutes
+        prov["elapsed_source"] = ("the campaign script's output (the minutes during which at "
+                                  "least one of its runs was running): "
+                                  + ", ".join(pathlib.Path(c).name for c in campaign_logs))
+    if dem is not None:
+        for name in COORDINATION_STATES:
+            for runs_dir in runs_dirs:
+                state = runs_dir / name / "prepared.state"
+                if state.exists():
+                    c = coordination(dem, state)
+                    if c:
+                        c.pop("state", None)
+                        prov["coordination"][name] = c
+                    break
+    return runs, facts, prov
 
 
 # --- helpers -------------------------------------------------------------------------------
@@ -164,6 +316,10 @@ def pct(v):
     return f"{100 * v:+.1f} %"
 
 
+def duration(seconds):
+    return f"{seconds / 3600:.2f} h ({seconds:.0f} s)"
+
+
 def sin_phi_compression(eta):
     return 3 * eta / (6 + eta)
 
@@ -183,8 +339,9 @@ def smooth(values, width=7):
 # --- the report ------------------------------------------------------------------------------
 
 class Report:
-    def __init__(self, runs, facts, out_dir, title):
+    def __init__(self, runs, facts, out_dir, title, prov=None):
         self.runs, self.facts, self.out, self.title = runs, facts, out_dir, title
+        self.prov = prov or {}
         self.md = []
         self.missing = set()
 
@@ -277,10 +434,86 @@ class Report:
         ours, yade = means["this project's"], means["Yade's"]
         self.add(f"Mean relative difference of the dry z_c to the paper's: {ours:.1%} "
                  f"in this project's convention, {yade:.1%} in Yade's. The closest, "
-                 f"{best} convention, {verdict}. A count of pairs within a small detection "
-                 "distance needs the packings' states, not their series, and is not in this "
-                 "report.")
+                 f"{best} convention, {verdict}.")
         self.add("")
+        self.detection()
+
+    def detection(self):
+        """z_c of each preparation's final state counting the pairs within eps D_mean."""
+        coord = self.prov.get("coordination") or {}
+        if not coord:
+            return
+        self.add("### z_c within a detection distance")
+        self.add("")
+        self.add("z_c of each preparation's final state (`prepared.state`, the state its tests "
+                 "start from; `dem coordination`) counting as contacts the sphere pairs whose "
+                 "surface gap is below ε D_mean (ε = 0: the overlapping pairs), in this project's "
+                 "convention / Yade's (sphere-wall pairs within the same gap counted), and "
+                 "counting the pairs joined by a bridge (contacts or not) with the wall contacts.")
+        self.add("")
+        eps = DETECTION_EPS
+        self.add("| packing | paper z_c | " + " | ".join(f"ε = {e:g}" for e in eps)
+                 + " | bridged pairs |")
+        self.add("|---|---|" + "---|" * len(eps) + "---|")
+        for name in COORDINATION_STATES:
+            c = coord.get(name)
+            if not c:
+                continue
+            paper = PAPER_TABLES.get(name, {}).get("z")
+            rows = {round(r["eps"], 12): r for r in c["within"]}
+            cells = []
+            for e in eps:
+                r = rows.get(round(e, 12))
+                cells.append(f"{r['z']:.2f} / {r['z_walls']:.2f}" if r else "–")
+            b = c["bridged"]
+            self.add(f"| {name} | {paper if paper else '–'} | " + " | ".join(cells)
+                     + f" | {b['z']:.2f} / {b['z_walls']:.2f} |")
+        self.add("")
+        self.add(self.detection_verdict(coord))
+        self.add("")
+
+    @staticmethod
+    def matching_eps(rows, key, target):
+        """The ε at which z_c (key) reaches `target`, linear between the tabulated ε; None
+        outside them."""
+        pts = sorted((r["eps"], r[key]) for r in rows)
+        for (e0, z0), (e1, z1) in zip(pts, pts[1:]):
+            if (z0 - target) * (z1 - target) <= 0 and z1 != z0:
+                return e0 + (target - z0) / (z1 - z0) * (e1 - e0)
+        return None
+
+    def detection_verdict(self, coord):
+        words = []
+        for key, conv in (("z", "this project's convention"), ("z_walls", "Yade's convention")):
+            for wet in (False, True):
+                names = [n for n in COORDINATION_STATES
+                         if n in coord and n in PAPER_TABLES and n.endswith("_wet") == wet]
+                if not names:
+                    continue
+                match = []
+                for n in names:
+                    e = self.matching_eps(coord[n]["within"], key, PAPER_TABLES[n]["z"])
+                    match.append(f"{n} {'–' if e is None else f'{e:.2g}'}")
+                # The one ε of the table that comes closest over these packings.
+                best, best_err = None, math.inf
+                for e in DETECTION_EPS:
+                    errs = []
+                    for n in names:
+                        r = next((r for r in coord[n]["within"] if abs(r["eps"] - e) < 1e-12), None)
+                        if r:
+                            errs.append(abs(rel(r[key], PAPER_TABLES[n]["z"])))
+                    if errs and max(errs) < best_err:
+                        best, best_err = e, max(errs)
+                state = "wet" if wet else "dry"
+                verdict = ("one detection distance explains these values" if best_err <= 0.02
+                           else "no single detection distance of the table reproduces them all")
+                words.append(f"{state}, {conv}: the paper's z_c is reached at ε ≈ "
+                             + ", ".join(match) + f" (–: not within ε ≤ {DETECTION_EPS[-1]:g}); "
+                             f"the best single ε of the table, {best:g}, is within "
+                             f"{best_err:.1%} of all of them ({verdict})")
+        return ("Which detection distance gives the paper's z_c: " + "; ".join(words) + ". "
+                "z_c depends on the density too: where n differs from the paper's (the table "
+                "above), a matching ε does not by itself identify the paper's counting.")
 
     # Fig. 2
     def dilatancy(self):
@@ -543,21 +776,18 @@ class Report:
                      f"{b:.3g} ({pct(rel(b, paper[1]))}) | {paper[1]} |")
         self.add("")
         self.add("Per run: the largest Eq. 2 closure (wet runs), unbalanced force ratio and "
-                 "inertial number over the loading (the paper: unbalanced forces below 1 %), and "
-                 "the run's size and compute time.")
+                 "inertial number over the loading (the paper: unbalanced forces below 1 %).")
         self.add("")
-        self.add("| run | closure max | unbalanced max | inertial number max | steps | compute (s) |")
-        self.add("|---|---|---|---|---|---|")
+        self.add("| run | closure max | unbalanced max | inertial number max |")
+        self.add("|---|---|---|---|")
         for name in sorted(self.runs):
             rows = self.runs[name]
-            f = self.facts.get(name, {})
             lr = loading(rows)[1:] or rows
             closure = max((r.get("closure", math.nan) for r in lr), default=math.nan)
             unb = max(r["unbalanced"] for r in lr)
             inert = max(r["inertial_number"] for r in lr)
             self.add(f"| {name} | {fmt(closure, 2) if 'closure' in rows[0] else '–'} | "
-                     f"{unb:.2g} | {inert:.2g} | {f.get('steps', '–')} | "
-                     f"{f.get('compute_seconds', '–')} |")
+                     f"{unb:.2g} | {inert:.2g} |")
         self.add("")
 
     # Overlapping menisci
@@ -636,6 +866,154 @@ class Report:
             self.add("No two seeds of one packing have both R = 1 tests in this campaign.")
         self.add("")
 
+    # Prepared under suction
+    SUCTION_VARIANTS = (("", "dry", "-"), ("_wet", "wet: dry packing, bridges at contacts", "--"),
+                        ("_wetnear", "wet: dry packing, bridges within rupture", "-."),
+                        ("_suction", "wet: prepared under suction", ":"))
+
+    def suction(self):
+        self.add("## A packing prepared under suction")
+        self.add("")
+        self.add("The wet packings above are the dry ones with bridges switched on at their "
+                 "contacts. Two other wet states of the same packings, along R = 1 at u_c = "
+                 "25 kPa: the dry packing with bridges at every pair closer than its rupture gap "
+                 "(contacts and near-contacts, `wetnear`), and a packing prepared under suction "
+                 "(`suction`): the same cloud compressed with capillarity on from the start, "
+                 "bridges forming at every contact made during the compression and lasting to "
+                 "their rupture gap, the walls servoed on σ^cont to the same target (the dry p) "
+                 "as the wet state of §3.1.")
+        self.add("")
+        present = [(pack, k) for pack in ("dense_A", "loose_A")
+                   for k, _, _ in self.SUCTION_VARIANTS if self.runs.get(f"{pack}{k}_R1")]
+        if not any(k == "_suction" for _, k in present):
+            self.add("No packing prepared under suction in this campaign "
+                     "(`SUCTION=1 scripts/dem_paper_campaign.sh`).")
+            self.add("")
+            return
+        coord = self.prov.get("coordination") or {}
+        self.add("| packing | state | p (kPa) | p_cont (kPa) | S_w (%) | n | z_c | bridged z_c | "
+                 "bridges |")
+        self.add("|---|---|---|---|---|---|---|---|---|")
+        for pack, k in present:
+            r = loading(self.runs[f"{pack}{k}_R1"])[0]
+            label = next(lab for kk, lab, _ in self.SUCTION_VARIANTS if kk == k)
+            c = coord.get(f"{pack}{k}")
+            bridged = f"{c['bridged']['z']:.2f}" if c else "–"
+            sw = f"{100 * r['saturation']:.3g}" if "saturation" in r else "–"
+            nb = f"{int(r['n_bridges'])}" if "n_bridges" in r else "–"
+            self.add(f"| {pack} | {label} | {r['p'] / 1e3:.3g} | {r['p_cont'] / 1e3:.3g} | {sw} | "
+                     f"{r['porosity']:.4f} | {r['coordination']:.3f} | {bridged} | {nb} |")
+        self.add("")
+        fig, ax = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
+        table = []
+        for j, pack in enumerate(("dense_A", "loose_A")):
+            dry = self.runs.get(f"{pack}_R1")
+            for (k, label, style), c in zip(self.SUCTION_VARIANTS, ("k", "C0", "C2", "C3")):
+                rows = self.runs.get(f"{pack}{k}_R1")
+                if not rows:
+                    continue
+                rows = loading(rows)
+                x = col(rows, "eps_norm", 100)
+                ax[0, j].plot(x, col(rows, "p_cont", 1e-3), c + style, label=label)
+                ax[1, j].plot(x, col(rows, "q_cont", 1e-3), c + style)
+                if k and dry:
+                    d = loading(dry)
+                    vals = []
+                    for st in STRAINS:
+                        pd, pw = at(d, st, "p_cont"), at(rows, st, "p_cont")
+                        qd, qw = at(d, st, "q_cont"), at(rows, st, "q_cont")
+                        vals.append((pw / pd if pd and pw is not None and abs(pd) > 100 else math.nan,
+                                     qw / qd if qd and qw is not None and abs(qd) > 100 else math.nan))
+                    table.append((pack, label, k, vals))
+            ax[0, j].set_title(f"{pack}, R = 1")
+            ax[1, j].set_xlabel("||ε|| (%)")
+        ax[0, 0].set_ylabel("p_cont (kPa)")
+        ax[1, 0].set_ylabel("q_cont (kPa)")
+        ax[0, 0].legend(fontsize=7)
+        for a in ax.flat:
+            a.grid(alpha=0.3)
+        self.figure(fig, "fig_suction.png", "R = 1 contact stress of the dry, wetted and "
+                    "suction-prepared packings")
+        self.add("| packing | wet state | p_cont wet/dry at 1 % | 2 % | 3 % | q_cont wet/dry at 1 % "
+                 "| 2 % | 3 % |")
+        self.add("|---|---|---|---|---|---|---|---|")
+        for pack, label, _, vals in table:
+            self.add(f"| {pack} | {label} | " + " | ".join(fmt(v[0]) for v in vals) + " | "
+                     + " | ".join(fmt(v[1]) for v in vals) + " |")
+        self.add("")
+        self.suction_findings = []
+        for pack in ("dense_A", "loose_A"):
+            byk = {k: v for p_, _, k, v in table if p_ == pack}
+            if "_wet" not in byk or "_suction" not in byk:
+                continue
+            # The largest strain of STRAINS at which both ratios exist (a dry loose packing
+            # along R = 1 liquefies: its ratios end there).
+            k = next((k for k in reversed(range(len(STRAINS)))
+                      if not any(math.isnan(v) for v in byk["_wet"][k] + byk["_suction"][k])), None)
+            if k is None:
+                continue
+            pw, qw = byk["_wet"][k]
+            ps, qs = byk["_suction"][k]
+            rd = loading(self.runs[f"{pack}_R1"])[0]
+            rs = loading(self.runs[f"{pack}_suction_R1"])[0]
+            closer = abs(qs - 1) < abs(qw - 1)
+            line = (f"- {pack}, R = 1, at ||ε|| = {100 * STRAINS[k]:g} %: σ^cont wet/dry of the "
+                    f"packing prepared under suction p_cont {fmt(ps)}, q_cont {fmt(qs)}, against "
+                    f"{fmt(pw)} and {fmt(qw)} for the dry packing made wet: the suction-prepared "
+                    "packing " + ("comes closer to the dry response" if closer else
+                                  "does not close the gap")
+                    + f". It is a different packing: n = {rs['porosity']:.3f} against the dry "
+                    f"{rd['porosity']:.3f}, z_c = {rs['coordination']:.2f} against "
+                    f"{rd['coordination']:.2f} (capillary cohesion during the compression holds "
+                    "the grains in a looser fabric).")
+            if "_wetnear" in byk:
+                pn, qn = byk["_wetnear"][k]
+                line += (f" Near-contact bridges on the dry fabric (`wetnear`, n = "
+                         f"{loading(self.runs[f'{pack}_wetnear_R1'])[0]['porosity']:.3f}): p_cont "
+                         f"{fmt(pn)}, q_cont {fmt(qn)} wet/dry"
+                         + ((f", |q_cont wet/dry - 1| = {abs(qn - 1):.2f} against "
+                             f"{abs(qw - 1):.2f} for the wet state of §3.1"
+                             + (" (below the dry response)" if qn < 1 else "") + ".")
+                            if not math.isnan(qn) else "."))
+                r0 = loading(self.runs[f"{pack}_wetnear_R1"])[0]
+                if "n_wall_contacts" in r0 and "n_wall_contacts" in rd:
+                    line += (f" Its total p at the start is {r0['p'] / 1e3:.2g} kPa: the bridges "
+                             f"alone hold σ^cont at the target, with {int(r0['n_wall_contacts'])} "
+                             f"wall contacts against the dry packing's "
+                             f"{int(rd['n_wall_contacts'])}, so the first part of the loading "
+                             "brings the walls back into contact (q_cont stays near 0 there).")
+            self.suction_findings.append(line)
+
+    # Run times
+    def wall_times(self):
+        self.add("## Run times")
+        self.add("")
+        self.add("Each run on one thread, JOBS = 2 runs at once on the 2-core machine. Wall: the "
+                 "run's `wall_seconds` (the campaign script's record, resumptions summed), or its "
+                 "start and finish in the campaign script's output (minutes); compute: the sum of "
+                 "dem's time split (neighbour search, forces, integration, output) from the run's "
+                 "log, every resumption included.")
+        self.add("")
+        self.add("| run | steps | wall (s) | wall from | compute (s) |")
+        self.add("|---|---|---|---|---|")
+        for name in sorted(self.runs):
+            f = self.facts.get(name, {})
+            self.add(f"| {name} | {f.get('steps', '–')} | {f.get('wall_seconds', '–')} | "
+                     f"{f.get('wall_source', '–')} | {f.get('compute_seconds', '–')} |")
+        self.add("")
+        walls = [f["wall_seconds"] for f in self.facts.values() if "wall_seconds" in f]
+        compute = sum(f.get("compute_seconds", 0) for f in self.facts.values())
+        text = (f"Sum over the {len(self.facts)} runs: compute {duration(compute)}; wall "
+                f"{duration(sum(walls))} over the {len(walls)} runs with a wall time")
+        if "elapsed_seconds" in self.prov:
+            text += (f". The campaign's elapsed time on 2 cores: "
+                     f"{duration(self.prov['elapsed_seconds'])}, from "
+                     f"{self.prov['elapsed_source']}")
+        else:
+            text += ". The campaign's elapsed time is not known from these runs"
+        self.add(text + ".")
+        self.add("")
+
     def comparison(self):
         self.add("## Where the project agrees with the paper, and where it does not")
         self.add("")
@@ -672,13 +1050,15 @@ class Report:
             for line in lines:
                 self.add(line)
             self.add("")
-        self.add("The wet packings here are the dry packings with bridges switched on at their "
-                 "contacts and σ^cont servoed back to the dry pressure (the paper's §3.1), so "
-                 "that the initial σ^cont, n and z_c match the dry ones; bridges then form at new "
-                 "contacts only. A packing prepared under suction (compressed wet from the cloud) "
-                 "would also carry bridges at near-contacts; that preparation is not part of this "
-                 "campaign.")
+        self.add("The wet packings of Tables 2-3 are the dry packings with bridges switched on at "
+                 "their contacts and σ^cont servoed back to the dry pressure (the paper's §3.1), "
+                 "so that the initial σ^cont, n and z_c match the dry ones; bridges then form at "
+                 "new contacts only.")
         self.add("")
+        for line in getattr(self, "suction_findings", []):
+            self.add(line)
+        if getattr(self, "suction_findings", None):
+            self.add("")
 
     def write(self, provenance):
         header = [f"# {self.title}", "",
@@ -709,32 +1089,50 @@ def git_commit():
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("runs", nargs="?", help="campaign output (runs/paper, runs/paper5k)")
-    ap.add_argument("out", nargs="?", help="report directory (docs/paper)")
+    ap.add_argument("paths", nargs="*", metavar="RUNS_DIR ... OUT_DIR",
+                    help="campaign outputs (runs/paper, runs/paper5k), then the report directory")
     ap.add_argument("--from-data", metavar="DIR", help="redraw DIR's report from its data/")
     ap.add_argument("--title", default="The paper's campaign, reproduced")
     ap.add_argument("--commit", help="commit the runs were made at (default: this checkout's)")
+    ap.add_argument("--campaign-log", action="append", default=[], metavar="FILE",
+                    help="the campaign script's output, for the wall times of runs without "
+                         "wall_seconds (repeatable)")
+    ap.add_argument("--dem", default=str(ROOT / "build" / "dem" / "dem"),
+                    help="dem executable for the coordination numbers (default: %(default)s)")
     a = ap.parse_args()
     if a.from_data:
+        if a.paths:
+            ap.error("--from-data takes no RUNS_DIR or OUT_DIR")
         out = pathlib.Path(a.from_data)
         runs, facts, prov = load_runs(None, out, True)
     else:
-        if not (a.runs and a.out):
+        if len(a.paths) < 2:
             ap.error("RUNS_DIR and OUT_DIR are required (or --from-data DIR)")
-        runs_dir, out = pathlib.Path(a.runs), pathlib.Path(a.out)
-        if not runs_dir.is_dir():
-            sys.exit(f"paper_report.py: {runs_dir} is not a directory")
+        runs_dirs, out = [pathlib.Path(d) for d in a.paths[:-1]], pathlib.Path(a.paths[-1])
+        for d in runs_dirs:
+            if not d.is_dir():
+                sys.exit(f"paper_report.py: {d} is not a directory")
+        for c in a.campaign_log:
+            if not pathlib.Path(c).is_file():
+                sys.exit(f"paper_report.py: --campaign-log {c}: no such file")
+        dem = pathlib.Path(a.dem)
+        if not (dem.is_file() and dem.stat().st_mode & 0o111):
+            print(f"paper_report.py: no dem executable at {dem}: the report has no coordination "
+                  "numbers within detection distances (--dem PATH)", file=sys.stderr)
+            dem = None
         out.mkdir(parents=True, exist_ok=True)
-        runs, facts, _ = load_runs(runs_dir, out, False)
+        runs, facts, prov = load_runs(runs_dirs, out, False, a.campaign_log, dem)
         tables = sorted({f["table"]["file"]: f["table"] for f in facts.values() if "table" in f}.values(),
                         key=lambda t: t["file"])
-        prov = {"commit": a.commit or git_commit(), "runs_dir": str(runs_dir),
-                "tables": tables, "runs": facts}
+        prov.update({"commit": a.commit or git_commit(), "tables": tables, "runs": facts})
         prov["compute_seconds_total"] = round(sum(f.get("compute_seconds", 0) for f in facts.values()))
+        walls = [f["wall_seconds"] for f in facts.values() if "wall_seconds" in f]
+        prov["wall_seconds_total"] = round(sum(walls))
+        prov["runs_with_wall_seconds"] = len(walls)
         (out / "provenance.json").write_text(json.dumps(prov, indent=1, sort_keys=True) + "\n")
     if not runs:
         sys.exit("paper_report.py: no runs with a series.csv")
-    rep = Report(runs, facts, out, a.title)
+    rep = Report(runs, facts, out, a.title, prov)
     rep.initial_tables()
     rep.dilatancy()
     rep.contact_stress("dense", "3-4")
@@ -745,7 +1143,9 @@ def main():
     rep.text_numbers()
     rep.overlaps()
     rep.scatter()
+    rep.suction()
     rep.comparison()
+    rep.wall_times()
     rep.write(prov)
     print(f"wrote {out / 'README.md'} ({len(runs)} runs)")
 

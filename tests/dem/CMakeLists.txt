@@ -84,10 +84,13 @@ if(TARGET bridgegen_core)
   set_tests_properties(dem.plot_default_draws_dry_against_wet PROPERTIES
     FIXTURES_REQUIRED "dem_small_packing;dem_wet_packing")
 
-  # The paper report on a stand-in campaign (the fixtures as dense A's R = 1 pair): it writes its
-  # tables, figures and data, and redraws the same README from its data alone.
+  # The paper report on a stand-in campaign (the fixtures as dense A's R = 1 pair and its
+  # preparations): tables, figures, data, wall and compute times, z_c within detection
+  # distances, and the same README redrawn from its data alone (paper_report_test.sh).
   add_test(NAME dem.paper_report_redraws_from_its_data
-    COMMAND sh -c "rm -rf report_runs report && mkdir -p report_runs && ln -s ../fixture report_runs/dense_A_R1 && ln -s ../fixture_wet report_runs/dense_A_wet_R1 && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/paper_report.py report_runs report --commit test && grep -q '| dense_A | wet |' report/README.md && test -s report/fig_dense_contact_stress.png && test -s report/data/dense_A_wet_R1.csv && cp report/README.md first.md && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/paper_report.py --from-data report && cmp first.md report/README.md"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paper_report_test.sh
+      ${PROJECT_SOURCE_DIR}/scripts/paper_report.py $<TARGET_FILE:dem>
+      ${CMAKE_CURRENT_BINARY_DIR}/fixture ${CMAKE_CURRENT_BINARY_DIR}/fixture_wet
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(dem.paper_report_redraws_from_its_data PROPERTIES
     FIXTURES_REQUIRED "dem_small_packing;dem_wet_packing")
