@@ -483,37 +483,50 @@ class Report:
         return None
 
     def detection_verdict(self, coord):
-        words = []
-        for key, conv in (("z", "this project's convention"), ("z_walls", "Yade's convention")):
-            for wet in (False, True):
-                names = [n for n in COORDINATION_STATES
-                         if n in coord and n in PAPER_TABLES and n.endswith("_wet") == wet]
-                if not names:
-                    continue
-                match = []
+        """A table of the ε at which each packing reaches the paper's z_c, per convention, and
+        the best single ε of the grid; then the verdict in words."""
+        lines = ["The ε at which each packing's z_c reaches the paper's (linear between the "
+                 f"tabulated ε; –: not within ε ≤ {DETECTION_EPS[-1]:g}), and the single ε of the "
+                 "table closest to the paper's z_c for all of them, with the largest relative "
+                 "difference there:", "",
+                 "| state | convention | " + " | ".join(PACKINGS) + " | dense_T4 | best single ε "
+                 "| largest difference |", "|---|---|" + "---|" * (len(PACKINGS) + 3)]
+        explained = []
+        for wet in (False, True):
+            for key, conv in (("z", "this project's"), ("z_walls", "Yade's")):
+                names = [f"{p}_wet" if wet else p for p in PACKINGS] + ([] if wet else ["dense_T4"])
+                cells, errs_by_eps = [], {e: [] for e in DETECTION_EPS}
                 for n in names:
+                    if n not in coord:
+                        cells.append("–")
+                        continue
                     e = self.matching_eps(coord[n]["within"], key, PAPER_TABLES[n]["z"])
-                    match.append(f"{n} {'–' if e is None else f'{e:.2g}'}")
-                # The one ε of the table that comes closest over these packings.
-                best, best_err = None, math.inf
-                for e in DETECTION_EPS:
-                    errs = []
-                    for n in names:
-                        r = next((r for r in coord[n]["within"] if abs(r["eps"] - e) < 1e-12), None)
-                        if r:
-                            errs.append(abs(rel(r[key], PAPER_TABLES[n]["z"])))
-                    if errs and max(errs) < best_err:
-                        best, best_err = e, max(errs)
-                state = "wet" if wet else "dry"
-                verdict = ("one detection distance explains these values" if best_err <= 0.02
-                           else "no single detection distance of the table reproduces them all")
-                words.append(f"{state}, {conv}: the paper's z_c is reached at ε ≈ "
-                             + ", ".join(match) + f" (–: not within ε ≤ {DETECTION_EPS[-1]:g}); "
-                             f"the best single ε of the table, {best:g}, is within "
-                             f"{best_err:.1%} of all of them ({verdict})")
-        return ("Which detection distance gives the paper's z_c: " + "; ".join(words) + ". "
-                "z_c depends on the density too: where n differs from the paper's (the table "
-                "above), a matching ε does not by itself identify the paper's counting.")
+                    cells.append("–" if e is None else f"{e:.2g}")
+                    for r in coord[n]["within"]:
+                        for g in DETECTION_EPS:
+                            if abs(r["eps"] - g) < 1e-12:
+                                errs_by_eps[g].append(abs(rel(r[key], PAPER_TABLES[n]["z"])))
+                if wet:
+                    cells.append("")
+                scored = [(max(v), e) for e, v in errs_by_eps.items() if v]
+                if not scored:
+                    continue
+                err, best = min(scored)
+                if err <= 0.02:
+                    explained.append(f"{'wet' if wet else 'dry'} in {conv} convention")
+                lines.append(f"| {'wet' if wet else 'dry'} | {conv} | " + " | ".join(cells)
+                             + f" | {best:g} | {err:.1%} |")
+        lines.append("")
+        if explained:
+            lines.append("One detection distance reproduces the paper's z_c within 2 % for: "
+                         + ", ".join(explained) + ".")
+        else:
+            lines.append("No single detection distance of the table reproduces the paper's z_c "
+                         "within 2 % for all packings in either convention: the ε that matches "
+                         "differs from packing to packing.")
+        lines.append("z_c depends on the density too: where n differs from the paper's (the table "
+                     "above), a matching ε does not by itself identify the paper's counting.")
+        return "\n".join(lines)
 
     # Fig. 2
     def dilatancy(self):
