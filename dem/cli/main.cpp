@@ -7,14 +7,30 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <new>
 #include <pendular/version.hpp>
+#include <string>
+#include <system_error>
 
 #include "dem/protocol.hpp"
 #include "dem/scene.hpp"
 #include "dem/wet.hpp"
 
 namespace {
+
+// Why `dem tables --output FILE` cannot write FILE, or "": FILE must name a file (not a
+// directory) in a directory that exists.
+std::string table_file_error(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    return fmt::format("is a directory; name the table file, e.g. '{}'",
+                       (file / "bridge_table.h5").string());
+  const std::filesystem::path dir = file.parent_path();
+  if (!dir.empty() && !std::filesystem::is_directory(dir, ec))
+    return fmt::format("its directory '{}' does not exist", dir.string());
+  return "";
+}
 
 int run(int argc, char** argv) {
   CLI::App app{
@@ -60,10 +76,11 @@ int run(int argc, char** argv) {
       "largest rupture distance; --check N compares it with N exact solves");
   tables_cmd->add_option("SCENE", scene_path, "scene file (TOML) with a [capillary] section")
       ->required();
+  std::string table_file;
   tables_cmd
-      ->add_option("-o,--output", output,
-                   "directory of a generated table when "
-                   "capillary.table is not set")
+      ->add_option("-o,--output", table_file,
+                   "the slice's table file, read if it exists, else generated and written there "
+                   "(default: capillary.table, else dem-output/bridge_table.h5)")
       ->check(not_empty);
   auto* check_samples =
       tables_cmd
@@ -110,11 +127,21 @@ int run(int argc, char** argv) {
                    scene_path);
         return 2;
       }
+      if (!table_file.empty()) {
+        const std::string bad = table_file_error(table_file);
+        if (!bad.empty()) {
+          fmt::print(stderr, "dem: --output '{}': {}\n", table_file, bad);
+          return 2;
+        }
+      }
       if (opt.threads >= 0) scene.capillary.generate_threads = opt.threads;
       const dem::Simulation sim = dem::make_simulation(scene, "", !ignore_memory_check);
       const auto [r_min, r_max] = dem::radius_range(sim.particles());
       const dem::CapillarySetup wet =
-          dem::setup_capillarity(scene.capillary, r_min, r_max, output, true);
+          table_file.empty()
+              ? dem::setup_capillarity(scene.capillary, r_min, r_max, output, true)
+              : dem::setup_capillarity_at(scene.capillary, r_min, r_max, table_file,
+                                          fmt::format("--output '{}'", table_file), true);
       const auto& t = *wet.table;
       fmt::print(
           "{}: {}\n  theta = {:g} deg, scene needs r in [1, {:.6g}], s in [{:.6g}, {:.6g}]\n"

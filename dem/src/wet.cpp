@@ -123,16 +123,24 @@ double max_rupture_distance(const tables::Interpolator& table, const CapillarySp
 }
 
 CapillarySetup setup_capillarity(const CapillarySpec& spec, double radius_min, double radius_max,
-                                 const std::filesystem::path& default_dir,
-                                 [[maybe_unused]] bool verbose) {
+                                 const std::filesystem::path& default_dir, bool verbose) {
+  if (spec.table.empty()) {
+    const std::filesystem::path file = default_dir / "bridge_table.h5";
+    return setup_capillarity_at(spec, radius_min, radius_max, file,
+                                fmt::format("(generated) {}", file.string()), verbose);
+  }
+  return setup_capillarity_at(spec, radius_min, radius_max, spec.table,
+                              fmt::format("capillary.table = '{}'", spec.table), verbose);
+}
+
+CapillarySetup setup_capillarity_at(const CapillarySpec& spec, double radius_min, double radius_max,
+                                    const std::filesystem::path& table_file,
+                                    const std::string& source, [[maybe_unused]] bool verbose) {
   CapillarySetup out;
   out.range = capillary_range(spec, radius_min, radius_max);
   out.theta = spec.contact_angle * kDegree;
-  out.table_path =
-      spec.table.empty() ? default_dir / "bridge_table.h5" : std::filesystem::path(spec.table);
-  const std::string name = spec.table.empty()
-                               ? fmt::format("(generated) {}", out.table_path.string())
-                               : fmt::format("capillary.table = '{}'", spec.table);
+  out.table_path = table_file;
+  const std::string& name = source;
   tables::TableSet set;
   tables::TableFileCheck check;
   if (std::filesystem::exists(out.table_path)) {

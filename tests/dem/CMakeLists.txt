@@ -93,7 +93,8 @@ if(TARGET bridgegen_core)
     COMMAND sh -c "printf '[capillary]\\nsuction = 1e3\\ncontact_angel = 10\\n[[stage]]\\ntype=\"save\"\\nfile=\"x\"\\n' > bad_wet.toml; $<TARGET_FILE:dem> check bad_wet.toml 2> err_wet.txt; rc=$?; cat err_wet.txt; grep -q 'capillary.contact_angel' err_wet.txt && test $rc -eq 2"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
-  # `dem tables`: a wet scene's slice written and read back, a dry scene refused.
+  # `dem tables`: a wet scene's slice written to --output FILE and read back, bad --output
+  # paths and a dry scene refused.
   if(TARGET bridgegen)
     add_test(NAME dem.cli_tables
       COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tables_cli_test.sh $<TARGET_FILE:dem>

@@ -64,6 +64,13 @@ tables::SceneRange capillary_range(const CapillarySpec& spec, double radius_min,
 CapillarySetup setup_capillarity(const CapillarySpec& spec, double radius_min, double radius_max,
                                  const std::filesystem::path& default_dir, bool verbose);
 
+/// setup_capillarity() on the table file `table_file`, whatever spec.table says (`dem tables
+/// --output FILE`): read if it exists, else generated and written there (atomically, once among
+/// processes started together). `source` names the file in messages (e.g. "--output 'FILE'").
+CapillarySetup setup_capillarity_at(const CapillarySpec& spec, double radius_min, double radius_max,
+                                    const std::filesystem::path& table_file,
+                                    const std::string& source, bool verbose);
+
 /// Largest rupture distance D_rupt (m) of the scene's pairs over the suction schedule, from the
 /// interpolated rupture surface (sampled densely, no safety factor).
 double max_rupture_distance(const tables::Interpolator& table, const CapillarySpec& spec,
