@@ -22,7 +22,8 @@ target_include_directories(bridgegen_gsl_numerics_test PRIVATE ${PROJECT_SOURCE_
 
 # The command line on bad input (cli_test.cpp runs the binary): exit codes and messages.
 add_executable(bridgegen_cli_test cli_test.cpp)
-target_link_libraries(bridgegen_cli_test PRIVATE pendular_options GTest::gmock GTest::gtest_main)
+target_link_libraries(bridgegen_cli_test PRIVATE pendular_test_support pendular_options GTest::gmock
+  GTest::gtest_main)
 target_compile_definitions(bridgegen_cli_test PRIVATE BRIDGEGEN_EXE="$<TARGET_FILE:bridgegen>")
 add_dependencies(bridgegen_cli_test bridgegen)
 gtest_discover_tests(bridgegen_cli_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "bridgegen.cli."
@@ -51,7 +52,8 @@ endforeach()
 # (yade_capillary_test.sh, skipped when the Debian package yade is absent).
 pendular_bridgegen_test(yade_export_test bridgegen_yade GTest::gmock)
 add_executable(export_yade_cli_test export_yade_cli_test.cpp)
-target_link_libraries(export_yade_cli_test PRIVATE pendular_options GTest::gtest_main)
+target_link_libraries(export_yade_cli_test PRIVATE pendular_test_support pendular_options
+  GTest::gtest_main)
 target_compile_definitions(export_yade_cli_test PRIVATE BRIDGEGEN_EXE="$<TARGET_FILE:bridgegen>")
 add_dependencies(export_yade_cli_test bridgegen)
 gtest_discover_tests(export_yade_cli_test DISCOVERY_TIMEOUT 60
@@ -64,7 +66,8 @@ set_tests_properties(bridgegen.yade_capillary PROPERTIES SKIP_RETURN_CODE 77 TIM
 
 # The command line's files: points files in users' dialects, full disks, JSON output.
 add_executable(cli_files_test cli_files_test.cpp)
-target_link_libraries(cli_files_test PRIVATE pendular_options nlohmann_json::nlohmann_json
+target_link_libraries(cli_files_test PRIVATE pendular_test_support pendular_options
+  nlohmann_json::nlohmann_json
   GTest::gmock GTest::gtest_main)
 target_compile_definitions(cli_files_test PRIVATE BRIDGEGEN_EXE="$<TARGET_FILE:bridgegen>"
   CSV_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/csv/data")

@@ -7,8 +7,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/mount.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -21,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "run_binary.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -28,52 +28,19 @@ using testing::HasSubstr;
 
 const std::string kData = CSV_TEST_DATA;
 
-struct Outcome {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using test_support::Outcome;
+using test_support::read_file;
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// One scratch directory per test process (CTest runs them in parallel), removed at exit.
-struct ScratchDir {
-  ScratchDir() : path(fs::current_path() / "cli_files_scratch" / std::to_string(getpid())) {
-    fs::create_directories(path);
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    fs::remove_all(path, ignored);
-  }
-  fs::path path;
-};
-
+// One scratch directory per test process (CTest runs them in parallel).
 fs::path scratch() {
-  static const ScratchDir dir;
-  return dir.path;
+  static const test_support::ScratchDir dir("cli_files_scratch");
+  return dir.path();
 }
 
 // Runs bridgegen with `args` in scratch(), its standard output sent to `stdout_path` (a file
 // of the scratch directory by default).
 Outcome run(const std::vector<std::string>& args, const std::string& stdout_path = "") {
-  const fs::path out = scratch() / "stdout.txt";
-  const fs::path err = scratch() / "stderr.txt";
-  std::string command = "cd '" + scratch().string() + "' && timeout 300 '" BRIDGEGEN_EXE "'";
-  for (const std::string& arg : args) command += " '" + arg + "'";
-  command +=
-      " > '" + (stdout_path.empty() ? out.string() : stdout_path) + "' 2> '" + err.string() + "'";
-  fs::remove(out);
-  const int status = std::system(command.c_str());
-  Outcome result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  result.out = read_file(out);
-  result.err = read_file(err);
-  return result;
+  return test_support::run_binary(BRIDGEGEN_EXE, args, scratch(), stdout_path);
 }
 
 const std::vector<std::string> kSinglePoint{"--ratio",   "1", "--theta", "10",

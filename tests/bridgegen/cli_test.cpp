@@ -4,76 +4,40 @@
 // or clamped value, or a file that bridgegen itself cannot read back.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include "run_binary.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using test_support::Outcome;
+using test_support::read_file;
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// CTest runs each test in a process of its own, two at a time: every process gets its own
-// scratch directory (removed at exit), so that no two write the same file.
-struct ScratchDir {
-  ScratchDir() : path(fs::current_path() / "cli_test_scratch" / std::to_string(getpid())) {
-    fs::create_directories(path);
+// One scratch directory per test process (CTest runs them two at a time), with the points
+// files the cases read.
+fs::path scratch() {
+  static const test_support::ScratchDir dir("cli_test_scratch", [](const fs::path& path) {
     std::ofstream(path / "pts.csv") << "ratio,theta,suction,gap\n1,10,1,0.1\n2,20,10,0.05\n";
     std::ofstream(path / "hex.csv") << "ratio,theta,suction,gap\n0x2,10,1,0.1\n";
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    fs::remove_all(path, ignored);
-  }
-  fs::path path;
-};
-
-fs::path scratch() {
-  static const ScratchDir dir;
-  return dir.path;
+  });
+  return dir.path();
 }
 
-// Runs bridgegen with `args` (each passed as one word, however empty) in scratch(); a timeout
-// turns a hang into exit code 124 instead of a stuck test.
+// Runs bridgegen with `args` in scratch().
 Outcome run(const std::vector<std::string>& args) {
-  const fs::path dir = scratch();
-  const fs::path out = dir / "stdout.txt";
-  const fs::path err = dir / "stderr.txt";
-  std::string command = "cd '" + dir.string() + "' && timeout 300 '" BRIDGEGEN_EXE "'";
-  for (const std::string& arg : args) command += " '" + arg + "'";
-  command += " > '" + out.string() + "' 2> '" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  Outcome result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  result.out = read_file(out);
-  result.err = read_file(err);
-  return result;
+  return test_support::run_binary(BRIDGEGEN_EXE, args, scratch());
 }
 
 std::string describe(const std::vector<std::string>& args) {
-  std::string text = "bridgegen";
-  for (const std::string& arg : args) text += " '" + arg + "'";
-  return text;
+  return test_support::describe("bridgegen", args);
 }
 
 // --- refused up front: exit 2, and the message says what is wrong with which option ---

@@ -3,64 +3,34 @@
 // and nothing else.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include "run_binary.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using test_support::Outcome;
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// One scratch directory per test process (CTest runs them two at a time), removed at exit.
-struct ScratchDir {
-  ScratchDir() : path(fs::current_path() / "export_yade_scratch" / std::to_string(getpid())) {
-    fs::create_directories(path);
-    std::ofstream(path / "a_file") << "not a directory\n";
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    fs::remove_all(path, ignored);
-  }
-  fs::path path;
-};
-
+// One scratch directory per test process (CTest runs them two at a time), with a file where a
+// directory is expected.
 const fs::path& scratch() {
-  static const ScratchDir dir;
-  return dir.path;
+  static const test_support::ScratchDir dir("export_yade_scratch", [](const fs::path& path) {
+    std::ofstream(path / "a_file") << "not a directory\n";
+  });
+  return dir.path();
 }
 
+// Runs `bridgegen export-yade` with `args` in scratch().
 Outcome run(const std::vector<std::string>& args) {
-  const fs::path& dir = scratch();
-  const fs::path out = dir / "stdout.txt";
-  const fs::path err = dir / "stderr.txt";
-  std::string command = "cd '" + dir.string() + "' && timeout 300 '" BRIDGEGEN_EXE "' export-yade";
-  for (const std::string& arg : args) command += " '" + arg + "'";
-  command += " > '" + out.string() + "' 2> '" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  Outcome result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  result.out = read_file(out);
-  result.err = read_file(err);
-  return result;
+  std::vector<std::string> words = {"export-yade"};
+  words.insert(words.end(), args.begin(), args.end());
+  return test_support::run_binary(BRIDGEGEN_EXE, words, scratch());
 }
 
 struct BadInput {

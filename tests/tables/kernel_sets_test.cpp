@@ -4,6 +4,8 @@
 // of range, beyond rupture, failed stencils), so that every fallback from 8 lanes to 4 to one
 // point runs. The single lookups are compared across sets in reference_test.cpp.
 
+#include "kernel_sets.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,21 +24,6 @@
 
 namespace tables {
 namespace {
-
-/// An interpolator built with one environment variable set (the kernel set is chosen at
-/// construction).
-Interpolator built_with(const char* variable, const BridgeTable& table) {
-  const char* old = std::getenv(variable);
-  const std::string saved = old != nullptr ? old : "";
-  ::setenv(variable, "1", 1);
-  Interpolator interp(table);
-  if (old != nullptr) {
-    ::setenv(variable, saved.c_str(), 1);
-  } else {
-    ::unsetenv(variable);
-  }
-  return interp;
-}
 
 /// A table with lens volumes, failed nodes and a failed column.
 BridgeTable damaged_table(const TableGrid& grid) {
@@ -86,11 +73,9 @@ void expect_same_or_near(double fastest, double avx2, double sse2, bool bit_exac
 class KernelSets : public ::testing::Test {
  protected:
   KernelSets()
-      : grid_(grid()),
+      : grid_(test::kernel_sets_grid(4.0)),
         table_(damaged_table(grid_)),
-        fastest_(table_),
-        avx2_(built_with("PENDULAR_TABLES_NO_AVX512", table_)),
-        sse2_(built_with("PENDULAR_TABLES_NO_AVX2", table_)),
+        sets_(table_),
         samples_(mixed_samples(grid_, 1000)) {
     if (!fastest_.uses_avx512()) GTEST_LOG_(INFO) << "no AVX-512F here: AVX2 compared with itself";
     for (const test::Sample& p : samples_) {
@@ -99,15 +84,10 @@ class KernelSets : public ::testing::Test {
       d_.push_back(p.d);
     }
   }
-  static TableGrid grid() {
-    TableGrid grid = test::small_grid(9, 17, 11);
-    grid.overlap_factor = 4.0;
-    return grid;
-  }
-
   TableGrid grid_;
   BridgeTable table_;
-  Interpolator fastest_, avx2_, sse2_;
+  test::KernelSetInterpolators sets_;
+  const Interpolator &fastest_ = sets_.fastest, &avx2_ = sets_.avx2, &sse2_ = sets_.sse2;
   std::vector<test::Sample> samples_;
   std::vector<double> r_, s_, d_;
 };

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "kernel_sets.hpp"
 #include "tables/interpolator.hpp"
 #include "tables/synthetic.hpp"
 #include "test_util.hpp"
@@ -286,31 +287,15 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"Linear", 0.0, true, ValueMapping::kLinear}),
     [](const ::testing::TestParamInfo<Case>& param) { return std::string(param.param.name); });
 
-/// An interpolator built with one environment variable set (the kernel choice
-/// is made at construction).
-Interpolator built_with(const char* variable, const BridgeTable& table) {
-  const char* old = std::getenv(variable);
-  const std::string saved = old != nullptr ? old : "";
-  ::setenv(variable, "1", 1);
-  Interpolator interp(table);
-  if (old != nullptr) {
-    ::setenv(variable, saved.c_str(), 1);
-  } else {
-    ::unsetenv(variable);
-  }
-  return interp;
-}
-
 // The AVX-512 all-fields kernels do the AVX2 operations on wider registers:
 // the same bits. SSE2 (no FMA) differs by rounding only.
 TEST(Interpolator, KernelSetsAgree) {
-  TableGrid grid = test::small_grid(9, 17, 11);
-  grid.overlap_factor = 4.0;
+  const TableGrid grid = test::kernel_sets_grid(4.0);
   BridgeTable table = synthetic::make_table(grid);
   table.attributes()[kVolumeIncludesLensAttribute] = 1.0;
-  const Interpolator fastest(table);
-  const Interpolator avx2 = built_with("PENDULAR_TABLES_NO_AVX512", table);
-  const Interpolator sse2 = built_with("PENDULAR_TABLES_NO_AVX2", table);
+  const test::KernelSetInterpolators kernel_sets(table);
+  const Interpolator &fastest = kernel_sets.fastest, &avx2 = kernel_sets.avx2,
+                     &sse2 = kernel_sets.sse2;
   EXPECT_FALSE(avx2.uses_avx512());
   EXPECT_FALSE(sse2.uses_avx2());
   if (!fastest.uses_avx512()) GTEST_LOG_(INFO) << "no AVX-512F here: AVX2 compared with itself";
@@ -331,11 +316,11 @@ TEST(Interpolator, KernelSetsAgree) {
 // drifting gaps: AVX-512 and AVX2 give the same bits (the DEM's results must not depend on
 // the CPU's kernel set), SSE2 (no FMA) the same to rounding.
 TEST(Interpolator, GapCellKernelSetsAgree) {
-  const TableGrid grid = test::small_grid(9, 17, 11);
+  const TableGrid grid = test::kernel_sets_grid();
   const BridgeTable table = synthetic::make_table(grid);
-  const Interpolator fastest(table);
-  const Interpolator avx2 = built_with("PENDULAR_TABLES_NO_AVX512", table);
-  const Interpolator sse2 = built_with("PENDULAR_TABLES_NO_AVX2", table);
+  const test::KernelSetInterpolators kernel_sets(table);
+  const Interpolator &fastest = kernel_sets.fastest, &avx2 = kernel_sets.avx2,
+                     &sse2 = kernel_sets.sse2;
   const Interpolator* sets[3] = {&fastest, &avx2, &sse2};
   const auto samples = test::random_samples(grid, 61, 0.05);
   const int n = static_cast<int>(samples.size());
