@@ -58,6 +58,8 @@ int print_coordination(const std::string& path, const std::vector<double>& eps, 
              bridged.wall_pairs, bridged.rattlers, bridged.coordination,
              bridged.coordination_walls);
   return 0;
+}
+
 // Why `dem tables --output FILE` cannot write FILE, or "": FILE must name a file (not a
 // directory) in a directory that exists.
 std::string table_file_error(const std::filesystem::path& file) {
