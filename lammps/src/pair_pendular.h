@@ -25,6 +25,9 @@ PairStyle(pendular,PairPendular);
 #include "dem/model.hpp"
 #include "pair.h"
 
+namespace tables {
+struct PairPoint;
+}  // namespace tables
 namespace pendular::lammps {
 struct BridgeFile;
 struct BridgeModel;
@@ -69,6 +72,18 @@ class PairPendular : public Pair {
   void update_suction();
   void read_history_file();
   void import_history();
+  // The force loops (pair_pendular.cpp). Tally: an output step, whose stresses, counts and
+  // liquid volume (pvector) are summed in the StepTally.
+  struct StepTally;
+  template <bool Tally>
+  void dry_pairs(bool store, double dt, const dem::ContactLaw& law, StepTally& t);
+  template <class L>  // dem's lane type: kWidth<L> touching pairs per kernel call
+  void dry_pairs_lanes(bool store, double dt, const dem::ContactLaw& law);
+  template <bool Tally>
+  void wet_pairs(bool store, double dt, const dem::ContactLaw& law, StepTally& t);
+  void tally_wet_pair(const dem::PairState& s, const tables::PairPoint& point, const dem::Vec3& d,
+                      double dist2, double rsum, double ri, double rj, double w,
+                      StepTally& t) const;
 
   // Contact law.
   double kn_per_diameter_ = 0.0;  // k_n / D̄ (Pa)

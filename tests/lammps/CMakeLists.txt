@@ -115,6 +115,16 @@ if(PENDULAR_MPIEXEC)
     ENVIRONMENT "${lammps_env}" PROCESSORS 2)
 endif()
 
+# A dry style's lane loop (ordinary steps) against its scalar loop (output steps), bit for bit.
+if(PENDULAR_MPIEXEC)
+  add_test(NAME lammps.dry_lanes_equal_scalar
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dry_lanes_test.sh $<TARGET_FILE:lmp_pendular>
+      ${PENDULAR_MPIEXEC} ${PROJECT_SOURCE_DIR}/lammps/examples
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(lammps.dry_lanes_equal_scalar PROPERTIES ENVIRONMENT "${lammps_env}"
+    PROCESSORS 2)
+endif()
+
 # The same packing as dem: its wet fixture exported, per-pair forces and stresses at step 0,
 # then 1,000 steps (dem's fixture comes from tests/dem: dem.prepare_wet_packing).
 if(TARGET dem_to_lammps AND TARGET bridgegen_core AND PENDULAR_MPIEXEC)
