@@ -309,6 +309,11 @@ void PairPendular::init_style() {
     size_history_ = kWetHistorySize;
     beyond_contact = 1;  // FixNeighHistory keeps every listed pair's history, not only contacts
     if (suction_ivar_ >= 0) update_suction();
+    if (comm->me == 0)
+      utils::logmesg(lmp, fmt::format("pair_style pendular: bridge cutoff {:.6g} m; per rank, "
+                                      "read-only: table slice {} bytes, theta table {} bytes\n",
+                                      bridge_cut_, bridge_model_->table->memory_bytes(),
+                                      table_bytes()));
   } else {
     bridge_cut_ = 2.0 * radius_max_;
     size_history_ = kStateSize;
@@ -971,8 +976,18 @@ double PairPendular::single(int i, int j, int, int, double rsq, double, double, 
 
 /* ---------------------------------------------------------------------- */
 
+// The bridge table of the file's θ as held (nodes, their statuses, the rupture surface).
+std::size_t PairPendular::table_bytes() const {
+  if (!bridge_file_) return 0;
+  const tables::BridgeTable& t = *bridge_file_->table;
+  return t.node_count() * (sizeof(tables::BridgeQuantities) + sizeof(tables::NodeStatus)) +
+         static_cast<std::size_t>(t.ratio_size()) * t.suction_size() * sizeof(double);
+}
+
+// The read-only tables every rank holds (the per-pair history is FixNeighHistory's).
 double PairPendular::memory_usage() {
-  return 0.0;
+  if (!bridge_model_) return 0.0;
+  return static_cast<double>(bridge_model_->table->memory_bytes() + table_bytes());
 }
 
 void* PairPendular::extract(const char* name, int& dim) {

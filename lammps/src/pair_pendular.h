@@ -18,6 +18,7 @@ PairStyle(pendular,PairPendular);
 #ifndef PENDULAR_LAMMPS_PAIR_PENDULAR_H
 #define PENDULAR_LAMMPS_PAIR_PENDULAR_H
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <unordered_map>
@@ -72,6 +73,7 @@ class PairPendular : public Pair {
   void update_suction();
   void read_history_file();
   void import_history();
+  std::size_t table_bytes() const;
   // The force loops (pair_pendular.cpp). Tally: an output step, whose stresses, counts and
   // liquid volume (pvector) are summed in the StepTally.
   struct StepTally;
