@@ -61,22 +61,10 @@ target_include_directories(pendular_version INTERFACE ${CMAKE_BINARY_DIR}/genera
 option(PENDULAR_WITH_BRIDGEGEN "Build bridgegen/" ON)
 option(PENDULAR_WITH_DEM "Build dem/" ON)
 add_subdirectory(csv)
-# lammps/ needs LAMMPS (CMake package; PENDULAR_LAMMPS_ROOT names a user's install or build
-# tree), MPI, and LAMMPS's full header set (PENDULAR_LAMMPS_SOURCE, or Debian's source package
-# unpacked by scripts/install-deps.sh); it is on when all three are found.
-set(PENDULAR_LAMMPS_ROOT "" CACHE PATH "LAMMPS install prefix or build tree (its CMake package)")
-set(PENDULAR_LAMMPS_SOURCE "" CACHE PATH "LAMMPS src/ directory with the full header set")
-find_package(LAMMPS CONFIG QUIET HINTS ${PENDULAR_LAMMPS_ROOT})
+# lammps/ needs LAMMPS (Debian's, or a user's build tree or install: PENDULAR_LAMMPS_ROOT), MPI
+# and LAMMPS's full header set (cmake/lammps.cmake); it is on when all three are found.
+include(cmake/lammps.cmake)
 find_package(MPI QUIET COMPONENTS CXX)
-if(NOT PENDULAR_LAMMPS_SOURCE)
-  execute_process(COMMAND dpkg-query -W -f=\${source:Version} lammps
-    OUTPUT_VARIABLE _lammps_deb_version ERROR_QUIET OUTPUT_STRIP_TRAILING_WHITESPACE)
-  if(_lammps_deb_version AND
-     EXISTS /var/cache/pendular/lammps-source/${_lammps_deb_version}/src/neigh_request.h)
-    # Not cached: found again at each configure, so that it follows the installed version.
-    set(PENDULAR_LAMMPS_SOURCE /var/cache/pendular/lammps-source/${_lammps_deb_version}/src)
-  endif()
-endif()
 if(LAMMPS_FOUND AND MPI_CXX_FOUND AND EXISTS "${PENDULAR_LAMMPS_SOURCE}/neigh_request.h")
   option(PENDULAR_WITH_LAMMPS "Build lammps/ (pair style pendular)" ON)
 else()

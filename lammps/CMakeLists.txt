@@ -1,24 +1,43 @@
 # lammps/: pair style pendular for LAMMPS (docs/lammps.md). Built against LAMMPS's library and
-# its full header set: Debian's liblammps-dev lacks some headers (neigh_request.h,
-# fix_neigh_history.h, fix_dummy.h) and the fmt it bundles, which come from its source package
-# (scripts/install-deps.sh unpacks them under /var/cache/pendular/lammps-source/VERSION/src), or
-# from a user's own LAMMPS tree (PENDULAR_LAMMPS_SOURCE).
-
-# The header directory (PENDULAR_LAMMPS_SOURCE) is found by the top-level CMakeLists.txt.
+# its full header set, found by cmake/lammps.cmake: Debian's LAMMPS with the headers of its
+# source package (liblammps-dev lacks neigh_request.h, fix_neigh_history.h, fix_dummy.h and the
+# fmt LAMMPS bundles), or a user's build tree or install (PENDULAR_LAMMPS_ROOT), with the headers
+# of the tree it was built from.
 foreach(header neigh_request.h fix_neigh_history.h fix_dummy.h fmt/format.h)
   if(NOT EXISTS ${PENDULAR_LAMMPS_SOURCE}/${header})
     message(FATAL_ERROR "lammps/: no ${header} in PENDULAR_LAMMPS_SOURCE='${PENDULAR_LAMMPS_SOURCE}'. "
-      "Run scripts/install-deps.sh (Debian's LAMMPS), set PENDULAR_LAMMPS_SOURCE to the src/ "
-      "directory of the LAMMPS tree you build against, or configure with "
-      "-DPENDULAR_WITH_LAMMPS=OFF")
+      "Run scripts/install-deps.sh (Debian's LAMMPS), set PENDULAR_LAMMPS_ROOT to the build tree "
+      "of the LAMMPS you build against (or PENDULAR_LAMMPS_SOURCE to its src/ directory), or "
+      "configure with -DPENDULAR_WITH_LAMMPS=OFF")
   endif()
 endforeach()
-message(STATUS "lammps/: LAMMPS ${LAMMPS_VERSION} from ${LAMMPS_DIR}, headers from ${PENDULAR_LAMMPS_SOURCE}")
+set(PENDULAR_LAMMPS_VERSION "${LAMMPS_VERSION}")
+if(EXISTS ${PENDULAR_LAMMPS_SOURCE}/version.h)
+  file(STRINGS ${PENDULAR_LAMMPS_SOURCE}/version.h _lammps_version_line REGEX "define LAMMPS_VERSION")
+  string(REGEX REPLACE ".*\"(.*)\".*" "\\1" PENDULAR_LAMMPS_VERSION "${_lammps_version_line}")
+endif()
+get_target_property(_lammps_library LAMMPS::lammps LOCATION)
+message(STATUS "lammps/: LAMMPS ${PENDULAR_LAMMPS_VERSION} (${_lammps_library}), headers from "
+  "${PENDULAR_LAMMPS_SOURCE}")
 
 # The full LAMMPS header set, ahead of the installed one (which LAMMPS::lammps adds as a system
 # directory, searched after it).
+# The version and namespace of the fmt LAMMPS bundles (lammps_fmt_check.h checks that the files
+# including LAMMPS headers see it, not the project's fmt).
 add_library(pendular_lammps_headers INTERFACE)
 target_include_directories(pendular_lammps_headers INTERFACE ${PENDULAR_LAMMPS_SOURCE})
+file(READ ${PENDULAR_LAMMPS_SOURCE}/fmt/core.h _lammps_fmt_core)
+string(REGEX MATCH "#define FMT_VERSION ([0-9]+)" _ "${_lammps_fmt_core}")
+set(_lammps_fmt_version ${CMAKE_MATCH_1})
+string(REGEX MATCH "INLINE_NAMESPACE (v[0-9]+_lmp)" _ "${_lammps_fmt_core}")
+set(_lammps_fmt_namespace ${CMAKE_MATCH_1})
+if(NOT _lammps_fmt_version OR NOT _lammps_fmt_namespace)
+  message(FATAL_ERROR "lammps/: ${PENDULAR_LAMMPS_SOURCE}/fmt/core.h is not LAMMPS's bundled fmt "
+    "(no FMT_VERSION, or no vN_lmp namespace)")
+endif()
+target_compile_definitions(pendular_lammps_headers INTERFACE
+  PENDULAR_LAMMPS_FMT_VERSION=${_lammps_fmt_version}
+  PENDULAR_LAMMPS_FMT_NAMESPACE=${_lammps_fmt_namespace})
 
 # The capillary side (table file, slice, rupture reach): no LAMMPS headers, the project's fmt.
 add_library(pendular_lammps_bridges STATIC src/bridge_model.cpp)

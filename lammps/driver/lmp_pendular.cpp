@@ -5,6 +5,7 @@
 
 #include "input.h"
 #include "lammps.h"
+#include "lammps_fmt_check.h"
 #include "register.h"
 
 int main(int argc, char** argv) {

@@ -1,13 +1,20 @@
-// Entry point for `plugin load libpendular_lammps.so` in a LAMMPS built with the PLUGIN package.
-// LAMMPS checks that the plugin was built for its version (LAMMPS_VERSION of the headers used).
+// Entry point of `plugin load libpendular_lammps.so` in a LAMMPS built with the PLUGIN package
+// (and as a shared library). LAMMPS looks up lammpsplugin_init with dlsym and calls it with the
+// instance, the library's handle and its registration function; the style's creator is called as
+// a Force::PairCreator (Pair* from LAMMPS*). LAMMPS notes in its log when the version of the
+// headers the plugin was built with (LAMMPS_VERSION) differs from its own.
 
+#include "lammps_fmt_check.h"
 #include "lammpsplugin.h"
 #include "pair_pendular.h"
 #include "version.h"
 
 namespace {
+// lammpsplugin_factory1: void* (void*). The pointer LAMMPS receives is used as a Pair*, so the
+// object is converted to its Pair base before it leaves as void*.
 void* create_pendular(void* lmp) {
-  return new LAMMPS_NS::PairPendular(static_cast<LAMMPS_NS::LAMMPS*>(lmp));
+  LAMMPS_NS::Pair* pair = new LAMMPS_NS::PairPendular(static_cast<LAMMPS_NS::LAMMPS*>(lmp));
+  return pair;
 }
 }  // namespace
 

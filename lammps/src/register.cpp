@@ -5,6 +5,7 @@
 
 #include "force.h"
 #include "lammps.h"
+#include "lammps_fmt_check.h"
 #include "pair_pendular.h"
 
 namespace {

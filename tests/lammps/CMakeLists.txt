@@ -134,6 +134,48 @@ add_test(NAME lammps.example_two_spheres
 set_tests_properties(lammps.example_two_spheres PROPERTIES FIXTURES_REQUIRED lammps_table
   ENVIRONMENT "${lammps_env}")
 
+# The wet packing example, short: 216 spheres compressed under suction from a lattice close to
+# contact, held, then loaded along Eq. 14 (R | ranks). wet_packing_test.py checks p = p_cont +
+# p_cap (LAMMPS's virial against the pair's sums), the strain path, S_w in (0, 1), bridges > 0.
+set(wet_packing_short -var n 6 -var spacing 2.2e-3 -var suction 1e4 -var compress_modulus 1e4
+  -var compress_steps 1000 -var hold_steps 200 -var strain 4e-4 -var strain_rate 1 -var thermo 50
+  -var digits 17)
+foreach(case "1|1" "0|1" "0.2|2")
+  string(REPLACE "|" ";" fields "${case}")
+  list(GET fields 0 R)
+  list(GET fields 1 ranks)
+  set(name lammps.example_wet_packing_R${R})
+  set(launch "")
+  if(ranks GREATER 1)
+    if(NOT PENDULAR_MPIEXEC)
+      continue()
+    endif()
+    set(name ${name}_np${ranks})
+    set(launch ${PENDULAR_MPIEXEC} --oversubscribe -np ${ranks})
+  endif()
+  string(REPLACE ";" " " command "${launch} $<TARGET_FILE:lmp_pendular> -in ${PROJECT_SOURCE_DIR}/lammps/examples/wet_packing.in -var table ${table} -var R ${R} ${wet_packing_short} -log none")
+  add_test(NAME ${name}
+    COMMAND sh -c "${command} > ${name}.out 2>&1 || { tail -20 ${name}.out; exit 1; }; python3 ${CMAKE_CURRENT_SOURCE_DIR}/wet_packing_test.py ${name}.out ${R}"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED lammps_table PROCESSORS ${ranks}
+    ENVIRONMENT "${lammps_env}")
+endforeach()
+
+# `plugin load` in a plain lmp with the PLUGIN package (the lmp of PENDULAR_LAMMPS_ROOT): the
+# two-spheres example as with lmp_pendular. Skipped, and listed as skipped, where lmp has no
+# PLUGIN package (Debian's LAMMPS, which CI uses). LD_LIBRARY_PATH: an installed lmp may have no
+# run path to its liblammps.
+get_target_property(_lammps_library LAMMPS::lammps LOCATION)
+get_filename_component(_lammps_library_dir ${_lammps_library} DIRECTORY)
+add_test(NAME lammps.plugin_load
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plugin_load_test.sh "${PENDULAR_LAMMPS_LMP}"
+    $<TARGET_FILE:pendular_lammps> $<TARGET_FILE:lmp_pendular>
+    ${PROJECT_SOURCE_DIR}/lammps/examples/two_spheres.in ${table} "${PENDULAR_MPIEXEC}"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(lammps.plugin_load PROPERTIES FIXTURES_REQUIRED lammps_table
+  SKIP_RETURN_CODE 77 PROCESSORS 2
+  ENVIRONMENT "${lammps_env};LD_LIBRARY_PATH=${_lammps_library_dir}")
+
 # Registration from Python (Debian's python3-lammps, for the system Python that has it).
 find_program(PENDULAR_LAMMPS_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(PENDULAR_LAMMPS_PYTHON)

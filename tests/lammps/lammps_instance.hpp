@@ -1,7 +1,7 @@
 #pragma once
 // An in-process LAMMPS instance on MPI_COMM_WORLD with pair style pendular registered, for the
 // tests (main: lammps_test_main.cpp initialises MPI). Includes LAMMPS headers: the project's fmt
-// must not be included next to it.
+// must not be included next to it (lammps_fmt_check.h).
 
 #include <mpi.h>
 
@@ -13,6 +13,7 @@
 #include "force.h"
 #include "input.h"
 #include "lammps.h"
+#include "lammps_fmt_check.h"
 #include "modify.h"
 #include "pair.h"
 #include "register.h"
