@@ -6,11 +6,13 @@ find_package(tomlplusplus REQUIRED)
 # The Simulation class spans several files: construction, stepping and capillarity
 # (simulation.cpp), the state file (state_io.cpp), neighbour search (neighbours.cpp), the thread
 # plan, the particle pass with one translation unit per instruction set (particle_pass*.cpp), the
-# walls and servo (walls.cpp).
+# walls and servo (walls.cpp), the per-step fusion numbers of overlapping menisci
+# (menisci_fusion.cpp).
 add_library(dem_engine STATIC src/simulation.cpp src/state_io.cpp src/binary_io.cpp
   src/neighbours.cpp src/thread_plan.cpp src/particle_pass.cpp src/particle_pass_avx2.cpp
   src/particle_pass_avx512.cpp src/walls.cpp src/measure.cpp src/capillary_measure.cpp
-  src/stress_invariants.cpp src/menisci_overlaps.cpp src/generate.cpp)
+  src/stress_invariants.cpp src/cap_overlaps.cpp src/menisci_overlaps.cpp src/menisci_fusion.cpp
+  src/generate.cpp)
 target_include_directories(dem_engine PUBLIC include PRIVATE src)
 # Eigen for the tensor algebra of output steps (stress invariants, the μ and σ tensors); the
 # hot loops use vec3.hpp's fixed-size types.

@@ -3,8 +3,8 @@
 add_executable(dem_bench dem_bench.cpp)
 target_link_libraries(dem_bench PRIVATE dem_app benchmark::benchmark pendular_options)
 target_compile_definitions(dem_bench PRIVATE DEM_BENCH_CACHE="${CMAKE_CURRENT_BINARY_DIR}")
-# Two variants of a step in alternating blocks (dry/wet, lane widths, sphere order): ratios that
-# hold on a machine whose speed drifts. Uses dem_bench's cached packings.
+# Two variants of a step in alternating blocks (dry/wet, fusion, lane widths, sphere order):
+# ratios that hold on a machine whose speed drifts. Uses dem_bench's cached packings.
 add_executable(dem_interleaved dem_interleaved.cpp)
 target_link_libraries(dem_interleaved PRIVATE dem_app pendular_options)
 target_compile_definitions(dem_interleaved PRIVATE DEM_BENCH_CACHE="${CMAKE_CURRENT_BINARY_DIR}")

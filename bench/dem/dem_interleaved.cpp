@@ -5,6 +5,8 @@
 //
 // N is the size of a dem_bench packing, or a state file.
 //   dem_interleaved wet-dry N [BLOCKS] [THREADS]     dry against wet (u_c = 25 kPa)
+//   dem_interleaved fusion N [BLOCKS] [THREADS]      wet against wet with capillary.fusion =
+//                                                    "yade" (25 kPa; also ns per bridge-step)
 //   dem_interleaved lanes N A B [BLOCKS] [THREADS]   lane limits A against B (2, 4 or 8)
 //   dem_interleaved order N [BLOCKS] [THREADS]       cached order against locality_order
 //   dem_interleaved skin N A B [BLOCKS] [THREADS]    Verlet skins A against B (× D_min)
@@ -54,6 +56,7 @@ double median(std::vector<double> v) {
 int usage() {
   std::fprintf(stderr,
                "usage: dem_interleaved wet-dry N [BLOCKS] [THREADS]\n"
+               "       dem_interleaved fusion N [BLOCKS] [THREADS]\n"
                "       dem_interleaved lanes N A B [BLOCKS] [THREADS]\n"
                "       dem_interleaved order N [BLOCKS] [THREADS]\n"
                "       dem_interleaved skin N A B [BLOCKS] [THREADS]\n"
@@ -92,7 +95,7 @@ int main(int argc, char** argv) {
   } else if (mode == "size") {
     if (argc < 4) return usage();
     next = 4;
-  } else if (mode != "wet-dry" && mode != "order") {
+  } else if (mode != "wet-dry" && mode != "order" && mode != "fusion") {
     return usage();
   }
   const int blocks = argc > next ? std::atoi(argv[next]) : 30;
@@ -112,6 +115,13 @@ int main(int argc, char** argv) {
       names[1] = std::to_string(second.particles().size()) + " spheres";
     } else if (mode == "wet-dry") {
       dem_bench::apply_wet(second, dem_bench::wet_setup(second, 25.0), true);
+    } else if (mode == "fusion") {
+      // The same wet packing twice, the second with Yade's fusion convention from here on.
+      dem_bench::apply_wet(first, dem_bench::wet_setup(first, 25.0), true);
+      second = first;
+      second.set_menisci_fusion(dem::MenisciFusion::kYade);
+      names[0] = "wet 25 kPa";
+      names[1] = "wet, fusion yade";
     } else if (mode == "threads") {
       first.set_threads(threads_a);
       second.set_threads(threads_b);
@@ -168,6 +178,24 @@ int main(int argc, char** argv) {
                   1.0 / *std::min_element(t[v].begin(), t[v].end()), 1.0 / median(t[v]));
     std::printf("  time %s / %s: median of the blocks' ratios %.3f\n", names[1].c_str(),
                 names[0].c_str(), median(ratio));
+    if (mode == "fusion") {
+      // The fusion mode's extra time per bridge and step: the blocks' differences (ns per
+      // particle-step) times the spheres per bridge.
+      long long bridges = 0, fused = 0;
+      const auto numbers = second.fusion_numbers();
+      for (std::size_t k = 0; k < second.interactions().first.size(); ++k) {
+        bridges += second.interactions().state[k].has_bridge();
+        fused += numbers[k] > 0;
+      }
+      std::vector<double> extra;
+      for (int b = 0; b < blocks; ++b)
+        extra.push_back((t[1][b] - t[0][b]) * 1e3 * static_cast<double>(n) /
+                        static_cast<double>(bridges));
+      std::printf(
+          "  %lld bridges (%.2f per sphere), %lld with a fusion number > 0: fusion "
+          "costs %.1f ns per bridge-step (median of the blocks)\n",
+          bridges, static_cast<double>(bridges) / static_cast<double>(n), fused, median(extra));
+    }
     std::printf("  list pairs per sphere %.2f / %.2f, rebuilds in the blocks %lld / %lld\n",
                 static_cast<double>(first.interactions().first.size()) / sizes[0],
                 static_cast<double>(second.interactions().first.size()) / sizes[1],

@@ -115,9 +115,16 @@ CapillaryMeasurement measure_capillary(const Simulation& sim, const Measurement&
   // T = t δ + (a - t) e1 ⊗ e1 with a, t the axial and transverse components of
   // u_c (μ_Vw + μ_Ssw) + γ (μ_Snw + μ_Γ). μ_Vw pairs the whole-cap μ_Ssw with V minus the
   // overlap lens (physics.md §2), so that the identity T = F L e1 ⊗ e1 holds for overlaps too.
+  // With a fusion mode, T and F of a bridge with fusion number n (at these positions) are both
+  // fused_value()s, as its applied force: σ^cap is that of the modified forces (V_w, S_w keep
+  // the isolated volumes, as Yade's).
+  const MenisciOverlaps overlaps = find_menisci_overlaps(pa.size(), bridges);
+  const MenisciFusion fusion = sim.menisci_fusion();
   Eigen::Matrix3d tensors = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d forces_eval = Eigen::Matrix3d::Zero();
-  for (const BridgeSample& b : bridges) {
+  for (std::size_t index = 0; index < bridges.size(); ++index) {
+    const BridgeSample& b = bridges[index];
+    const std::uint32_t fusion_number = overlaps.per_bridge[index];
     ++c.bridges;
     c.separated_bridges += b.gap > 0.0;
     if (!b.ok) {
@@ -129,16 +136,19 @@ CapillaryMeasurement measure_capillary(const Simulation& sim, const Measurement&
     const tables::BridgeQuantities& q = b.q;
     c.water_volume += q.volume * r1_3;
     const double v_solid_free = (q.volume - lens_volume(b.ratio, b.evaluated_gap)) * r1_3;
-    const double axial = uc * (v_solid_free + q.mu_ssw_axial * r1_3) +
-                         gamma * (q.mu_snw_axial + q.mu_gamma_axial) * r1_2;
-    const double transverse = uc * (v_solid_free + q.mu_ssw_transverse * r1_3) +
-                              gamma * (q.mu_snw_transverse + q.mu_gamma_transverse) * r1_2;
+    const double axial = fused_value(fusion, fusion_number,
+                                     uc * (v_solid_free + q.mu_ssw_axial * r1_3) +
+                                         gamma * (q.mu_snw_axial + q.mu_gamma_axial) * r1_2);
+    const double transverse =
+        fused_value(fusion, fusion_number,
+                    uc * (v_solid_free + q.mu_ssw_transverse * r1_3) +
+                        gamma * (q.mu_snw_transverse + q.mu_gamma_transverse) * r1_2);
     const Eigen::Vector3d e1 = to_vector(b.direction);
     const Eigen::Matrix3d axis = e1 * e1.transpose();
     tensors += transverse * Eigen::Matrix3d::Identity() + (axial - transverse) * axis;
     // F L of the same evaluation (L at the evaluated gap; it is the current L unless the
     // overlap is deeper than tabulated).
-    const double f = q.force * gamma * r1;
+    const double f = fused_value(fusion, fusion_number, q.force * gamma * r1);
     const double l =
         (b.evaluated_gap == b.gap) ? b.distance : r1 * (1.0 + b.ratio + b.evaluated_gap);
     forces_eval += (f * l) * axis;
@@ -174,7 +184,6 @@ CapillaryMeasurement measure_capillary(const Simulation& sim, const Measurement&
     c.closure = (unbalanced - tensors).cwiseAbs().maxCoeff() / ref;
     c.closure_forces = (unbalanced - to_matrix(forces_applied)).cwiseAbs().maxCoeff() / ref;
   }
-  const MenisciOverlaps overlaps = find_menisci_overlaps(pa.size(), bridges);
   c.menisci_overlaps = overlaps.cap_pairs;
   c.spheres_with_overlaps = overlaps.spheres;
   c.bridges_in_overlaps = overlaps.bridges;

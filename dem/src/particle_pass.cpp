@@ -47,6 +47,14 @@ void Simulation::advance_particles_() {
   const std::size_t n_cross = cross_pair_.size();
   const bool wet = cap_.on();
   if (wet && inter_.bridge_cell.size() != inter_.first.size()) invalidate_bridge_lookups_();
+  // A fusion mode needs every bridge's fusion number at these positions before its force.
+  const bool fused = wet && fusion_ != MenisciFusion::kNone;
+  if (fused) {
+    count_fusions_();
+  } else if (!fusion_number_.empty()) {
+    fusion_number_.clear();
+  }
+  const Pass kind = fused ? Pass::kWetFused : wet ? Pass::kWet : Pass::kDry;
   // (In a build for an AVX CPU the 4-lane pass is the baseline one: advance_range_avx2_
   // forwards to it.)
   const int width = lane_width();
@@ -62,12 +70,12 @@ void Simulation::advance_particles_() {
     if (omp_get_num_threads() != nt) {
       // Fewer threads than planned (an OpenMP limit): one thread does it all, same results.
       if (omp_get_thread_num() == 0)
-        (this->*pass)(wet, PassRange{0, n, 0, 0, 0, 0}, max_d2, events);
+        (this->*pass)(kind, PassRange{0, n, 0, 0, 0, 0}, max_d2, events);
     } else {
       const int t = omp_get_thread_num();
       const PassRange range{thread_begin_[t],       thread_begin_[t + 1], n_cross,
                             thread_cross_begin_[t], n_cross * t / nt,     n_cross * (t + 1) / nt};
-      (this->*pass)(wet, range, max_d2, events);
+      (this->*pass)(kind, range, max_d2, events);
     }
     // Integer event counts: the reduction is exact, so the run stays deterministic.
     created += events.created;
@@ -84,9 +92,9 @@ void Simulation::advance_particles_() {
   max_displacement_ = std::sqrt(max_d2);
 }
 
-void Simulation::advance_range_baseline_(bool wet, const PassRange& range, double& max_d2,
+void Simulation::advance_range_baseline_(Pass pass, const PassRange& range, double& max_d2,
                                          CapillaryCounters& events) {
-  advance_range_lanes_<lanes::Wide>(wet, range, max_d2, events);
+  advance_range_lanes_<lanes::Wide>(pass, range, max_d2, events);
 }
 
 void Simulation::set_lane_limit(int lanes) {

@@ -13,17 +13,17 @@ namespace dem {
 #if defined(__x86_64__) && !defined(__AVX__)
 #pragma GCC push_options
 #pragma GCC target("avx2")
-void Simulation::advance_range_avx2_(bool wet, const PassRange& range, double& max_d2,
+void Simulation::advance_range_avx2_(Pass pass, const PassRange& range, double& max_d2,
                                      CapillaryCounters& events) {
-  advance_range_lanes_<lanes::Lane4>(wet, range, max_d2, events);
+  advance_range_lanes_<lanes::Lane4>(pass, range, max_d2, events);
 }
 #pragma GCC pop_options
 #else
 // Built for AVX already (or not x86-64): the baseline pass has 4 lanes (2 without x86-64's
 // AVX), the widest below AVX-512F.
-void Simulation::advance_range_avx2_(bool wet, const PassRange& range, double& max_d2,
+void Simulation::advance_range_avx2_(Pass pass, const PassRange& range, double& max_d2,
                                      CapillaryCounters& events) {
-  advance_range_baseline_(wet, range, max_d2, events);
+  advance_range_baseline_(pass, range, max_d2, events);
 }
 #endif
 

@@ -13,18 +13,18 @@ namespace dem {
 #pragma GCC push_options
 #pragma GCC target("avx512f,avx2")
 #endif
-void Simulation::advance_range_avx512_(bool wet, const PassRange& range, double& max_d2,
+void Simulation::advance_range_avx512_(Pass pass, const PassRange& range, double& max_d2,
                                        CapillaryCounters& events) {
-  advance_range_lanes_<lanes::Lane8>(wet, range, max_d2, events);
+  advance_range_lanes_<lanes::Lane8>(pass, range, max_d2, events);
 }
 #if !defined(__AVX512F__)
 #pragma GCC pop_options
 #endif
 #else
 // Not x86-64: the baseline pass.
-void Simulation::advance_range_avx512_(bool wet, const PassRange& range, double& max_d2,
+void Simulation::advance_range_avx512_(Pass pass, const PassRange& range, double& max_d2,
                                        CapillaryCounters& events) {
-  advance_range_baseline_(wet, range, max_d2, events);
+  advance_range_baseline_(pass, range, max_d2, events);
 }
 #endif
 

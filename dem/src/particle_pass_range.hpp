@@ -24,10 +24,15 @@ namespace dem {
 // add every chunk's forces to its particles in list order (the lane kernel adds them itself
 // when its pairs are the chunk's only forces) and integrate the particles whose pairs are all
 // done.
-template <bool kWet, class L>
+//
+// Fused (a fusion mode): every bridge force, once settled, becomes fused_value() of the pair's
+// fusion number, counted for these positions by count_fusions_().
+template <Simulation::Pass kPass, class L>
 [[gnu::always_inline]] inline void Simulation::advance_range_(const PassRange& range,
                                                               double& max_d2,
                                                               CapillaryCounters& events) {
+  constexpr bool kWet = kPass != Pass::kDry;
+  constexpr bool kFused = kPass == Pass::kWetFused;
   const auto [p_begin, p_end, n_cross, cross_begin, compute_begin, compute_end] = range;
   constexpr int kW = lanes::kWidth<L>;
   constexpr std::uint32_t kChunk = 64;  // pairs; the chunk's buffers stay in L1
@@ -60,6 +65,8 @@ template <bool kWet, class L>
   tables::GapCell* cells = inter_.bridge_cell.data();
   const double suction_per_radius = kWet ? cap_.suction / cap_.surface_tension : 0.0;
   const double gamma = cap_.surface_tension;
+  const MenisciFusion fusion = fusion_;
+  const std::uint32_t* fusion_number = fusion_number_.data();
 
   // Chunk buffers, indexed by slot = k - k0, or by position in the touching list.
   PairForce out[kChunk];
@@ -98,9 +105,15 @@ template <bool kWet, class L>
     if constexpr (kWet) {
       for (std::size_t c = compute_begin; c < compute_end; ++c) {
         const std::uint32_t k = cross[c], i = first[k], j = second[k];
-        count(sphere_sphere_wet(x[i], x[j], v[i], v[j], w[i], w[j], rad[i], rad[j], law, dt, *table,
-                                suction_per_radius, gamma, st[k], points[k], cells[k],
-                                cross_out[c]));
+        if constexpr (kFused) {
+          count(sphere_sphere_wet(x[i], x[j], v[i], v[j], w[i], w[j], rad[i], rad[j], law, dt,
+                                  *table, suction_per_radius, gamma, st[k], points[k], cells[k],
+                                  cross_out[c], fusion, fusion_number[k]));
+        } else {
+          count(sphere_sphere_wet(x[i], x[j], v[i], v[j], w[i], w[j], rad[i], rad[j], law, dt,
+                                  *table, suction_per_radius, gamma, st[k], points[k], cells[k],
+                                  cross_out[c]));
+        }
       }
     } else {
       // Dry: sphere_sphere_contact, with the touching pairs kW at a time in the lane kernel (a
@@ -276,6 +289,11 @@ template <bool kWet, class L>
           count(detail::bridge_settle(bridge_status[b], bridge_f[b], bridge_d[b], ratio,
                                       bridge_r1[b], *table, suction_per_radius, gamma, st[k],
                                       points[k], cells[k], slot_bridge_force[slot]));
+          if constexpr (kFused) {
+            const double fc = fused_value(fusion, fusion_number[k], slot_bridge_force[slot]);
+            slot_bridge_force[slot] = fc;
+            st[k].bridge_force = fc;
+          }
         }
         // Apart, the bridge's force alone.
         for (std::uint32_t q = 0; q < n_separated; ++q) {
@@ -333,14 +351,20 @@ template <bool kWet, class L>
 }
 
 template <class L>
-[[gnu::always_inline]] inline void Simulation::advance_range_lanes_(bool wet,
+[[gnu::always_inline]] inline void Simulation::advance_range_lanes_(Pass pass,
                                                                     const PassRange& range,
                                                                     double& max_d2,
                                                                     CapillaryCounters& events) {
-  if (wet) {
-    advance_range_<true, L>(range, max_d2, events);
-  } else {
-    advance_range_<false, L>(range, max_d2, events);
+  switch (pass) {
+    case Pass::kDry:
+      advance_range_<Pass::kDry, L>(range, max_d2, events);
+      break;
+    case Pass::kWet:
+      advance_range_<Pass::kWet, L>(range, max_d2, events);
+      break;
+    case Pass::kWetFused:
+      advance_range_<Pass::kWetFused, L>(range, max_d2, events);
+      break;
   }
 }
 

@@ -219,6 +219,7 @@ Runner::Runner(Scene scene, RunOptions options)
   if (scene_.capillary.enabled) {
     const auto [r_min, r_max] = radius_range(sim_.particles());
     wet_ = setup_capillarity(scene_.capillary, r_min, r_max, opt_.output_dir, opt_.progress);
+    sim_.set_menisci_fusion(scene_.capillary.fusion);
     if (opt_.restart_file.empty()) {
       // The neighbour search must keep every pair closer than its rupture gap listed, so that
       // no bridge is lost on a list rebuild (the checkpoint of a restart has it already).
@@ -617,20 +618,25 @@ bool Runner::run() {
               k.deep_overlaps);
           const double overlap_fraction = static_cast<double>(c.spheres_with_overlaps) /
                                           static_cast<double>(sim_.particles().size());
+          const MenisciFusion fusion = scene_.capillary.fusion;
           fmt::print(
               "[dem] stage {} menisci: {} pairs of overlapping caps, {} bridges in them, {} "
-              "spheres ({:.2f} %) carry one\n",
+              "spheres ({:.2f} %) carry one; capillary.fusion = \"{}\"\n",
               proto_.stage, c.menisci_overlaps, c.bridges_in_overlaps, c.spheres_with_overlaps,
-              100.0 * overlap_fraction);
+              100.0 * overlap_fraction, menisci_fusion_name(fusion));
           if (overlap_fraction > scene_.capillary.overlap_warning)
             fmt::print(stderr,
                        "[dem] warning: stage {}: {:.2f} % of the spheres carry bridges whose "
                        "wetted caps overlap (more than capillary.overlap_warning = {:g}): there "
                        "the menisci merge into clusters, the liquid is no longer in separate "
                        "pendular bridges, and their forces, volumes and mu tensors are not those "
-                       "of isolated bridges (series columns menisci_overlaps, "
+                       "of isolated bridges{} (series columns menisci_overlaps, "
                        "spheres_with_overlaps, bridges_in_overlaps)\n",
-                       proto_.stage, 100.0 * overlap_fraction, scene_.capillary.overlap_warning);
+                       proto_.stage, 100.0 * overlap_fraction, scene_.capillary.overlap_warning,
+                       fusion == MenisciFusion::kNone
+                           ? ""
+                           : "; their forces follow Yade's fusion convention "
+                             "(capillary.fusion), not a model of merged menisci");
           if (k.deep_overlaps > 0)
             fmt::print(stderr,
                        "[dem] warning: {} bridge-steps overlapped deeper than the table covers "

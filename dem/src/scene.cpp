@@ -291,6 +291,19 @@ void parse_capillary(const toml::table* t, CapillarySpec& c) {
   c.table = r.string("table", "");
   c.exact_outputs = r.boolean("exact_outputs", false);
   c.overlap_warning = r.number("overlap_warning", c.overlap_warning, {0.0, 1.0});
+  const std::string fusion = r.string("fusion", "none");
+  bool known_fusion = false;
+  for (MenisciFusion mode :
+       {MenisciFusion::kNone, MenisciFusion::kYade, MenisciFusion::kYadeBinary}) {
+    if (fusion != menisci_fusion_name(mode)) continue;
+    c.fusion = mode;
+    known_fusion = true;
+  }
+  if (!known_fusion)
+    throw SceneError(fmt::format(
+        "{} = \"{}\" is not allowed; allowed: \"none\" (isolated bridges), \"yade\" (force / "
+        "(fusion number + 1)), \"yade_binary\" (no force once a cap overlaps)",
+        r.name("fusion"), fusion));
   const toml::node* g = r.raw("generate");
   if (g && !g->is_table()) throw SceneError("[capillary.generate] must be a table");
   TableReader gr(g ? g->as_table() : nullptr, "capillary.generate");

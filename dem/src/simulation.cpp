@@ -94,6 +94,10 @@ void Simulation::set_capillarity(std::shared_ptr<const tables::Interpolator> tab
     throw std::invalid_argument("set_capillarity: surface tension must be > 0");
   if (!(suction >= 0.0) || !std::isfinite(suction))
     throw std::invalid_argument("set_capillarity: suction must be >= 0");
+  if (fusion_ != MenisciFusion::kNone &&
+      !table->fields().contains({tables::Field::kDelta1, tables::Field::kDelta2}))
+    throw std::invalid_argument(
+        "set_capillarity: a fusion mode needs the filling angles (delta1, delta2) in the table");
   cap_.table = std::move(table);
   cap_.surface_tension = surface_tension;
   cap_.suction = suction;

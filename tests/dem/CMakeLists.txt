@@ -58,7 +58,8 @@ if(TARGET bridgegen_core)
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(dem.prepare_wet_packing PROPERTIES FIXTURES_SETUP dem_wet_packing
     FIXTURES_REQUIRED dem_small_packing)
-  foreach(concern two_spheres bridge_lifecycle wet_stress wet_determinism wet_scene)
+  foreach(concern two_spheres bridge_lifecycle wet_stress wet_determinism wet_scene
+      menisci_fusion)
     pendular_dem_test(dem_${concern}_test dem_app bridgegen_core)
     target_sources(dem_${concern}_test PRIVATE wet_fixture.hpp)
     gtest_discover_tests(dem_${concern}_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem."

@@ -8,6 +8,7 @@
 #include <memory>
 #include <numbers>
 
+#include "dem/menisci_fusion.hpp"
 #include "dem/model.hpp"
 #include "dem/vec3.hpp"
 #include "tables/interpolator.hpp"
@@ -130,12 +131,14 @@ template <class Ratio>
   return event;
 }
 
-/// Both parts with a single lookup, the bridge force added along the unit normal n (i -> j) to
-/// `out`, which holds the contact part.
+/// Both parts with a single lookup, the bridge force (fused_value() of the bridge's fusion
+/// number under `fusion`) added along the unit normal n (i -> j) to `out`, which holds the
+/// contact part.
 [[gnu::always_inline]] inline unsigned bridge_update(
     double dist, const Vec3& n, double rsum, double ri, double rj,
     const tables::Interpolator& table, double suction_per_radius, double surface_tension,
-    PairState& s, tables::PairPoint& point, tables::GapCell& cell, PairForce& out) {
+    PairState& s, tables::PairPoint& point, tables::GapCell& cell, PairForce& out,
+    MenisciFusion fusion, std::uint32_t fusion_number) {
   double r1;
   const double gap = bridge_gap(dist, rsum, ri, rj, r1);
   double f = 0.0, fc;
@@ -143,6 +146,10 @@ template <class Ratio>
   const unsigned event = bridge_settle(
       st, f, gap, [&] { return radius_ratio(ri, rj); }, r1, table, suction_per_radius,
       surface_tension, s, point, cell, fc);
+  if (fusion != MenisciFusion::kNone) {
+    fc = fused_value(fusion, fusion_number, fc);
+    s.bridge_force = fc;
+  }
   out.force += fc * n;  // on i, towards j: attractive
   return event;
 }
@@ -156,12 +163,14 @@ template <class Ratio>
 /// bridge of the pair, suction or radius changed). `suction_per_radius` = u_c/γ (1/m), so that s =
 /// suction_per_radius · R1; γ in N/m. Never throws or allocates. (The engine runs the same
 /// operations for several pairs at once: the contacts, with their bridge forces, in SIMD lanes
-/// (contact_lanes.hpp), the bridges' lookups in one batched call.)
+/// (contact_lanes.hpp), the bridges' lookups in one batched call.) With a `fusion` mode the
+/// bridge force is fused_value() of the bridge's `fusion_number` (menisci_fusion.hpp).
 [[gnu::always_inline]] inline unsigned sphere_sphere_wet(
     const Vec3& xi, const Vec3& xj, const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj,
     double ri, double rj, const ContactLaw& law, double dt, const tables::Interpolator& table,
     double suction_per_radius, double surface_tension, PairState& s, tables::PairPoint& point,
-    tables::GapCell& cell, PairForce& out) {
+    tables::GapCell& cell, PairForce& out, MenisciFusion fusion = MenisciFusion::kNone,
+    std::uint32_t fusion_number = 0) {
   const Vec3 d = xj - xi;
   const double rsum = ri + rj;
   const double dist2 = norm2(d);
@@ -183,7 +192,7 @@ template <class Ratio>
     detail::separate(s, out);
   }
   return event | detail::bridge_update(dist, n, rsum, ri, rj, table, suction_per_radius,
-                                       surface_tension, s, point, cell, out);
+                                       surface_tension, s, point, cell, out, fusion, fusion_number);
 }
 
 }  // namespace dem

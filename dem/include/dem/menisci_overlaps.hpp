@@ -5,7 +5,8 @@
 // direction from the sphere's centre to its partner's. The model holds while no two caps on one
 // sphere meet; where they do, the liquid forms a merged cluster whose forces, volumes and μ
 // tensors are not those of isolated bridges. Two caps of half-angles δ_a, δ_b around the unit
-// directions n_a, n_b overlap when the angle between n_a and n_b is less than δ_a + δ_b.
+// directions n_a, n_b overlap when the angle between n_a and n_b is less than δ_a + δ_b (the
+// test of cap_overlaps.hpp, which also gives the per-step fusion numbers of menisci_fusion.hpp).
 //
 // Output steps only: O(bridges + Σ_spheres k²), k the bridges of a sphere (about 10).
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dem/generate.hpp"
+#include "dem/menisci_fusion.hpp"
 #include "dem/model.hpp"
 
 namespace dem {
@@ -85,6 +86,9 @@ struct CapillarySpec {
   /// A wet stage ends with a warning when more than this fraction of the spheres carry
   /// overlapping menisci (menisci_overlaps.hpp); 1 never warns.
   double overlap_warning = 0.05;
+  /// Forces of overlapping menisci: isolated bridges, or Yade's convention ("none", "yade",
+  /// "yade_binary"; menisci_fusion.hpp).
+  MenisciFusion fusion = MenisciFusion::kNone;
   // Generation of a missing table (bridgegen): the slice the scene needs, plus a margin.
   int ratio_nodes = 6;     ///< nodes in ln r over [1, r_max (1 + margin)]
   int suction_nodes = 0;   ///< nodes in ln s; 0: 6 + 24 per decade of the range

@@ -4,9 +4,12 @@
 
 #include <cstdint>
 #include <iosfwd>
+#include <span>
 #include <vector>
 
+#include "dem/cap_overlaps.hpp"
 #include "dem/capillary.hpp"
+#include "dem/menisci_fusion.hpp"
 #include "dem/model.hpp"
 
 namespace dem {
@@ -132,6 +135,18 @@ class Simulation {
   std::int64_t create_bridges_within_rupture();
   const Capillarity& capillarity() const { return cap_; }
   bool capillary_on() const { return cap_.on(); }
+  /// Yade's convention for the forces of overlapping menisci (menisci_fusion.hpp), kNone by
+  /// default. Anything else counts every bridge's fusion number before each force evaluation,
+  /// from its filling angles at the current positions (a table lookup of δ1, δ2 per bridge),
+  /// and reduces its force accordingly; kNone costs nothing. Kept through clear_capillarity();
+  /// not saved (set it again after load(), as the capillary model). Throws
+  /// std::invalid_argument when the capillary table holds no filling angles (set_capillarity()
+  /// throws then too, with a fusion mode on).
+  void set_menisci_fusion(MenisciFusion mode);
+  MenisciFusion menisci_fusion() const { return fusion_; }
+  /// Per listed pair (Interactions order), the fusion number its bridge had at the last force
+  /// evaluation (0 without a bridge). Empty unless a fusion mode was on at the last step.
+  std::span<const std::uint32_t> fusion_numbers() const { return fusion_number_; }
   const CapillaryCounters& capillary_counters() const { return cap_counters_; }
   void reset_capillary_counters() { cap_counters_ = CapillaryCounters{}; }
   std::int64_t step_count() const { return step_; }
@@ -171,19 +186,24 @@ class Simulation {
     std::uint32_t p_begin, p_end;
     std::size_t n_cross, cross_begin, compute_begin, compute_end;
   };
+  // What the pass computes: contacts; contacts and bridges; contacts and bridges whose forces
+  // follow a fusion mode (fusion_number_ filled by count_fusions_() for this step).
+  enum class Pass : std::uint8_t { kDry, kWet, kWetFused };
   // With L-wide contact kernels; entered through advance_range_baseline_, advance_range_avx2_
   // or advance_range_avx512_ (the same code compiled for AVX2 or AVX-512F).
-  template <bool kWet, class L>
+  template <Pass kPass, class L>
   void advance_range_(const PassRange& range, double& max_d2, CapillaryCounters& events);
   template <class L>
-  void advance_range_lanes_(bool wet, const PassRange& range, double& max_d2,
+  void advance_range_lanes_(Pass pass, const PassRange& range, double& max_d2,
                             CapillaryCounters& events);
-  void advance_range_baseline_(bool wet, const PassRange& range, double& max_d2,
+  void advance_range_baseline_(Pass pass, const PassRange& range, double& max_d2,
                                CapillaryCounters& events);
-  void advance_range_avx2_(bool wet, const PassRange& range, double& max_d2,
+  void advance_range_avx2_(Pass pass, const PassRange& range, double& max_d2,
                            CapillaryCounters& events);
-  void advance_range_avx512_(bool wet, const PassRange& range, double& max_d2,
+  void advance_range_avx512_(Pass pass, const PassRange& range, double& max_d2,
                              CapillaryCounters& events);
+  // Fills fusion_number_ for the listed pairs at the current positions (menisci_fusion.cpp).
+  void count_fusions_();
   void advance_walls_();
   void servo_walls_();
   void invalidate_bridge_lookups_();
@@ -195,6 +215,11 @@ class Simulation {
   Interactions inter_;
   Capillarity cap_;
   CapillaryCounters cap_counters_;
+  MenisciFusion fusion_ = MenisciFusion::kNone;
+  // Fusion mode only, remade every step: per listed pair, its bridge's caps and fusion number.
+  std::vector<BridgeCaps> fusion_caps_;
+  std::vector<std::uint32_t> fusion_number_;
+  CapOverlapCounter fusion_counter_;
   std::int64_t step_ = 0;
   double time_ = 0.0;
 
