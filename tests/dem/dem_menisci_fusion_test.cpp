@@ -289,6 +289,25 @@ TEST_F(FusedWetPacking, CountsTheFusionNumbersOfTheOutputStepDetection) {
   ASSERT_GT(columns.bridges_in_overlaps, 20);
 }
 
+// The fused pass (its cross pairs computed before the sweep with two threads, its bridges in
+// 2-lane or wider kernels) gives the same bits whatever the threads and lanes, while bridges
+// stretch, break and form; and not those of the isolated bridges.
+TEST_F(FusedWetPacking, RunsAreBitIdenticalAcrossThreadCountsAndLaneWidths) {
+  Simulation one = wet_packing(), two = wet_packing(), narrow = wet_packing(),
+             isolated = wet_packing();
+  two.set_threads(2);
+  narrow.set_lane_limit(2);
+  for (Simulation* sim : {&one, &two, &narrow, &isolated}) {
+    if (sim != &isolated) sim->set_menisci_fusion(MenisciFusion::kYade);
+    test::blow_apart(*sim);
+    sim->run(200);
+  }
+  EXPECT_TRUE(test::same_motion(one, two));
+  EXPECT_TRUE(test::same_motion(one, narrow));
+  EXPECT_FALSE(test::same_motion(one, isolated));
+  EXPECT_GT(one.capillary_counters().ruptured, 0);
+}
+
 TEST_F(FusedWetPacking, IsOffByDefaultAndCountsNothingThen) {
   Simulation sim = wet_packing();
   EXPECT_EQ(sim.menisci_fusion(), MenisciFusion::kNone);
