@@ -145,7 +145,8 @@ class Simulation {
   void set_menisci_fusion(MenisciFusion mode);
   MenisciFusion menisci_fusion() const { return fusion_; }
   /// Per listed pair (Interactions order), the fusion number its bridge had at the last force
-  /// evaluation (0 without a bridge). Empty unless a fusion mode was on at the last step.
+  /// evaluation (0 without a bridge), until the lists are rebuilt. Empty unless a fusion mode
+  /// was on at the last step.
   std::span<const std::uint32_t> fusion_numbers() const { return fusion_number_; }
   const CapillaryCounters& capillary_counters() const { return cap_counters_; }
   void reset_capillary_counters() { cap_counters_ = CapillaryCounters{}; }
