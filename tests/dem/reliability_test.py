@@ -71,9 +71,11 @@ def fresh_dir(path):
 
 
 def kill_restart(dem, scene_path, kills, checkpoint_every, snapshot_every):
-    """SIGKILL a run `kills` times at random moments (half of them as soon as a checkpoint is
-    being written), restart it from its checkpoint each time, and compare every output file
-    byte for byte with an uninterrupted run's."""
+    """SIGKILL runs `kills` times at random moments (half of them as soon as a checkpoint is
+    being written), restart each from its checkpoint until it ends, and compare every output
+    file byte for byte with an uninterrupted run's. A run that ends before all kills are spent
+    is compared, and a new one is started for the kills left: how many kills one run takes
+    depends on the machine's speed, what each must give does not."""
     name = os.path.splitext(os.path.basename(scene_path))[0]
     work = fresh_dir(f"reliability_kill_{name}")
     scene = os.path.join(work, "scene.toml")
@@ -86,43 +88,57 @@ def kill_restart(dem, scene_path, kills, checkpoint_every, snapshot_every):
     duration = time.monotonic() - t0
     if r.returncode != 0:
         fail(f"uninterrupted run failed ({r.returncode}): {r.stderr}")
+    # The fixed cost of a start (scene, table, state), paid again by every restart: a kill is
+    # due at a random moment of the work after it.
+    t0 = time.monotonic()
+    r = run(dem, [scene, "--output", os.path.join(work, "one_step"), "--quiet", "-j1",
+                  "--stop-after", "1"])
+    startup = min(time.monotonic() - t0, duration)
+    if r.returncode != 0:
+        fail(f"a one-step run failed ({r.returncode}): {r.stderr}")
     seed = int(os.environ.get("RELIABILITY_SEED", random.SystemRandom().randrange(1 << 30)))
     rng = random.Random(seed)
     print(f"{name}: uninterrupted run {duration:.2f} s; seed {seed} (RELIABILITY_SEED)", flush=True)
-    out = os.path.join(work, "killed")
-    checkpoint = os.path.join(out, "checkpoint.state")
-    killed = during_checkpoint = 0
-    for k in range(kills):
-        args = [scene, "--output", out, "--quiet", "-j1"]
-        if os.path.exists(checkpoint):
-            args += ["--restart", checkpoint]
-        p = subprocess.Popen([dem, "run", *args], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-        deadline = time.monotonic() + rng.uniform(0.05, 0.9) * duration / 2
-        at_checkpoint = k % 2 == 1
-        while time.monotonic() < deadline and p.poll() is None:
-            if at_checkpoint and os.path.exists(checkpoint + ".tmp"):
-                during_checkpoint += 1
-                break
-            time.sleep(0.0005 if at_checkpoint else 0.002)
-        if p.poll() is None:
-            p.send_signal(signal.SIGKILL)
-            killed += 1
-        p.wait()
-        err = p.stderr.read().decode()
-        p.stderr.close()
-        if p.returncode not in (0, -signal.SIGKILL):
-            fail(f"run {k} exited with {p.returncode}: {err}")
-    args = [scene, "--output", out, "--quiet", "-j1"]
-    if os.path.exists(checkpoint):
-        args += ["--restart", checkpoint]
-    r = run(dem, args)
-    if r.returncode != 0:
-        fail(f"the last restart failed ({r.returncode}): {r.stderr}")
-    print(f"{name}: {killed} kills ({during_checkpoint} while a checkpoint was written)", flush=True)
-    if killed < kills // 2:
-        fail(f"only {killed} of {kills} runs were killed before they ended")
-    files = compare_outputs(reference, out)
-    print(f"{name}: {len(files)} files identical: {', '.join(files)}")
+    killed = during_checkpoint = resumed = runs = 0
+    files = []
+    while killed < kills and runs < kills:
+        runs += 1
+        out = os.path.join(work, f"killed{runs}")
+        checkpoint = os.path.join(out, "checkpoint.state")
+        ended = False
+        while not ended:
+            args = [scene, "--output", out, "--quiet", "-j1"]
+            if os.path.exists(checkpoint):
+                args += ["--restart", checkpoint]
+            p = subprocess.Popen([dem, "run", *args], stdout=subprocess.DEVNULL,
+                                 stderr=subprocess.PIPE)
+            if killed < kills:
+                deadline = (time.monotonic() + startup +
+                            rng.uniform(0.05, 0.9) * (duration - startup) / 2)
+                at_checkpoint = killed % 2 == 1
+                while time.monotonic() < deadline and p.poll() is None:
+                    if at_checkpoint and os.path.exists(checkpoint + ".tmp"):
+                        during_checkpoint += 1
+                        break
+                    time.sleep(0.0005 if at_checkpoint else 0.002)
+                if p.poll() is None:
+                    p.send_signal(signal.SIGKILL)
+                    killed += 1
+                    resumed += "--restart" in args
+            p.wait()
+            err = p.stderr.read().decode()
+            p.stderr.close()
+            if p.returncode not in (0, -signal.SIGKILL):
+                fail(f"a run exited with {p.returncode}: {err}")
+            ended = p.returncode == 0
+        files = compare_outputs(reference, out)
+    print(f"{name}: {killed} kills ({during_checkpoint} while a checkpoint was written, "
+          f"{resumed} of a resumed run) over {runs} runs", flush=True)
+    if killed < kills:
+        fail(f"only {killed} of {kills} kills in {runs} runs: the runs end too soon")
+    if resumed < 1:
+        fail("no killed run had been resumed from a checkpoint")
+    print(f"{name}: {len(files)} files identical in each run: {', '.join(files)}")
     shutil.rmtree(work)
 
 
