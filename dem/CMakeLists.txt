@@ -37,7 +37,7 @@ endif()
 # come from bridgegen when it is built (PENDULAR_WITH_BRIDGEGEN); without it a wet scene needs
 # an existing table file.
 add_library(dem_app STATIC src/scene.cpp src/protocol.cpp src/output.cpp src/wet.cpp
-  src/output_file.cpp src/output_lock.cpp src/memory_check.cpp)
+  src/output_file.cpp src/output_lock.cpp src/memory_check.cpp src/export.cpp)
 target_include_directories(dem_app PUBLIC include)
 target_link_libraries(dem_app PUBLIC dem_engine PRIVATE tomlplusplus::tomlplusplus fmt::fmt
   pendular_options OpenMP::OpenMP_CXX)

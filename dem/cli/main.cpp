@@ -10,6 +10,7 @@
 #include <new>
 #include <pendular/version.hpp>
 
+#include "dem/export.hpp"
 #include "dem/protocol.hpp"
 #include "dem/scene.hpp"
 #include "dem/wet.hpp"
@@ -82,11 +83,48 @@ int run(int argc, char** argv) {
                    "file (read by the wet tests)")
       ->needs(check_samples);
 
+  std::string state_path, export_format, export_output;
+  auto* export_cmd = app.add_subcommand(
+      "export",
+      "write a saved state as input of another engine: a LAMMPS data file and its include file "
+      "(.in: walls, contact law, time step, skin), or Yade's sphere text and a Python snippet "
+      "(.py: walls, law)");
+  export_cmd->add_option("STATE", state_path, "state file (e.g. a run's final.state)")
+      ->required()
+      ->check(not_empty);
+  export_cmd->add_option("--format", export_format, "lammps or yade")->required();
+  export_cmd
+      ->add_option("-o,--output", export_output,
+                   "the data file (LAMMPS) or sphere text (Yade); the second file takes the "
+                   "extension .in or .py")
+      ->required()
+      ->check(not_empty);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
+  }
+
+  if (export_cmd->parsed()) {
+    dem::ExportFormat format{};
+    try {
+      format = dem::parse_export_format(export_format);
+      (void)dem::export_file_names(format, export_output);
+    } catch (const std::invalid_argument& e) {
+      fmt::print(stderr, "dem export: {}\n", e.what());
+      return 2;
+    }
+    try {
+      const dem::Simulation sim = dem::read_state_file(state_path);
+      for (const auto& f : dem::export_state(sim, format, export_output))
+        fmt::print("{}\n", f.string());
+      return 0;
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "dem export: error: {}\n", e.what());
+      return 1;
+    }
   }
 
   dem::Scene scene;

@@ -6,7 +6,7 @@
 // The state is first advanced by one dem step with damping 0 and the walls held (LAMMPS has no
 // Cundall damping; the comparison runs with fixed frictionless walls): that step evaluates the
 // forces at the state's positions x0. Written to OUT_DIR:
-//   packing.data  atoms at x0, velocities
+//   packing.data  dem::write_lammps_data (export.hpp): atoms at x0, velocities
 //                 at x0 for velocity Verlet (dem's half-step v plus dt/2 F/m, ω likewise)
 //   setup.in      masses (dem's, exactly), the walls as planes (k_n/D̄ · 2r per sphere, no
 //                 friction, no damping: fix addforce of dem's expression, since fix wall/gran has
@@ -26,12 +26,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <numbers>
 #include <stdexcept>
 #include <string>
 
 #include "dem/capillary_measure.hpp"
+#include "dem/export.hpp"
 #include "dem/measure.hpp"
+#include "dem/output_file.hpp"
 #include "dem/scene.hpp"
 #include "dem/simulation.hpp"
 #include "dem/wet.hpp"
@@ -120,26 +121,17 @@ int run(int argc, char** argv) {
   const dem::Box& box = sim.box();
 
   {
-    auto f = fmt::output_file((out / "packing.data").string());
-    f.print("dem state {} exported by dem_to_lammps (positions at the evaluation x0)\n\n", argv[2]);
-    f.print("{} atoms\n1 atom types\n\n", n);
-    for (int a = 0; a < 3; ++a)
-      f.print("{:.17g} {:.17g} {}lo {}hi\n", box.walls[2 * a].position,
-              box.walls[2 * a + 1].position, "xyz"[a], "xyz"[a]);
-    f.print("\nAtoms # sphere\n\n");
+    std::vector<Vec3> v(n), w(n);
     for (std::size_t p = 0; p < n; ++p) {
-      const double volume =
-          4.0 / 3.0 * std::numbers::pi * pa.radius[p] * pa.radius[p] * pa.radius[p];
-      f.print("{} 1 {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", p + 1, 2.0 * pa.radius[p],
-              pa.mass[p] / volume, x0[p].x, x0[p].y, x0[p].z);
+      v[p] = v_half[p] + (0.5 * dt / pa.mass[p]) * pa.force[p];
+      w[p] = w_half[p] + (0.5 * dt / pa.inertia[p]) * pa.torque[p];
     }
-    f.print("\nVelocities\n\n");
-    for (std::size_t p = 0; p < n; ++p) {
-      const Vec3 v = v_half[p] + (0.5 * dt / pa.mass[p]) * pa.force[p];
-      const Vec3 w = w_half[p] + (0.5 * dt / pa.inertia[p]) * pa.torque[p];
-      f.print("{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", p + 1, v.x, v.y, v.z, w.x,
-              w.y, w.z);
-    }
+    const std::string title = fmt::format(
+        "dem state {} exported by dem_to_lammps (positions at the evaluation x0)", argv[2]);
+    dem::write_file_atomically(out / "packing.data", [&](std::ostream& os) {
+      dem::write_lammps_data(os, pa, box, title,
+                             {.position = x0, .velocity = v, .angular_velocity = w});
+    });
   }
   {
     auto f = fmt::output_file((out / "setup.in").string());

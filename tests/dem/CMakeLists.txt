@@ -31,6 +31,17 @@ gtest_discover_tests(dem_output_file_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem.
   PROPERTIES FIXTURES_REQUIRED dem_small_packing ENVIRONMENT OMP_WAIT_POLICY=PASSIVE
   LABELS reliability)
 
+# dem export: the files for LAMMPS and Yade read back, bad input named.
+pendular_dem_test(dem_export_test dem_app)
+gtest_discover_tests(dem_export_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem."
+  PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+add_test(NAME dem.cli_export_bad_format_exit_code
+  COMMAND sh -c "$<TARGET_FILE:dem> export none.state --format vtk -o x.data 2> err.txt; rc=$?; cat err.txt; grep -q \"'vtk' is not a format; allowed: lammps, yade\" err.txt && test $rc -eq 2"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME dem.cli_export_missing_state_exit_code
+  COMMAND sh -c "$<TARGET_FILE:dem> export none.state --format lammps -o x.data 2> err.txt; rc=$?; cat err.txt; grep -q \"cannot open state file 'none.state'\" err.txt && test $rc -eq 1"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
 # The protocol tests share one small packing, prepared once per CTest run through the CLI.
 add_test(NAME dem.prepare_small_packing
   COMMAND $<TARGET_FILE:dem> run ${CMAKE_CURRENT_SOURCE_DIR}/small_packing.toml
