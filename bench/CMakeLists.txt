@@ -5,3 +5,7 @@ foreach(module bridgegen tables dem)
     add_subdirectory(${module})
   endif()
 endforeach()
+# dem against LAMMPS and Yade on one packing (needs dem; LAMMPS and Yade are run by its script).
+if(PENDULAR_WITH_DEM)
+  add_subdirectory(peers)
+endif()
