@@ -2,7 +2,7 @@
 """The peers benchmark: dem, LAMMPS and Yade on one dem packing (bench/peers/README.md).
 
     python3 bench/peers/run.py STATE [--build build] [--steps 5000] [--repetitions 3]
-        [--threads 1 2] [--engines dem lammps yade] [--work DIR]
+        [--threads 1 2] [--engines dem lammps yade] [--yade-repetitions N] [--work DIR]
 
 STATE is a dry dem state, e.g. the dense A preparation of the paper (20,000 spheres at
 11.1 kPa): dem run dem/scenes/paper/prepare_dense_A.toml --output runs/paper/dense_A
@@ -107,6 +107,8 @@ def main():
     p.add_argument('--threads', type=int, nargs='+', default=[1, 2])
     p.add_argument('--engines', nargs='+', default=['dem', 'lammps', 'yade'],
                    choices=['dem', 'lammps', 'yade'])
+    p.add_argument('--yade-repetitions', type=int,
+                   help='repetitions of Yade, the slowest (default: --repetitions)')
     p.add_argument('--damping', type=float, default=0.05,
                    help="Cundall local damping of dem and Yade (the state's scene: 0.05)")
     p.add_argument('--work', help='directory for the exported files (default: a temporary one)')
@@ -125,12 +127,16 @@ def main():
     gamma = damping_gamma(os.path.join(work, 'packing.in'), os.path.join(work, 'packing.data'),
                           args.damping)
 
+    yade_repetitions = (args.repetitions if args.yade_repetitions is None else
+                        args.yade_repetitions)
     results = {}  # (engine, threads) -> list of runs
     for rep in range(args.repetitions):
         for threads in args.threads:
             # The engines in turn, their order rotated per repetition (the machine drifts).
             order = args.engines[rep % len(args.engines):] + args.engines[:rep % len(args.engines)]
             for engine in order:
+                if engine == 'yade' and rep >= yade_repetitions:
+                    continue
                 if engine == 'dem':
                     r = run_dem(args, state, threads)
                 elif engine == 'lammps':
@@ -147,9 +153,8 @@ def main():
 
     t1, t2 = args.threads[0], args.threads[-1]
     print()
-    print('%d spheres (%s), %d steps, medians of %d repetitions; fix viscous gamma = %.4g kg/s' %
-          (20000 if not results else int(next(iter(results.values()))[0].get('spheres', 0)) or 0,
-           os.path.basename(state), args.steps, args.repetitions, gamma))
+    print('%s, %d steps, medians of %d repetitions (Yade: %d); fix viscous gamma = %.4g kg/s' %
+          (state, args.steps, args.repetitions, min(yade_repetitions, args.repetitions), gamma))
     print()
     print('| engine | M p-steps/s, %d | %d | %d-vs-%d | contacts start / end | '
           'pressure start / end (Pa) | rebuilds | largest displacement (m) |' % (t1, t2, t2, t1))
