@@ -122,11 +122,12 @@ int run(int argc, char** argv) {
       "mps {:.4f}\ncontacts_start {}\npressure_start {:.6g}\ncontacts_end {}\n"
       "pressure_end {:.6g}\nrebuilds {}\nsearch_seconds {:.4f}\nforces_seconds {:.4f}\n"
       "walls_seconds {:.4f}\nmax_displacement {:.4g}\nrattlers {}\n"
-      "max_displacement_rattlers {:.4g}\n",
+      "max_displacement_rattlers {:.4g}\nlisted_pairs {}\ncross_pairs {}\n",
       sim.team_size(), n, steps, sim.numerics().time_step, sim.numerics().verlet_skin, seconds,
       static_cast<double>(n) * static_cast<double>(steps) / seconds / 1e6, start.contacts,
       start.pressure, end.contacts, end.pressure, t.rebuilds, t.neighbour_search, t.forces,
-      t.integration, moved_touching, rattlers, moved_rattler);
+      t.integration, moved_touching, rattlers, moved_rattler, in.first.size(),
+      sim.cross_pair_count());
   return 0;
 }
 

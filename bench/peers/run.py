@@ -144,8 +144,8 @@ def main():
                 else:
                     r = run_yade(args, work, threads)
                 results.setdefault((engine, threads), []).append(r)
-                print('# repetition %d, %s, %d: %s M particle-steps/s, %s rebuilds' %
-                      (rep + 1, engine, threads, r['mps'], r['rebuilds']), flush=True)
+                print('# repetition %d, %s, %d: %s' % (rep + 1, engine, threads, ' '.join(
+                    '%s=%s' % kv for kv in sorted(r.items()))), flush=True)
 
     def median(engine, threads, key):
         runs = results.get((engine, threads), [])

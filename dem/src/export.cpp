@@ -199,7 +199,7 @@ Simulation read_state_file(const std::filesystem::path& path) {
 
 std::vector<std::filesystem::path> export_state(const Simulation& sim, ExportFormat format,
                                                 const std::filesystem::path& output) {
-  const std::vector<std::filesystem::path> files = export_file_names(format, output);
+  std::vector<std::filesystem::path> files = export_file_names(format, output);
   const std::string title = fmt::format("dem state: {} spheres, dt = {} s", sim.particles().size(),
                                         number(sim.numerics().time_step));
   if (format == ExportFormat::kLammps) {

@@ -62,11 +62,17 @@ void Simulation::advance_particles_() {
     if (omp_get_num_threads() != nt) {
       // Fewer threads than planned (an OpenMP limit): one thread does it all, same results.
       if (omp_get_thread_num() == 0)
-        (this->*pass)(wet, PassRange{0, n, 0, 0, 0, 0}, max_d2, events);
+        (this->*pass)(wet, PassRange{0, n, 0, 0, 0, 0, 0, 0}, max_d2, events);
     } else {
       const int t = omp_get_thread_num();
-      const PassRange range{thread_begin_[t],       thread_begin_[t + 1], n_cross,
-                            thread_cross_begin_[t], n_cross * t / nt,     n_cross * (t + 1) / nt};
+      const PassRange range{thread_begin_[t],
+                            thread_begin_[t + 1],
+                            n_cross,
+                            thread_cross_begin_[t],
+                            n_cross * t / nt,
+                            n_cross * (t + 1) / nt,
+                            thread_incoming_begin_[t],
+                            thread_incoming_begin_[t + 1]};
       (this->*pass)(wet, range, max_d2, events);
     }
     // Integer event counts: the reduction is exact, so the run stays deterministic.

@@ -28,7 +28,8 @@ template <bool kWet, class L>
 [[gnu::always_inline]] inline void Simulation::advance_range_(const PassRange& range,
                                                               double& max_d2,
                                                               CapillaryCounters& events) {
-  const auto [p_begin, p_end, n_cross, cross_begin, compute_begin, compute_end] = range;
+  const auto [p_begin, p_end, n_cross, cross_begin, compute_begin, compute_end, incoming_begin,
+              incoming_end] = range;
   constexpr int kW = lanes::kWidth<L>;
   constexpr std::uint32_t kChunk = 64;  // pairs; the chunk's buffers stay in L1
 
@@ -145,9 +146,10 @@ template <bool kWet, class L>
     tq[p] = Vec3{};
   }
   // Contributions of lower ranges' cross pairs come first in their second particle's order.
-  for (std::size_t c = 0; c < cross_begin; ++c) {
+  const std::uint32_t* incoming = incoming_cross_.data();
+  for (std::size_t q = incoming_begin; q < incoming_end; ++q) {
+    const std::size_t c = incoming[q];
     const std::uint32_t j = second[cross[c]];
-    if (j < p_begin || j >= p_end) continue;
     const PairForce& o = cross_out[c];
     f[j] -= o.force;
     tq[j] += (rad[j] - o.arm_reduction) * o.moment;

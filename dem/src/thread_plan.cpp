@@ -68,6 +68,23 @@ void Simulation::plan_threads_(int threads) {
   }
   find_cross();
   cross_out_.resize(cross_pair_.size());
+  // The cross pairs by the thread owning their second particle, in cross_pair_ order (a
+  // counting sort): each thread adds its incoming contributions in the order of the pairs.
+  thread_incoming_begin_.assign(threads + 1, 0);
+  std::vector<std::uint32_t> owner(cross_pair_.size());
+  for (std::size_t c = 0; c < cross_pair_.size(); ++c) {
+    const std::uint32_t j = second[cross_pair_[c]];
+    const auto t =
+        static_cast<std::size_t>(std::upper_bound(thread_begin_.begin(), thread_begin_.end(), j) -
+                                 thread_begin_.begin() - 1);
+    owner[c] = static_cast<std::uint32_t>(t);
+    ++thread_incoming_begin_[t + 1];
+  }
+  for (int t = 0; t < threads; ++t) thread_incoming_begin_[t + 1] += thread_incoming_begin_[t];
+  incoming_cross_.resize(cross_pair_.size());
+  std::vector<std::size_t> fill(thread_incoming_begin_.begin(), thread_incoming_begin_.end() - 1);
+  for (std::size_t c = 0; c < cross_pair_.size(); ++c)
+    incoming_cross_[fill[owner[c]]++] = static_cast<std::uint32_t>(c);
   planned_threads_ = threads;
 }
 

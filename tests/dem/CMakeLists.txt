@@ -36,10 +36,10 @@ pendular_dem_test(dem_export_test dem_app)
 gtest_discover_tests(dem_export_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem."
   PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 add_test(NAME dem.cli_export_bad_format_exit_code
-  COMMAND sh -c "$<TARGET_FILE:dem> export none.state --format vtk -o x.data 2> err.txt; rc=$?; cat err.txt; grep -q \"'vtk' is not a format; allowed: lammps, yade\" err.txt && test $rc -eq 2"
+  COMMAND sh -c "$<TARGET_FILE:dem> export none.state --format vtk -o x.data 2> export_format_err.txt; rc=$?; cat export_format_err.txt; grep -q \"'vtk' is not a format; allowed: lammps, yade\" export_format_err.txt && test $rc -eq 2"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME dem.cli_export_missing_state_exit_code
-  COMMAND sh -c "$<TARGET_FILE:dem> export none.state --format lammps -o x.data 2> err.txt; rc=$?; cat err.txt; grep -q \"cannot open state file 'none.state'\" err.txt && test $rc -eq 1"
+  COMMAND sh -c "$<TARGET_FILE:dem> export none.state --format lammps -o x.data 2> export_state_err.txt; rc=$?; cat export_state_err.txt; grep -q \"cannot open state file 'none.state'\" export_state_err.txt && test $rc -eq 1"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 # The protocol tests share one small packing, prepared once per CTest run through the CLI.

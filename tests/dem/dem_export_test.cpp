@@ -26,8 +26,8 @@ using ::testing::ThrowsMessage;
 
 // A gas stepped until some spheres touch (a mean contact diameter from contacts).
 Simulation touching_gas() {
-  Simulation sim = test::random_gas(300, 0.45, 0.5, 0.0, 0.2, 0.05);
-  sim.run(300);
+  Simulation sim = test::random_gas(300, 0.25, 0.5, 0.0, 0.2, 0.05);
+  sim.run(1500);
   return sim;
 }
 

@@ -113,6 +113,9 @@ class Simulation {
   /// Contacts per instruction of the particle pass now (2, 4 or 8).
   int lane_width() const;
   const Interactions& interactions() const { return inter_; }
+  /// Pairs of the particle pass's thread plan whose spheres belong to two threads (computed
+  /// before the sweep; 0 for one thread). Planned at the next step.
+  std::size_t cross_pair_count() const { return cross_pair_.size(); }
 
   // --- Capillary bridges (paper §3.1). The bridges themselves live in the pair states (and so
   // in state files); the model (table, u_c, γ) is not saved and must be set again after load().
@@ -167,9 +170,11 @@ class Simulation {
   // One thread's part of the particle pass: particles [p_begin, p_end), its own cross pairs
   // from cross_begin on (of n_cross; the sweep meets them in list order), and the cross pairs it
   // computes before the sweep, [compute_begin, compute_end) (an even share of all).
+  // Its particles receive the lower ranges' cross pairs incoming_cross_[incoming_begin,
+  // incoming_end).
   struct PassRange {
     std::uint32_t p_begin, p_end;
-    std::size_t n_cross, cross_begin, compute_begin, compute_end;
+    std::size_t n_cross, cross_begin, compute_begin, compute_end, incoming_begin, incoming_end;
   };
   // With L-wide contact kernels; entered through advance_range_baseline_, advance_range_avx2_
   // or advance_range_avx512_ (the same code compiled for AVX2 or AVX-512F).
@@ -223,6 +228,11 @@ class Simulation {
   std::vector<std::uint32_t> cross_pair_;
   std::vector<std::size_t> thread_cross_begin_;
   std::vector<PairForce> cross_out_;
+  // Per thread t, the cross pairs whose second particle it owns (indices into cross_pair_,
+  // ascending): [thread_incoming_begin_[t], thread_incoming_begin_[t + 1]) of incoming_cross_.
+  // A thread reads only those, not every cross pair of the threads below it.
+  std::vector<std::uint32_t> incoming_cross_;
+  std::vector<std::size_t> thread_incoming_begin_;
 
   Timings timings_;
 };
