@@ -99,7 +99,7 @@ Simulation load_named(std::istream& in, const std::string& path) {
 
 Simulation load_state_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open state file " + path);
+  if (!in) throw std::runtime_error(fmt::format("cannot open state file '{}'", path));
   return load_named(in, path);
 }
 
