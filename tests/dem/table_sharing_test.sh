@@ -11,7 +11,8 @@
 set -u
 case_name=$1 dem=$2 python=$3 src=$4
 fail() { echo "FAIL: $*"; exit 1; }
-work=table_sharing_$case_name
+# Its own directory per variant (CTest may run both at once).
+work=table_sharing_$case_name${HDF5_USE_FILE_LOCKING:+_locking_$HDF5_USE_FILE_LOCKING}
 rm -rf "$work" && mkdir "$work" || fail "cannot make $work"
 
 case $case_name in
