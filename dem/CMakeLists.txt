@@ -50,5 +50,6 @@ else()
   target_compile_definitions(dem_app PRIVATE DEM_WITH_BRIDGEGEN=0)
 endif()
 
-add_executable(dem cli/main.cpp)
+add_executable(dem cli/main.cpp cli/common.cpp cli/run_command.cpp cli/check_command.cpp
+  cli/tables_command.cpp cli/export_command.cpp cli/coordination_command.cpp)
 target_link_libraries(dem PRIVATE dem_app CLI11::CLI11 fmt::fmt pendular_version pendular_options)
