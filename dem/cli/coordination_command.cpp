@@ -59,6 +59,7 @@ int print_coordination(const std::string& path, const std::vector<double>& eps, 
              bridged.pairs, bridged.wall_pairs, bridged.rattlers, bridged.coordination,
              bridged.coordination_walls);
   return 0;
+}
 
 }  // namespace
 
