@@ -53,17 +53,19 @@ using dem::PairState;
 using dem::Vec3;
 
 // Per-pair history, in doubles. The PairState comes first, byte for byte as dem holds it; a wet
-// style adds the cache of the bridge's table lookup (its PairPoint and GapCell, valid for the
-// suction and interpolator they were made with: the two keys).
+// style adds the cache of the bridge's table lookup (its GapCell and PairPoint, valid for the
+// suction and interpolator they were made with: the two keys). The point comes last: a lookup
+// whose cell holds the gap reads the first 19 doubles only.
 constexpr int kStateSize = sizeof(PairState) / sizeof(double);  // 9
 constexpr int kKeySuction = kStateSize;                         // u_c of the cached lookup (Pa)
 constexpr int kKeyEpoch = kKeySuction + 1;                      // interpolator generation
-constexpr int kPoint = kKeyEpoch + 1;
-constexpr int kPointSize = sizeof(tables::PairPoint) / sizeof(double);  // 14
-constexpr int kCell = kPoint + kPointSize;
+constexpr int kCell = kKeyEpoch + 1;
 constexpr int kCellSize = sizeof(tables::GapCell) / sizeof(double);  // 8
-constexpr int kWetHistorySize = kCell + kCellSize;                   // 33
+constexpr int kPoint = kCell + kCellSize;
+constexpr int kPointSize = sizeof(tables::PairPoint) / sizeof(double);  // 14
+constexpr int kWetHistorySize = kPoint + kPointSize;                    // 33
 static_assert(sizeof(tables::PairPoint) % sizeof(double) == 0);
+static_assert(alignof(tables::PairPoint) <= alignof(double));
 static_assert(sizeof(PairState) == 9 * sizeof(double));
 
 // PairState offsets (dem/model.hpp): shear_force 0-2, normal 3-5, normal_force 6, flags 7.
@@ -495,13 +497,15 @@ void PairPendular::compute(int eflag, int vflag) {
   law.wall_friction = 0.0;
 
   StepTally t;
-  // A dry style's output and virial steps take the scalar loop, which also sums the tallies;
-  // its lane loop gives the same forces and states bit for bit.
+  // Output and virial steps take the scalar loops, which also sum the tallies; the lane loops
+  // of the other steps give the same forces and states bit for bit.
   if (wet) {
     if (tally)
       wet_pairs<true>(store, dt, law, t);
-    else
+    else if (evflag)
       wet_pairs<false>(store, dt, law, t);
+    else
+      wet_pairs_lanes<dem::lanes::Wide>(store, dt, law);
   } else if (tally) {
     dry_pairs<true>(store, dt, law, t);
   } else if (evflag) {
@@ -736,6 +740,211 @@ void PairPendular::dry_pairs_lanes(bool store, double dt, const dem::ContactLaw&
     }
     run_group();
   }
+}
+
+/* ----------------------------------------------------------------------
+   the wet loop of the other steps: as wet_pairs(), but a touching pair's bridge is looked up
+   and settled first and its contact, with the bridge force, goes through dem's lane kernel,
+   kW pairs at a time (the scalar kernel's operations: bit-identical results). A bridge apart
+   takes the scalar path after the pending group is computed, so that the forces are added to
+   the spheres in the order of the pairs.
+------------------------------------------------------------------------- */
+
+template <class L>
+void PairPendular::wet_pairs_lanes(bool store, double dt, const dem::ContactLaw& law) {
+  constexpr int kW = dem::lanes::kWidth<L>;
+  const Vec3* x = as_vec3(atom->x);
+  const Vec3* v = as_vec3(atom->v);
+  const Vec3* omega = as_vec3(atom->omega);
+  double **f = atom->f, **torque = atom->torque;
+  const double* radius = atom->radius;
+  const int nlocal = atom->nlocal;
+  const bool newton_pair = force->newton_pair != 0;
+  const int inum = list->inum;
+  const int* ilist = list->ilist;
+  const int* numneigh = list->numneigh;
+  int** firstneigh = list->firstneigh;
+  int** firsttouch = fix_history_->firstflag;
+  double** firsthistory = fix_history_->firstvalue;
+
+  const tables::Interpolator& table = *bridge_model_->table;
+  const double gamma = surface_tension_;
+  const double suction_per_radius = suction_ / surface_tension_;
+  const double epoch = static_cast<double>(model_epoch_);
+  PairSums sums{f, torque, nlocal, newton_pair, kW};
+
+  // One group of touching pairs: their spheres, states (copies), bridge forces, history slots.
+  std::uint32_t gi[kW], gj[kW];
+  PairState gs[kW];
+  PairState* gsp[kW];
+  double gf[kW];
+  double* gh[kW];
+  for (int l = 0; l < kW; ++l) gsp[l] = &gs[l];
+  int n = 0;
+  auto run_group = [&] {
+    dem::lanes::touching_contacts<L, true>(x, v, omega, radius, gi, gj, gsp, nullptr, law, dt, gf,
+                                           &sums);
+    if (store)
+      for (int l = 0; l < sums.count; ++l) store_state(gh[l], gs[l]);
+  };
+  // The pending group, padded with repeats of its first pair (computed, neither added nor kept).
+  auto flush = [&] {
+    if (n == 0) return;
+    sums.count = n;
+    for (int l = n; l < kW; ++l) {
+      gi[l] = gi[0];
+      gj[l] = gj[0];
+      gs[l] = gs[0];
+      gf[l] = gf[0];
+    }
+    run_group();
+    sums.count = kW;
+    n = 0;
+  };
+  // The lookup cache of a bridge (wet_pairs()), when its keys hold: the cell copied (it is
+  // aligned to a cache line), the point used in place, read only by a lookup whose cell does
+  // not hold the gap (a deterministic prepare() may rewrite it there with the same bits).
+  // Otherwise an empty cell and `fresh`, kept if a bridge follows.
+  auto load_cache = [&](double* h, bool bridged, tables::PairPoint& fresh, tables::GapCell& cell,
+                        bool& cached) -> tables::PairPoint& {
+    cached = bridged && h[kKeySuction] == suction_ && h[kKeyEpoch] == epoch;
+    if (cached) {
+      std::memcpy(static_cast<void*>(&cell), h + kCell, sizeof cell);
+      return *reinterpret_cast<tables::PairPoint*>(h + kPoint);
+    }
+    fresh.status = tables::LookupStatus::kOutOfRange;
+    cell = tables::GapCell{};
+    return fresh;
+  };
+  auto keep_bridge = [&](double* h, const PairState& s, bool cached,
+                         const tables::PairPoint& point, const tables::GapCell& cell, double ri,
+                         double rj, double rsum, int j, unsigned event) {
+    // A filled cell holds its point's rupture gap (the point is then read only when the cell
+    // is empty).
+    if (s.has_bridge() &&
+        (cell.interval >= 0 || point.status == tables::LookupStatus::kOk)) {
+      const double r1 = ri < rj ? ri : rj;
+      const double rupture_gap = cell.interval >= 0 ? cell.rupture_gap : point.rupture_gap;
+      if (rsum + rupture_gap * r1 > bridge_cut_)
+        error->one(FLERR,
+                   "pair_style pendular: a bridge reaches beyond the neighbour "
+                   "cutoff (radii or suction outside the range seen at init)");
+    }
+    if (!store) return;
+    if (s.has_bridge()) {
+      if (!cached) {
+        h[kKeySuction] = suction_;
+        h[kKeyEpoch] = epoch;
+        std::memcpy(h + kPoint, &point, sizeof point);
+        std::memcpy(h + kCell, &cell, sizeof cell);
+      } else {
+        std::int32_t interval;
+        std::memcpy(&interval,
+                    reinterpret_cast<const char*>(h + kCell) + offsetof(tables::GapCell, interval),
+                    sizeof interval);
+        if (interval != cell.interval) std::memcpy(h + kCell, &cell, sizeof cell);
+      }
+    }
+    if (event) {
+      const double w = newton_pair || j < nlocal ? 1.0 : 0.5;
+      if (event & dem::bridge_event::kCreated) created_ += w;
+      if (event & dem::bridge_event::kRuptured) ruptured_ += w;
+      if (event & dem::bridge_event::kError) lookup_errors_ += w;
+      if (event & dem::bridge_event::kDeepOverlap) deep_overlaps_ += w;
+    }
+  };
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const Vec3 xi = x[i];
+    const double ri = radius[i];
+    const int* jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    int* touch = firsttouch[i];
+    double* allhistory = firsthistory[i];
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double rj = radius[j];
+      const double rsum = ri + rj;
+      const double dist2 = dem::norm2(x[j] - xi);
+      // Apart with no state (touch flag 0: the flags are 0): nothing acts, nothing is read.
+      if (!touch[jj] && dist2 > rsum * rsum) continue;
+      double* h = &allhistory[kWetHistorySize * jj];
+      std::uint64_t flags;
+      std::memcpy(&flags, h + kFlags, sizeof flags);
+      const bool bridged = flags & PairState::kBridge;
+      if (!bridged && dist2 > rsum * rsum) {
+        if (store && flags) {
+          for (int k = 0; k < kStateSize; ++k) h[k] = 0.0;
+          touch[jj] = 0;
+        }
+        continue;
+      }
+      tables::PairPoint fresh;
+      tables::GapCell cell;
+      bool cached;
+      tables::PairPoint& point = load_cache(h, bridged, fresh, cell, cached);
+      if (dist2 < rsum * rsum) {
+        // Touching: sphere_sphere_wet's bridge half now (dem's bridge_update with the force
+        // kept for the lane kernel), its contact half in the group.
+        PairState& s = gs[n];
+        load_state(h, s);
+        unsigned event = 0;
+        if (!bridged) {
+          s.flags |= PairState::kBridge;
+          event = dem::bridge_event::kCreated;
+        }
+        const double dist = std::sqrt(dist2);
+        double r1;
+        const double gap = dem::detail::bridge_gap(dist, rsum, ri, rj, r1);
+        double fb = 0.0;
+        const tables::LookupStatus st = table.force(point, cell, gap, fb);
+        event |= dem::detail::bridge_settle(
+            st, fb, gap, [&] { return dem::detail::radius_ratio(ri, rj); }, r1, table,
+            suction_per_radius, gamma, s, point, cell, gf[n]);
+        keep_bridge(h, s, cached, point, cell, ri, rj, rsum, j, event);
+        gi[n] = static_cast<std::uint32_t>(i);
+        gj[n] = static_cast<std::uint32_t>(j);
+        gh[n] = h;
+        if (store) touch[jj] = 1;
+        if (++n == kW) {
+          run_group();
+          n = 0;
+        }
+        continue;
+      }
+      // A bridge apart: the scalar kernel, after the pending group.
+      flush();
+      PairState s;
+      load_state(h, s);
+      dem::PairForce out;
+      const unsigned event = dem::sphere_sphere_wet(xi, x[j], v[i], v[j], omega[i], omega[j], ri,
+                                                    rj, law, dt, table, suction_per_radius, gamma,
+                                                    s, point, cell, out);
+      keep_bridge(h, s, cached, point, cell, ri, rj, rsum, j, event);
+      if (store) {
+        store_state(h, s);
+        touch[jj] = s.flags != 0;
+      }
+      f[i][0] += out.force.x;
+      f[i][1] += out.force.y;
+      f[i][2] += out.force.z;
+      const Vec3 ti = (ri - out.arm_reduction) * out.moment;
+      torque[i][0] += ti.x;
+      torque[i][1] += ti.y;
+      torque[i][2] += ti.z;
+      if (newton_pair || j < nlocal) {
+        f[j][0] -= out.force.x;
+        f[j][1] -= out.force.y;
+        f[j][2] -= out.force.z;
+        const Vec3 tj = (rj - out.arm_reduction) * out.moment;
+        torque[j][0] += tj.x;
+        torque[j][1] += tj.y;
+        torque[j][2] += tj.z;
+      }
+    }
+  }
+  flush();
 }
 
 /* ---------------------------------------------------------------------- */

@@ -81,6 +81,8 @@ class PairPendular : public Pair {
   void dry_pairs(bool store, double dt, const dem::ContactLaw& law, StepTally& t);
   template <class L>  // dem's lane type: kWidth<L> touching pairs per kernel call
   void dry_pairs_lanes(bool store, double dt, const dem::ContactLaw& law);
+  template <class L>  // touching pairs kWidth<L> at a time, their bridges looked up first
+  void wet_pairs_lanes(bool store, double dt, const dem::ContactLaw& law);
   template <bool Tally>
   void wet_pairs(bool store, double dt, const dem::ContactLaw& law, StepTally& t);
   void tally_wet_pair(const dem::PairState& s, const tables::PairPoint& point, const dem::Vec3& d,

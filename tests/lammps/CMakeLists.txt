@@ -115,14 +115,15 @@ if(PENDULAR_MPIEXEC)
     ENVIRONMENT "${lammps_env}" PROCESSORS 2)
 endif()
 
-# A dry style's lane loop (ordinary steps) against its scalar loop (output steps), bit for bit.
+# The lane loops (ordinary steps) against the scalar loops (output steps), dry and wet, bit
+# for bit.
 if(PENDULAR_MPIEXEC)
-  add_test(NAME lammps.dry_lanes_equal_scalar
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dry_lanes_test.sh $<TARGET_FILE:lmp_pendular>
-      ${PENDULAR_MPIEXEC} ${PROJECT_SOURCE_DIR}/lammps/examples
+  add_test(NAME lammps.lanes_equal_scalar
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lanes_test.sh $<TARGET_FILE:lmp_pendular>
+      ${PENDULAR_MPIEXEC} ${PROJECT_SOURCE_DIR}/lammps/examples ${table}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(lammps.dry_lanes_equal_scalar PROPERTIES ENVIRONMENT "${lammps_env}"
-    PROCESSORS 2)
+  set_tests_properties(lammps.lanes_equal_scalar PROPERTIES FIXTURES_REQUIRED lammps_table
+    ENVIRONMENT "${lammps_env}" PROCESSORS 2)
 endif()
 
 # The same packing as dem: its wet fixture exported, per-pair forces and stresses at step 0,
