@@ -3,7 +3,8 @@
 # looked up first) against the output-step loops (scalar, with the tallies), dry and wet:
 # 1,000 steps of the lattice packing with thermo every step (the scalar loop throughout) and
 # every 1,000 steps (the lane loop in between) must end in the same positions, velocities,
-# forces and torques, bit for bit, on 1 and 2 ranks.
+# forces and torques, and have the same forces and torques every 111 steps (the lane loop's in
+# the second run), bit for bit, on 1 and 2 ranks.
 # usage: lanes_test.sh LMP_PENDULAR MPIRUN EXAMPLES_DIR TABLE
 set -eu
 lmp=$1 mpirun=$2 examples=$3 table=$4
@@ -31,8 +32,9 @@ for wet in 0 1; do
       echo "FAIL: no bridge apart ($bridges bridges, $contacts contacts)"
       exit 1
     fi
-    # Past the dump's 9 header lines: every atom's state.
-    if ! cmp <(tail -n +10 ${mode}_np${n}_every1.dump) <(tail -n +10 ${mode}_np${n}_every1000.dump)
+    # Past the dump's 9 header lines: every atom's state; and the forces every 111 steps.
+    if ! cmp <(tail -n +10 ${mode}_np${n}_every1.dump) <(tail -n +10 ${mode}_np${n}_every1000.dump) ||
+      ! cmp ${mode}_np${n}_every1.dump.forces ${mode}_np${n}_every1000.dump.forces
     then
       echo "FAIL: $mode, $n rank(s): the lane loop's state differs from the scalar loop's"
       exit 1
