@@ -57,6 +57,9 @@ target_link_libraries(pendular_lammps PUBLIC pendular_lammps_headers LAMMPS::lam
   PRIVATE pendular_lammps_bridges tables pendular_options)
 target_compile_options(pendular_lammps PRIVATE -fno-math-errno -ffp-contract=off -Wno-psabi
   -Wno-unused-parameter)
+# The wet loop reads a bridge's cached PairPoint in place from FixNeighHistory's double pages
+# (copied there with memcpy): -fno-strict-aliasing makes that access defined for GCC.
+set_source_files_properties(src/pair_pendular.cpp PROPERTIES COMPILE_OPTIONS -fno-strict-aliasing)
 if(PENDULAR_DEM_NATIVE)
   target_compile_options(pendular_lammps PRIVATE -march=native)
 endif()
