@@ -20,8 +20,8 @@
 #include <vector>
 
 #include "dem/export.hpp"
-#include "dem/protocol.hpp"
 #include "dem/output_file.hpp"
+#include "dem/protocol.hpp"
 #include "dem/simulation.hpp"
 
 namespace {

@@ -116,8 +116,8 @@ std::vector<DetectionCoordination> coordination_within(const Simulation& sim,
     for (std::size_t p = 0; p < n; ++p)
       for (int a = 0; a < 3; ++a) {
         const double x = pa.position[p][a], r = pa.radius[p];
-        const int near = (x - r - box.walls[2 * a].position < g) +
-                         (box.walls[2 * a + 1].position - x - r < g);
+        const int near =
+            (x - r - box.walls[2 * a].position < g) + (box.walls[2 * a + 1].position - x - r < g);
         count[p] += near;
         d.wall_pairs += near;
       }

@@ -312,10 +312,10 @@ void PairPendular::init_style() {
     beyond_contact = 1;  // FixNeighHistory keeps every listed pair's history, not only contacts
     if (suction_ivar_ >= 0) update_suction();
     if (comm->me == 0)
-      utils::logmesg(lmp, fmt::format("pair_style pendular: bridge cutoff {:.6g} m; per rank, "
-                                      "read-only: table slice {} bytes, theta table {} bytes\n",
-                                      bridge_cut_, bridge_model_->table->memory_bytes(),
-                                      table_bytes()));
+      utils::logmesg(lmp,
+                     fmt::format("pair_style pendular: bridge cutoff {:.6g} m; per rank, "
+                                 "read-only: table slice {} bytes, theta table {} bytes\n",
+                                 bridge_cut_, bridge_model_->table->memory_bytes(), table_bytes()));
   } else {
     bridge_cut_ = 2.0 * radius_max_;
     size_history_ = kStateSize;
@@ -816,13 +816,12 @@ void PairPendular::wet_pairs_lanes(bool store, double dt, const dem::ContactLaw&
     cell = tables::GapCell{};
     return fresh;
   };
-  auto keep_bridge = [&](double* h, const PairState& s, bool cached,
-                         const tables::PairPoint& point, const tables::GapCell& cell, double ri,
-                         double rj, double rsum, int j, unsigned event) {
+  auto keep_bridge = [&](double* h, const PairState& s, bool cached, const tables::PairPoint& point,
+                         const tables::GapCell& cell, double ri, double rj, double rsum, int j,
+                         unsigned event) {
     // A filled cell holds its point's rupture gap (the point is then read only when the cell
     // is empty).
-    if (s.has_bridge() &&
-        (cell.interval >= 0 || point.status == tables::LookupStatus::kOk)) {
+    if (s.has_bridge() && (cell.interval >= 0 || point.status == tables::LookupStatus::kOk)) {
       const double r1 = ri < rj ? ri : rj;
       const double rupture_gap = cell.interval >= 0 ? cell.rupture_gap : point.rupture_gap;
       if (rsum + rupture_gap * r1 > bridge_cut_)
@@ -918,9 +917,9 @@ void PairPendular::wet_pairs_lanes(bool store, double dt, const dem::ContactLaw&
       PairState s;
       load_state(h, s);
       dem::PairForce out;
-      const unsigned event = dem::sphere_sphere_wet(xi, x[j], v[i], v[j], omega[i], omega[j], ri,
-                                                    rj, law, dt, table, suction_per_radius, gamma,
-                                                    s, point, cell, out);
+      const unsigned event =
+          dem::sphere_sphere_wet(xi, x[j], v[i], v[j], omega[i], omega[j], ri, rj, law, dt, table,
+                                 suction_per_radius, gamma, s, point, cell, out);
       keep_bridge(h, s, cached, point, cell, ri, rj, rsum, j, event);
       if (store) {
         store_state(h, s);

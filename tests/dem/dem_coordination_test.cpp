@@ -1,7 +1,5 @@
 // coordination_within and coordination_with_bridges (dem/coordination.hpp): a lattice whose
 // counts are known by construction, and the contacts of measure() on the small packing.
-#include "dem/coordination.hpp"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -10,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "dem/coordination.hpp"
 #include "dem/measure.hpp"
 #include "dem/protocol.hpp"
 
@@ -19,9 +18,9 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 
-constexpr double kRadius = 10e-6;          // m
-constexpr double kPairGap = 2e-3 * 2e-5;   // m, surface gap of lattice neighbours (2e-3 D)
-constexpr double kWallGap = 5e-3 * 2e-5;   // m, surface gap of the outer spheres to the walls
+constexpr double kRadius = 10e-6;         // m
+constexpr double kPairGap = 2e-3 * 2e-5;  // m, surface gap of lattice neighbours (2e-3 D)
+constexpr double kWallGap = 5e-3 * 2e-5;  // m, surface gap of the outer spheres to the walls
 
 /// A 4 x 4 x 4 simple cubic lattice of equal spheres, neighbours kPairGap apart, the walls
 /// kWallGap from the outer layers: 3 x 16 x 3 = 144 lattice pairs and 6 x 16 = 96 wall pairs.
@@ -109,8 +108,11 @@ TEST(Coordination, AnOverlappingPairCountsAtZeroGap) {
 
 TEST(Coordination, NegativeOrNonFiniteGapsAreRefused) {
   const Simulation sim = lattice();
-  EXPECT_THAT([&] { coordination_within(sim, {1e-8, -1e-9}); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("allowed [0, inf)")));
+  EXPECT_THAT(
+      [&] {
+        coordination_within(sim, {1e-8, -1e-9});
+      },
+      ThrowsMessage<std::invalid_argument>(HasSubstr("allowed [0, inf)")));
   EXPECT_THAT([&] { coordination_within(sim, {std::nan("")}); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("gap = nan m")));
 }

@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "dem/export.hpp"
-#include "dem/protocol.hpp"
 #include "dem/output_file.hpp"
+#include "dem/protocol.hpp"
 #include "test_util.hpp"
 
 namespace dem {

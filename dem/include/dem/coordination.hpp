@@ -10,11 +10,11 @@
 namespace dem {
 
 struct DetectionCoordination {
-  double gap = 0.0;            ///< m, a pair counts when its surface gap is below this
-  long long pairs = 0;         ///< sphere pairs with |x_i - x_j| - r_i - r_j < gap
-  long long wall_pairs = 0;    ///< sphere-wall pairs with a gap below `gap`
-  long long rattlers = 0;      ///< spheres with fewer than two such sphere neighbours
-  double coordination = 0.0;   ///< z_c of Eq. 12 over these pairs (rattlers excluded)
+  double gap = 0.0;                 ///< m, a pair counts when its surface gap is below this
+  long long pairs = 0;              ///< sphere pairs with |x_i - x_j| - r_i - r_j < gap
+  long long wall_pairs = 0;         ///< sphere-wall pairs with a gap below `gap`
+  long long rattlers = 0;           ///< spheres with fewer than two such sphere neighbours
+  double coordination = 0.0;        ///< z_c of Eq. 12 over these pairs (rattlers excluded)
   double coordination_walls = 0.0;  ///< same with the wall pairs in each sphere's count
                                     ///< (Yade's avgNumInteractions, as measure() counts it)
 };
