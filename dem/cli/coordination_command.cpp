@@ -27,8 +27,8 @@ struct CoordinationArgs {
 int print_coordination(const std::string& path, const std::vector<double>& eps, bool json) {
   const Simulation sim = load_state_file(path);
   const double d_mean = mean_diameter(sim.particles());
-  std::vector<double> gaps;
-  for (double e : eps) gaps.push_back(e * d_mean);
+  std::vector<double> gaps(eps.size());
+  for (std::size_t k = 0; k < eps.size(); ++k) gaps[k] = eps[k] * d_mean;
   const auto rows = coordination_within(sim, gaps);
   const DetectionCoordination bridged = coordination_with_bridges(sim);
   if (json) {
