@@ -1084,8 +1084,8 @@ class Report:
                        f"{len(self.runs)}.", ""]
         unfinished = sorted(n for n, f in self.facts.items() if not f.get("finished", True))
         if unfinished:
-            header += ["Still running when the report was written (their curves stop where the run "
-                       "was): " + ", ".join(f"`{m}`" for m in unfinished) + ".", ""]
+            header += ["Not finished when the report was written, running or interrupted (their "
+                       "curves stop where the run was): " + ", ".join(f"`{m}`" for m in unfinished) + ".", ""]
         if self.missing:
             header += ["Not run (or not in this campaign): " +
                        ", ".join(f"`{m}`" for m in sorted(self.missing)) + ".", ""]
