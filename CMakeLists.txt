@@ -20,6 +20,15 @@ if(PENDULAR_SANITIZE)
   target_compile_options(pendular_options INTERFACE
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(pendular_options INTERFACE -fsanitize=address,undefined)
+  # A Python interpreter loading an instrumented module needs the ASan runtime first (and
+  # keeps memory to its exit by design: no leak check there).
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+    OUTPUT_VARIABLE _libasan OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(PENDULAR_PYTHON_SANITIZER_ENV "LD_PRELOAD=${_libasan};ASAN_OPTIONS=detect_leaks=0")
+  set(PENDULAR_SANITIZER_ENV "PENDULAR_SANITIZED=1")
+else()
+  set(PENDULAR_PYTHON_SANITIZER_ENV "")
+  set(PENDULAR_SANITIZER_ENV "")
 endif()
 
 find_package(SUNDIALS 6 REQUIRED CONFIG)

@@ -19,7 +19,8 @@ add_test(NAME docs.links
 if(TARGET pendular_core)
   add_test(NAME python.pytest
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT
-    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PENDULAR_BUILD_DIR=${PROJECT_BINARY_DIR};OMP_WAIT_POLICY=PASSIVE"
+  set(_pytest_env PYTHONPATH=${PROJECT_BINARY_DIR}/python PENDULAR_BUILD_DIR=${PROJECT_BINARY_DIR}
+    OMP_WAIT_POLICY=PASSIVE ${PENDULAR_PYTHON_SANITIZER_ENV})
+  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "${_pytest_env}"
     FIXTURES_REQUIRED dem_small_packing)
 endif()

@@ -135,8 +135,9 @@ set(reliability ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.py)
 function(pendular_reliability_test name)
   add_test(NAME dem.reliability_${name} COMMAND python3 ${reliability} $<TARGET_FILE:dem> ${ARGN}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set(env OMP_WAIT_POLICY=PASSIVE ${PENDULAR_SANITIZER_ENV})
   set_tests_properties(dem.reliability_${name} PROPERTIES LABELS reliability
-    ENVIRONMENT OMP_WAIT_POLICY=PASSIVE SKIP_RETURN_CODE 77)
+    ENVIRONMENT "${env}" SKIP_RETURN_CODE 77)
 endfunction()
 pendular_reliability_test(kill_restart_dry kill-restart ${CMAKE_CURRENT_SOURCE_DIR}/small_packing.toml
   8 2000 5000)

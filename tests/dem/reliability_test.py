@@ -307,6 +307,10 @@ def memory(dem):
     if r.returncode != 1 or elapsed > 10:
         fail(f"1e8 spheres: exit {r.returncode} after {elapsed:.1f} s")
     print(f"refused in {elapsed:.2f} s: {r.stderr.strip()}")
+    if os.environ.get("PENDULAR_SANITIZED") == "1":
+        print("the address-space limit cases are left out: AddressSanitizer maps its shadow "
+              "memory beyond any ulimit -v")
+        return
     # Under a 512 MiB address space, whatever the machine's memory: 2e7 spheres do not fit.
     write(20000000)
     r = run(dem, [scene, "--output", out, "--quiet"], timeout=60, preexec_fn=limit_address_space())

@@ -193,10 +193,11 @@ if(PENDULAR_LAMMPS_PYTHON)
   execute_process(COMMAND ${PENDULAR_LAMMPS_PYTHON} -c "import lammps"
     RESULT_VARIABLE _no_python_lammps OUTPUT_QUIET ERROR_QUIET)
   if(_no_python_lammps EQUAL 0)
+    set(lammps_python_env ${lammps_env} ${PENDULAR_PYTHON_SANITIZER_ENV})
     add_test(NAME lammps.python_register
       COMMAND ${PENDULAR_LAMMPS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python_register_test.py
         $<TARGET_FILE:pendular_lammps> ${table})
     set_tests_properties(lammps.python_register PROPERTIES FIXTURES_REQUIRED lammps_table
-      ENVIRONMENT "${lammps_env}")
+      ENVIRONMENT "${lammps_python_env}")
   endif()
 endif()
