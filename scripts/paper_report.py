@@ -34,12 +34,16 @@ from report.campaign import ROOT, load_runs, write_provenance  # noqa: E402
 from report.document import write_report  # noqa: E402
 
 
+DEFAULT_TITLE = "The paper's campaign, reproduced"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("paths", nargs="*", metavar="RUNS_DIR ... OUT_DIR",
                     help="campaign outputs (runs/paper, runs/paper5k), then the report directory")
     ap.add_argument("--from-data", metavar="DIR", help="redraw DIR's report from its data/")
-    ap.add_argument("--title", default="The paper's campaign, reproduced")
+    ap.add_argument("--title", help="the report's title (default: the one in the provenance with "
+                    "--from-data, else \"The paper's campaign, reproduced\")")
     ap.add_argument("--commit", help="commit the runs were made at (default: this checkout's)")
     ap.add_argument("--campaign-log", action="append", default=[], metavar="FILE",
                     help="the campaign script's output, for the wall times of runs without "
@@ -52,6 +56,7 @@ def main():
             ap.error("--from-data takes no RUNS_DIR or OUT_DIR")
         out = pathlib.Path(a.from_data)
         runs, facts, prov = load_runs(None, out, True)
+        title = a.title or prov.get("title", DEFAULT_TITLE)
     else:
         if len(a.paths) < 2:
             ap.error("RUNS_DIR and OUT_DIR are required (or --from-data DIR)")
@@ -69,10 +74,12 @@ def main():
             dem = None
         out.mkdir(parents=True, exist_ok=True)
         runs, facts, prov = load_runs(runs_dirs, out, False, a.campaign_log, dem)
+        title = a.title or DEFAULT_TITLE
+        prov["title"] = title
         write_provenance(out, prov, facts, a.commit)
     if not runs:
         sys.exit("paper_report.py: no runs with a series.csv")
-    write_report(runs, facts, out, a.title, prov)
+    write_report(runs, facts, out, title, prov)
     print(f"wrote {out / 'README.md'} ({len(runs)} runs)")
 
 

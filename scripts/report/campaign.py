@@ -212,8 +212,10 @@ def load_runs(runs_dirs, out_dir, from_data, campaign_logs=(), dem=None):
             f["steps"] = int(rows[-1]["step"])
             f["runs_dir"] = shown(runs_dir)
             facts[name] = f
-            runs[name] = decimate(rows)
-            write_data(runs[name], data_dir / f"{name}.csv")
+            # The report reads its rows back from the data file it writes (decimated, 7
+            # significant digits), so that --from-data redraws the same README.
+            write_data(decimate(rows), data_dir / f"{name}.csv")
+            runs[name] = read_series(data_dir / f"{name}.csv")
     elapsed, starts = 0.0, 0
     for runs_dir in runs_dirs:
         seconds, count = campaign_wall(runs_dir)
