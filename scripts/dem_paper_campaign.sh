@@ -20,13 +20,15 @@
 #
 # SCENES=NAME runs the scene set dem/scenes/NAME/ into runs/NAME/ (default: paper, the 20,000
 # spheres; paper5k is the reduced campaign, scripts/dem_make_paper_scenes.py --count 5000 --set
-# paper5k). EXTRA=1 adds Fig. 8's mu = inf tests (loose R = 5, dry and wet) and the two extra
-# sample seeds of dense A and loose A with their R = 1 tests, dry and wet. SUCTION=1 (with WET=1)
+# paper5k; paper2k the one-hour campaign, --count 2000 --set paper2k). MUINF=1 adds Fig. 8's
+# mu = inf tests (loose R = 5, dry and wet), SEEDS=1 the two extra sample seeds of dense A and
+# loose A with their R = 1 tests, dry and wet; EXTRA=1 sets both. SUCTION=1 (with WET=1)
 # adds dense A and loose A prepared under suction (compressed wet from the cloud) and their
 # R = 1 wet tests, and dense A's dry packing made wet with bridges at every pair within its
 # rupture gap (dense_A_wetnear) and its R = 1 wet test.
 #
-# Usage: [JOBS=N] [WET=0|1] [TABLE4=0|1] [EXTRA=0|1] [SUCTION=0|1] [SCENES=NAME]
+# Usage: [JOBS=N] [WET=0|1] [TABLE4=0|1] [MUINF=0|1] [SEEDS=0|1] [EXTRA=0|1] [SUCTION=0|1]
+#        [SCENES=NAME]
 #        scripts/dem_paper_campaign.sh [BUILD_DIR] [dense_A ...]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -120,14 +122,17 @@ for p in "${packings[@]}"; do
     for r in R0 R0.2 R1 R5; do level3+=("${p}_wet_$r"); done
   fi
 done
-if [ "${EXTRA:-0}" = 1 ]; then
-  for p in "${packings[@]}"; do
+muinf=${MUINF:-${EXTRA:-0}} seeds=${SEEDS:-${EXTRA:-0}}
+for p in "${packings[@]}"; do
+  if [ "$muinf" = 1 ]; then
     case $p in
       loose_A | loose_B)
         level2+=("${p}_R5_muinf")
         [ "$wet" = 1 ] && level3+=("${p}_wet_R5_muinf")
         ;;
     esac
+  fi
+  if [ "$seeds" = 1 ]; then
     case $p in
       dense_A | loose_A)
         for k in 2 3; do
@@ -140,8 +145,8 @@ if [ "${EXTRA:-0}" = 1 ]; then
         done
         ;;
     esac
-  done
-fi
+  fi
+done
 if [ "${SUCTION:-0}" = 1 ] && [ "$wet" = 1 ]; then
   for p in "${packings[@]}"; do
     case $p in
@@ -160,6 +165,13 @@ if [ "${TABLE4:-0}" = 1 ]; then
   level1+=(prepare_dense_T4=dense_T4)
   level2+=(dense_T4_R1 dense_T4_R5)
 fi
+# The loose and Table 4 preparations first: each takes 3-4 times a dense A or B one, and started
+# last they would leave one core idle at the end of the level.
+first=() rest=()
+for r in "${level1[@]}"; do
+  case $r in prepare_loose_* | prepare_dense_T4*) first+=("$r") ;; *) rest+=("$r") ;; esac
+done
+level1=("${first[@]}" "${rest[@]}")
 run_level 1 "${level1[@]}"
 run_level 2 "${level2[@]}"
 run_level 3 "${level3[@]}"
