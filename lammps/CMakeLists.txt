@@ -47,7 +47,8 @@ set_target_properties(pendular_lammps_bridges tables PROPERTIES POSITION_INDEPEN
 
 # The pair style: LAMMPS headers (and only LAMMPS's bundled fmt) first on the include path; dem's
 # inline contact and bridge kernels (header only: no dem library is linked) with dem's flags.
-add_library(pendular_lammps SHARED src/pair_pendular.cpp src/register.cpp)
+add_library(pendular_lammps SHARED src/pair_pendular.cpp src/pair_pendular_compute.cpp
+  src/register.cpp)
 # `plugin load` entry point, where the headers have the plugin API (LAMMPS's PLUGIN package).
 if(EXISTS ${PENDULAR_LAMMPS_SOURCE}/lammpsplugin.h AND EXISTS ${PENDULAR_LAMMPS_SOURCE}/version.h)
   target_sources(pendular_lammps PRIVATE src/plugin.cpp)
@@ -59,7 +60,8 @@ target_compile_options(pendular_lammps PRIVATE -fno-math-errno -ffp-contract=off
   -Wno-unused-parameter)
 # The wet loop reads a bridge's cached PairPoint in place from FixNeighHistory's double pages
 # (copied there with memcpy): -fno-strict-aliasing makes that access defined for GCC.
-set_source_files_properties(src/pair_pendular.cpp PROPERTIES COMPILE_OPTIONS -fno-strict-aliasing)
+set_source_files_properties(src/pair_pendular_compute.cpp PROPERTIES COMPILE_OPTIONS
+  -fno-strict-aliasing)
 if(PENDULAR_DEM_NATIVE)
   target_compile_options(pendular_lammps PRIVATE -march=native)
 endif()

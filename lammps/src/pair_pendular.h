@@ -74,7 +74,7 @@ class PairPendular : public Pair {
   void read_history_file();
   void import_history();
   std::size_t table_bytes() const;
-  // The force loops (pair_pendular.cpp). Tally: an output step, whose stresses, counts and
+  // The force loops (pair_pendular_compute.cpp). Tally: an output step, whose stresses, counts and
   // liquid volume (pvector) are summed in the StepTally.
   struct StepTally;
   template <bool Tally>
