@@ -24,7 +24,7 @@ pendular_tables_test(kernel_sets_test)
 # SSE2 fallback, and AVX2 without the AVX-512 all-fields contraction. On a CPU without them
 # these runs repeat the default kernels.
 set(tables_kernel_tests "Interpolator*:Tables/MatchesReference*:FastMath*")
-foreach(name fast_math_test interpolator_test reference_test)
+foreach(name fast_math_test interpolator_test gap_cell_test batched_lookup_test reference_test)
   pendular_tables_test(${name})
   gtest_discover_tests(tables_${name} DISCOVERY_TIMEOUT 30 TEST_PREFIX "tables.sse2." TEST_FILTER
     ${tables_kernel_tests} PROPERTIES ENVIRONMENT "PENDULAR_TABLES_NO_AVX2=1;${tables_lsan}")

@@ -1,6 +1,6 @@
 #pragma once
 // Helpers shared by the tables tests: small synthetic tables, a scratch
-// directory, and raw HDF5 edits that damage files on purpose.
+// directory, raw HDF5 edits that damage files on purpose, and lookup helpers.
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -9,14 +9,19 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "tables/bridge_table.hpp"
+#include "tables/interpolator.hpp"
 #include "tables/synthetic.hpp"
 
 namespace tables::test {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Grid with n_r × n_s × n_w nodes: r linear on [1, 3], s log-mapped on
 /// [0, 100] with offset 0.5 (s = 0 is a node), gap_min = -0.05.
@@ -229,6 +234,13 @@ inline std::vector<Sample> random_samples(const TableGrid& grid, int count, doub
     samples.push_back({r, s, d_rupt - w * w * (d_rupt - grid.gap_min)});
   }
   return samples;
+}
+
+/// A fresh GapCell's force and status at (pair, d).
+inline LookupStatus fresh_cell_force(const Interpolator& interp, const PairPoint& pair, double d,
+                                     double& f) {
+  GapCell cell;
+  return interp.force(pair, cell, d, f);
 }
 
 }  // namespace tables::test
