@@ -20,10 +20,9 @@
 #
 # SCENES=NAME runs the scene set dem/scenes/NAME/ into runs/NAME/ (default: paper, the 20,000
 # spheres; paper5k is the reduced campaign, scripts/dem_make_paper_scenes.py --count 5000 --set
-# paper5k; paper2k the one-hour campaign, --count 2000 --set paper2k). MUINF=1 adds Fig. 8's
-# mu = inf tests (loose R = 5, dry and wet), SEEDS=1 the two extra sample seeds of dense A and
-# loose A with their R = 1 tests, dry and wet; EXTRA=1 sets both. SUCTION=1 (with WET=1)
-# adds dense A and loose A prepared under suction (compressed wet from the cloud) and their
+# paper5k). MUINF=1 adds Fig. 8's mu = inf tests (loose R = 5, dry and wet), SEEDS=1 the two
+# extra sample seeds of dense A and loose A with their R = 1 tests, dry and wet; EXTRA=1 sets
+# both. SUCTION=1 (with WET=1) adds dense A and loose A prepared under suction (compressed wet from the cloud) and their
 # R = 1 wet tests, and dense A's dry packing made wet with bridges at every pair within its
 # rupture gap (dense_A_wetnear) and its R = 1 wet test.
 #
