@@ -28,6 +28,32 @@
 using namespace LAMMPS_NS;
 using namespace pendular::lammps::history;
 
+namespace {
+// LAMMPS's per-atom rows of 3 doubles (forces, torques): set, add or subtract a Vec3.
+[[gnu::always_inline]] inline void put_row(double* row, const Vec3& v) {
+  row[0] = v.x;
+  row[1] = v.y;
+  row[2] = v.z;
+}
+[[gnu::always_inline]] inline void add_row(double* row, const Vec3& v) {
+  row[0] += v.x;
+  row[1] += v.y;
+  row[2] += v.z;
+}
+[[gnu::always_inline]] inline void sub_row(double* row, const Vec3& v) {
+  row[0] -= v.x;
+  row[1] -= v.y;
+  row[2] -= v.z;
+}
+// j's share of a pair's result (`out` is i's): minus the force, and the torque
+// (r_j - arm reduction) × moment.
+[[gnu::always_inline]] inline void add_reaction(double* force_j, double* torque_j,
+                                                const dem::PairForce& out, double rj) {
+  sub_row(force_j, out.force);
+  add_row(torque_j, (rj - out.arm_reduction) * out.moment);
+}
+}  // namespace
+
 /* ----------------------------------------------------------------------
    the force loops: dry (contacts only) and wet (contacts and bridges), each for output steps
    (Tally: the stresses, counts and liquid volume of pvector) and for the others
@@ -159,15 +185,7 @@ void PairPendular::dry_pairs(bool store, double dt, const dem::ContactLaw& law, 
       fi += out.force;
       ti += (ri - out.arm_reduction) * out.moment;
       const bool j_counts = newton_pair || j < nlocal;
-      if (j_counts) {
-        f[j][0] -= out.force.x;
-        f[j][1] -= out.force.y;
-        f[j][2] -= out.force.z;
-        const Vec3 tj = (rj - out.arm_reduction) * out.moment;
-        torque[j][0] += tj.x;
-        torque[j][1] += tj.y;
-        torque[j][2] += tj.z;
-      }
+      if (j_counts) add_reaction(f[j], torque[j], out, rj);
       if (evflag)
         ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, out.force.x, out.force.y, out.force.z,
                      -d.x, -d.y, -d.z);
@@ -178,12 +196,8 @@ void PairPendular::dry_pairs(bool store, double dt, const dem::ContactLaw& law, 
         t.contacts += w;
       }
     }
-    f[i][0] = fi.x;
-    f[i][1] = fi.y;
-    f[i][2] = fi.z;
-    torque[i][0] = ti.x;
-    torque[i][1] = ti.y;
-    torque[i][2] = ti.z;
+    put_row(f[i], fi);
+    put_row(torque[i], ti);
   }
 }
 
@@ -212,19 +226,11 @@ struct PairSums {
   [[gnu::always_inline]] void operator()(int l, std::uint32_t i, std::uint32_t j, const Vec3& force,
                                          const Vec3& torque_i, const Vec3& torque_j) const {
     if (l >= count) return;
-    f[i][0] += force.x;
-    f[i][1] += force.y;
-    f[i][2] += force.z;
-    torque[i][0] += torque_i.x;
-    torque[i][1] += torque_i.y;
-    torque[i][2] += torque_i.z;
+    add_row(f[i], force);
+    add_row(torque[i], torque_i);
     if (newton_pair || static_cast<int>(j) < nlocal) {
-      f[j][0] -= force.x;
-      f[j][1] -= force.y;
-      f[j][2] -= force.z;
-      torque[j][0] += torque_j.x;
-      torque[j][1] += torque_j.y;
-      torque[j][2] += torque_j.z;
+      sub_row(f[j], force);
+      add_row(torque[j], torque_j);
     }
   }
 };
@@ -486,22 +492,9 @@ void PairPendular::wet_pairs_lanes(bool store, double dt, const dem::ContactLaw&
         store_state(h, s);
         touch[jj] = s.flags != 0;
       }
-      f[i][0] += out.force.x;
-      f[i][1] += out.force.y;
-      f[i][2] += out.force.z;
-      const Vec3 ti = (ri - out.arm_reduction) * out.moment;
-      torque[i][0] += ti.x;
-      torque[i][1] += ti.y;
-      torque[i][2] += ti.z;
-      if (newton_pair || j < nlocal) {
-        f[j][0] -= out.force.x;
-        f[j][1] -= out.force.y;
-        f[j][2] -= out.force.z;
-        const Vec3 tj = (rj - out.arm_reduction) * out.moment;
-        torque[j][0] += tj.x;
-        torque[j][1] += tj.y;
-        torque[j][2] += tj.z;
-      }
+      add_row(f[i], out.force);
+      add_row(torque[i], (ri - out.arm_reduction) * out.moment);
+      if (newton_pair || j < nlocal) add_reaction(f[j], torque[j], out, rj);
     }
   }
   flush();
@@ -616,26 +609,14 @@ void PairPendular::wet_pairs(bool store, double dt, const dem::ContactLaw& law, 
 
       fi += out.force;
       ti += (ri - out.arm_reduction) * out.moment;
-      if (j_counts) {
-        f[j][0] -= out.force.x;
-        f[j][1] -= out.force.y;
-        f[j][2] -= out.force.z;
-        const Vec3 tj = (rj - out.arm_reduction) * out.moment;
-        torque[j][0] += tj.x;
-        torque[j][1] += tj.y;
-        torque[j][2] += tj.z;
-      }
+      if (j_counts) add_reaction(f[j], torque[j], out, rj);
       if (evflag)
         ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, out.force.x, out.force.y, out.force.z,
                      -d.x, -d.y, -d.z);
       if constexpr (Tally) tally_wet_pair(s, point, d, dist2, rsum, ri, rj, w, t);
     }
-    f[i][0] = fi.x;
-    f[i][1] = fi.y;
-    f[i][2] = fi.z;
-    torque[i][0] = ti.x;
-    torque[i][1] = ti.y;
-    torque[i][2] = ti.z;
+    put_row(f[i], fi);
+    put_row(torque[i], ti);
   }
 }
 
