@@ -21,10 +21,11 @@
 # SCENES=NAME runs the scene set dem/scenes/NAME/ into runs/NAME/ (default: paper, the 20,000
 # spheres; paper5k is the reduced campaign, scripts/dem_make_paper_scenes.py --count 5000 --set
 # paper5k). MUINF=1 adds Fig. 8's mu = inf tests (loose R = 5, dry and wet), SEEDS=1 the two
-# extra sample seeds of dense A and loose A with their R = 1 tests, dry and wet; EXTRA=1 sets
-# both. SUCTION=1 (with WET=1) adds dense A and loose A prepared under suction (compressed wet from the cloud) and their
-# R = 1 wet tests, and dense A's dry packing made wet with bridges at every pair within its
-# rupture gap (dense_A_wetnear) and its R = 1 wet test.
+# extra sample seeds of dense A and loose A with their R = 1 tests, dry and wet; EXTRA is the
+# default of both (EXTRA=1 MUINF=0: the seeds alone). SUCTION=1 (with WET=1) adds dense A and
+# loose A prepared under suction (compressed wet from the cloud) and their R = 1 wet tests, and
+# dense A's dry packing made wet with bridges at every pair within its rupture gap
+# (dense_A_wetnear) and its R = 1 wet test.
 #
 # Usage: [JOBS=N] [WET=0|1] [TABLE4=0|1] [MUINF=0|1] [SEEDS=0|1] [EXTRA=0|1] [SUCTION=0|1]
 #        [SCENES=NAME]
@@ -40,6 +41,11 @@ jobs=${JOBS:-$(nproc)}
 scenes=${SCENES:-paper}
 [[ $scenes =~ ^[A-Za-z0-9_.-]+$ ]] || { echo "SCENES must be a directory name (got '$scenes')" >&2; exit 2; }
 [[ $jobs =~ ^[1-9][0-9]*$ ]] || { echo "JOBS must be a positive integer (got '$jobs')" >&2; exit 2; }
+muinf=${MUINF:-${EXTRA:-0}} seeds=${SEEDS:-${EXTRA:-0}}
+for flag in WET=$wet TABLE4=${TABLE4:-0} MUINF=$muinf SEEDS=$seeds EXTRA=${EXTRA:-0} \
+  SUCTION=${SUCTION:-0}; do
+  [[ ${flag#*=} =~ ^[01]$ ]] || { echo "${flag%%=*} must be 0 or 1 (got '${flag#*=}')" >&2; exit 2; }
+done
 dem=$build/dem/dem
 [ -x "$dem" ] || { echo "no dem executable at $dem (build first)" >&2; exit 1; }
 dem=$(cd "$(dirname "$dem")" && pwd)/dem
@@ -121,7 +127,6 @@ for p in "${packings[@]}"; do
     for r in R0 R0.2 R1 R5; do level3+=("${p}_wet_$r"); done
   fi
 done
-muinf=${MUINF:-${EXTRA:-0}} seeds=${SEEDS:-${EXTRA:-0}}
 for p in "${packings[@]}"; do
   if [ "$muinf" = 1 ]; then
     case $p in
@@ -164,13 +169,6 @@ if [ "${TABLE4:-0}" = 1 ]; then
   level1+=(prepare_dense_T4=dense_T4)
   level2+=(dense_T4_R1 dense_T4_R5)
 fi
-# The loose and Table 4 preparations first: each takes 3-4 times a dense A or B one, and started
-# last they would leave one core idle at the end of the level.
-first=() rest=()
-for r in "${level1[@]}"; do
-  case $r in prepare_loose_* | prepare_dense_T4*) first+=("$r") ;; *) rest+=("$r") ;; esac
-done
-level1=("${first[@]}" "${rest[@]}")
 run_level 1 "${level1[@]}"
 run_level 2 "${level2[@]}"
 run_level 3 "${level3[@]}"

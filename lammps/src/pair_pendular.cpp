@@ -9,13 +9,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <limits>
 #include <string>
-#include <type_traits>
 #include <unordered_map>
 #include <utility>
 
@@ -25,7 +23,6 @@
 #include "dem/capillary.hpp"
 #include "dem/model.hpp"
 #include "dem/vec3.hpp"
-#include "domain.h"
 #include "error.h"
 #include "fix_dummy.h"
 #include "fix_neigh_history.h"
@@ -404,6 +401,15 @@ void PairPendular::reset_dt() {
   dt_ = update->dt;
 }
 
+dem::ContactLaw PairPendular::contact_law() const {
+  dem::ContactLaw law;
+  law.normal_stiffness_per_diameter = kn_per_diameter_;
+  law.stiffness_ratio = stiffness_ratio_;
+  law.friction = friction_;
+  law.wall_friction = 0.0;  // no walls in the pair style (LAMMPS's fix wall/gran has its own)
+  return law;
+}
+
 /* ---------------------------------------------------------------------- */
 
 void PairPendular::update_suction() {
@@ -461,10 +467,7 @@ double PairPendular::single(int i, int j, int, int, double rsq, double, double, 
   const bool wet = bridge_model_ != nullptr;
   double **x = atom->x, **v = atom->v, **omega = atom->omega;
   const double* radius = atom->radius;
-  dem::ContactLaw law;
-  law.normal_stiffness_per_diameter = kn_per_diameter_;
-  law.stiffness_ratio = stiffness_ratio_;
-  law.friction = friction_;
+  const dem::ContactLaw law = contact_law();
   dem::PairForce out;
   const Vec3 xa = vec(x[first]), xb = vec(x[second]);
   if (wet) {

@@ -70,6 +70,7 @@ class PairPendular : public Pair {
  protected:
   void allocate();
   void parse_error(const std::string& message);
+  dem::ContactLaw contact_law() const;  // the contact law of the style's arguments
   void update_suction();
   void read_history_file();
   void import_history();

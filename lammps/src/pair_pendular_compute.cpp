@@ -77,11 +77,7 @@ void PairPendular::compute(int eflag, int vflag) {
   if (wet && suction_ivar_ >= 0) update_suction();
   const bool tally = eflag_global != 0;  // pvector is wanted at this step
 
-  dem::ContactLaw law;
-  law.normal_stiffness_per_diameter = kn_per_diameter_;
-  law.stiffness_ratio = stiffness_ratio_;
-  law.friction = friction_;
-  law.wall_friction = 0.0;
+  const dem::ContactLaw law = contact_law();
 
   StepTally t;
   // Output and virial steps take the scalar loops, which also sum the tallies; the lane loops

@@ -125,19 +125,13 @@ def campaign_log_times(paths):
 
 
 def campaign_wall(runs_dir):
-    """Seconds of the lines of RUNS_DIR/logs/campaign_wall (one per start of the script), and
-    how many lines; (None, 0) without the file."""
+    """The starts of the campaign script in RUNS_DIR/logs/campaign_wall, one [start, end, jobs,
+    exit] per line (epoch seconds); None without the file."""
     try:
         lines = (runs_dir / "logs" / "campaign_wall").read_text().split("\n")
     except OSError:
-        return None, 0
-    total, count = 0.0, 0
-    for line in lines:
-        parts = line.split()
-        if len(parts) >= 2:
-            total += float(parts[1]) - float(parts[0])
-            count += 1
-    return total, count
+        return None
+    return [[int(float(x)) for x in line.split()[:4]] for line in lines if len(line.split()) >= 4]
 
 
 # Preparations whose final state goes into the detection-distance table (Tables 2-4).
@@ -216,15 +210,14 @@ def load_runs(runs_dirs, out_dir, from_data, campaign_logs=(), dem=None):
             # significant digits), so that --from-data redraws the same README.
             write_data(decimate(rows), data_dir / f"{name}.csv")
             runs[name] = read_series(data_dir / f"{name}.csv")
-    elapsed, starts = 0.0, 0
+    starts = []
     for runs_dir in runs_dirs:
-        seconds, count = campaign_wall(runs_dir)
-        if seconds is not None:
-            elapsed += seconds
-            starts += count
+        starts += campaign_wall(runs_dir) or []
     if starts:
-        prov["elapsed_seconds"] = round(elapsed)
-        prov["elapsed_source"] = f"logs/campaign_wall ({starts} starts of the campaign script)"
+        # Each start of the campaign script: [start, end, jobs, exit], epoch seconds.
+        prov["campaign_starts"] = starts
+        prov["elapsed_seconds"] = sum(end - start for start, end, *_ in starts)
+        prov["elapsed_source"] = f"logs/campaign_wall ({len(starts)} starts of the campaign script)"
     elif campaign_logs:
         prov["elapsed_seconds"] = 60 * busy_minutes
         prov["elapsed_source"] = ("the campaign script's output (the minutes during which at "

@@ -267,6 +267,10 @@ class Findings:
             text += (f". The campaign's elapsed time on 2 cores: "
                      f"{duration(self.prov['elapsed_seconds'])}, from "
                      f"{self.prov['elapsed_source']}")
+            starts = self.prov.get("campaign_starts", [])
+            if len(starts) > 1:
+                text += (" (" + ", then ".join(f"{end - start} s with JOBS = {jobs}"
+                                               for start, end, jobs, *_ in starts) + ")")
         else:
             text += ". The campaign's elapsed time is not known from these runs"
         self.add(text + ".")
@@ -286,7 +290,7 @@ class Findings:
                 if None in (qd, qw, pd, pw):
                     continue
                 base = "dense_A" if pack.startswith("dense") else "loose_A"
-                mean_sd = getattr(self, "scatter_stats", {}).get((base, 0.03))
+                mean_sd = self.scatter_stats.get((base, 0.03))
                 if abs(qd) < 100:
                     verdict = "dry stresses vanish, wet ones do not" if abs(qw) > 1000 else \
                         "both vanish"
@@ -313,7 +317,7 @@ class Findings:
                  "so that the initial σ^cont, n and z_c match the dry ones; bridges then form at "
                  "new contacts only.")
         self.add("")
-        for line in getattr(self, "suction_findings", []):
+        for line in self.suction_findings:
             self.add(line)
-        if getattr(self, "suction_findings", None):
+        if self.suction_findings:
             self.add("")

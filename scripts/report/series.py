@@ -43,6 +43,7 @@ def pct(v):
 def duration(seconds):
     return f"{seconds / 3600:.2f} h ({seconds:.0f} s)"
 
+
 def smooth(values, width=7):
     out = []
     for k in range(len(values)):

@@ -134,6 +134,19 @@ grep -q "^prepare_dense_A_seed3 .*--output runs/paper5k/dense_A_seed3 " "$calls5
   fail "a seed's preparation did not write runs/paper5k/PACKING_seedK"
 grep -q "^dense_A_seed2_wet_R1 " "$calls5" || fail "a seed's wet test did not run"
 
+# 5b. MUINF=1 and SEEDS=1 apart; an explicit flag wins over EXTRA; a flag other than 0 or 1 is
+# refused, naming it.
+for c in "MUINF=1:44" "SEEDS=1:56" "EXTRA=1 MUINF=0:56" "EXTRA=1 SEEDS=0:44"; do
+  make_tree t5b
+  env ${c%%:*} SCENES=paper5k JOBS=2 bash t5b/scripts/dem_paper_campaign.sh t5b/build \
+    > t5b/out.txt 2>&1 || fail "${c%%:*}: the campaign failed: $(cat t5b/out.txt)"
+  n=$(wc -l < t5b/build/dem/calls.log)
+  [ "$n" -eq "${c#*:}" ] || fail "${c%%:*}: expected ${c#*:} runs, got $n"
+  rm -rf t5b
+done
+MUINF=yes bash t1/scripts/dem_paper_campaign.sh t1/build > /dev/null 2> t1/err.txt
+[ $? -eq 2 ] && grep -q "MUINF must be 0 or 1 (got 'yes')" t1/err.txt || fail "MUINF=yes accepted"
+
 # 6. SUCTION=1: dense A and loose A prepared under suction, with their R = 1 wet tests, and dense
 # A made wet with near-contact bridges, with its R = 1 wet test.
 make_tree t6

@@ -23,7 +23,7 @@ pendular_tables_test(kernel_sets_test)
 # The lookups again on the other kernel sets the CPU offers (tables/README.md "Cost"): the
 # SSE2 fallback, and AVX2 without the AVX-512 all-fields contraction. On a CPU without them
 # these runs repeat the default kernels.
-set(tables_kernel_tests "Interpolator*:Tables/MatchesReference*:FastMath*")
+set(tables_kernel_tests "Interpolator*:Swings/BatchedForces*:Tables/MatchesReference*:FastMath*")
 foreach(name fast_math_test interpolator_test gap_cell_test batched_lookup_test reference_test)
   pendular_tables_test(${name})
   gtest_discover_tests(tables_${name} DISCOVERY_TIMEOUT 30 TEST_PREFIX "tables.sse2." TEST_FILTER
