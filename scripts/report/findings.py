@@ -290,7 +290,8 @@ class Findings:
                 if None in (qd, qw, pd, pw):
                     continue
                 base = "dense_A" if pack.startswith("dense") else "loose_A"
-                mean_sd = self.scatter_stats.get((base, 0.03))
+                # The seeds' scatter is measured along R = 1: it judges the R = 1 tests only.
+                mean_sd = self.scatter_stats.get((base, 0.03)) if rname == "R1" else None
                 if abs(qd) < 100:
                     verdict = "dry stresses vanish, wet ones do not" if abs(qw) > 1000 else \
                         "both vanish"
@@ -299,9 +300,18 @@ class Findings:
                     scattered = bool(mean_sd) and not math.isnan(mean_sd[1])
                     tol = max(2 * mean_sd[1], 0.05) if scattered else 0.05
                     band = (f"±{tol:.2f}, twice the seeds' scatter" if scattered
-                            else f"±{tol:.2f}, a fixed band: no seed scatter in this campaign")
-                    verdict = (f"wet/dry q_cont {ratio:.2f}: "
-                               + (f"within {band} (agrees)" if abs(ratio - 1) <= tol
+                            else f"±{tol:.2f}, a fixed band: no seed scatter in this campaign"
+                            if not self.scatter_stats.get((base, 0.03))
+                            else f"±{tol:.2f}, a fixed band: the seeds' scatter is measured "
+                                 "along R = 1 only")
+                    # Along a path that unloads the dry packing its q_cont nearly vanishes.
+                    gone = " (the dry q_cont has nearly vanished)" if abs(ratio) > 3 else ""
+                    # A band of more than ±0.5 (a dry q_cont near zero in some seeds) decides
+                    # nothing.
+                    inside = ("(undecided: the seeds scatter too much)" if tol > 0.5
+                              else "(agrees)")
+                    verdict = (f"wet/dry q_cont {ratio:.2f}{gone}: "
+                               + (f"within {band} {inside}" if abs(ratio - 1) <= tol
                                   else f"beyond {band} (differs)"))
                 lines.append(f"- {pack} R = {rname[1:]} at ||ε|| = 3 %: {verdict}; p_cont wet/dry "
                              f"{fmt(pw / pd if abs(pd) > 100 else math.nan)}.")
