@@ -45,12 +45,15 @@ def decimate(rows, limit=MAX_ROWS):
 
 
 def write_data(rows, path):
+    """Writes the rows at 7 significant digits and returns them as written (what read_series
+    gives back from the file)."""
     cols = [c for c in COLUMNS if rows and c in rows[0]]
+    text = [[f"{r[c]:.7g}" for c in cols] for r in rows]
     with open(path, "w", newline="") as handle:
         w = csv.writer(handle, lineterminator="\n")
         w.writerow(cols)
-        for r in rows:
-            w.writerow([f"{r[c]:.7g}" for c in cols])
+        w.writerows(text)
+    return [{c: float(v) for c, v in zip(cols, line)} for line in text]
 
 
 def log_facts(log):
@@ -206,10 +209,9 @@ def load_runs(runs_dirs, out_dir, from_data, campaign_logs=(), dem=None):
             f["steps"] = int(rows[-1]["step"])
             f["runs_dir"] = shown(runs_dir)
             facts[name] = f
-            # The report reads its rows back from the data file it writes (decimated, 7
-            # significant digits), so that --from-data redraws the same README.
-            write_data(decimate(rows), data_dir / f"{name}.csv")
-            runs[name] = read_series(data_dir / f"{name}.csv")
+            # The report uses its rows as the data file holds them (decimated, 7 significant
+            # digits), so that --from-data redraws the same README.
+            runs[name] = write_data(decimate(rows), data_dir / f"{name}.csv")
     starts = []
     for runs_dir in runs_dirs:
         starts += campaign_wall(runs_dir) or []
