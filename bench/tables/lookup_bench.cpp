@@ -1,8 +1,9 @@
 // ns per lookup of tables::Interpolator: force only and all fields, random and
 // coherent access, and along drifting gaps with GapCells (BM_ForceTracked), for four resolutions of
 // a synthetic table (r log-mapped, s log(s + s0), w uniform): 0-2 on r in [1, 3], s in [0, 1000],
-// s0 = 0.5; 3 = the shape of `bridgegen table`'s default preset (16 × 96 × 48 on r in [1, 10], s in
-// [0, 1e4], s0 = 0.01, overlap_factor 4). With PENDULAR_BENCH_TABLE=file.h5 the BM_File* benchmarks
+// s0 = 0.5; 3 = the axes of `bridgegen table`'s default preset (r in [1, 10], s in [0, 1e4],
+// s0 = 0.01, overlap_factor 4) at 16 × 96 × 48 nodes (the preset has 20 × 128 × 64).
+// With PENDULAR_BENCH_TABLE=file.h5 the BM_File* benchmarks
 // time the first table of that file (e.g. one kept by `bridgegen table-bench --keep DIR`).
 // Counters: MB = heap bytes of the interpolator, file_MB = data bytes of the table (≈ HDF5 file).
 //
@@ -42,7 +43,7 @@ struct Fixture {
 };
 
 // Resolutions: 0 coarse, 1 default (the README's suggestion), 2 fine, 3 the
-// shape of the generated default preset.
+// axes of the generated default preset at fewer nodes.
 const Fixture& fixture(int resolution) {
   static std::map<int, Fixture> cache;
   auto [it, inserted] = cache.try_emplace(resolution);
