@@ -20,16 +20,15 @@ using binary::put;
 using binary::put_vec;
 
 // Binary state: magic, version, then each array as (count, raw bytes) (binary_io.hpp), and
-// since version 5 the XXH3-64 digest of all the bytes before it.
-
-namespace {
-constexpr char kMagic[8] = {'D', 'E', 'M', 'S', 'T', 'A', 'T', 'E'};
-// Version 2: PairState gained bridge_force (72 bytes). Version 3: the per-pair force outputs
-// and the per-particle entry lists, derived data of the force loop, are no longer stored.
-// Version 4: the capillary event counters follow, so that the counts of a restarted run are
-// those of the uninterrupted one. Version 5: the file ends with the XXH3-64 digest of all its
-// bytes before it, checked before anything is parsed. Version 1 (64-byte PairState, dry runs),
-// 2, 3 (their counters start at zero) and 4 files are still read, unchecked.
+// from version 5 the XXH3-64 digest of all the bytes before it.
+//
+// Version 1 holds a 64-byte PairState (dry runs); versions 2 and later a 72-byte PairState
+// with bridge_force. Versions 1 and 2 also hold the per-pair force outputs and the per-particle
+// entry lists, derived data of the force loop, which load skips. Version 4 adds the capillary
+// event counters, so that the counts of a restarted run are those of the uninterrupted one
+// (versions 1-3 load with the counters at zero). Version 5 adds, at the end, the XXH3-64 digest
+// of all the bytes before it, checked before anything is parsed; versions 1-4 are read with the
+// value checks only.
 constexpr std::uint32_t kStateVersion = 5;
 constexpr std::uint32_t kFirstSealedVersion = 5;
 constexpr std::uint64_t kHeaderBytes = sizeof kMagic + 2 * sizeof(std::uint32_t);

@@ -166,8 +166,8 @@ class Simulation {
   /// and the OS error).
   void save(std::ostream& os) const;
   /// Reads a state from the stream's position to its end (a seekable stream). The checksum is
-  /// verified before anything is parsed (files of older versions have none and are read
-  /// unchecked), then the values (validate_loaded_values_). Throws std::runtime_error on a
+  /// verified before anything is parsed (versions 1-4 hold none and are read without it), then
+  /// the values (validate_loaded_values_). Throws std::runtime_error on a
   /// corrupt, malformed or incompatible stream.
   static Simulation load(std::istream& is);
   /// Same, for a state that takes the next `size` bytes of the stream (inside a checkpoint).
