@@ -28,7 +28,7 @@ double wall_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// Version 1 checkpoints (dry engine) had no capillary fields; version 2 adds them; version 3
+// Version 1 checkpoints (dry engine) hold no capillary fields; version 2 adds them; version 3
 // records the series file's length at the checkpoint (a restart cuts the file back to it) and
 // ends with the XXH3-64 digest of all the bytes before it (binary_io.hpp).
 constexpr char kCheckpointMagicV1[8] = {'D', 'E', 'M', 'C', 'H', 'K', 'P', 'T'};
@@ -265,7 +265,7 @@ Runner::Runner(Scene scene, RunOptions options)
     } else if (restart_series_bytes_ > 0) {
       series_.resume(series_path, restart_series_bytes_, restart_series_rows_);
     } else {
-      series_.open(series_path, sim_.step_count());  // an older checkpoint: rows by step
+      series_.open(series_path, sim_.step_count());  // checkpoint version 1-2: rows by step
     }
   }
 }
