@@ -16,6 +16,7 @@
 #include <string>
 #include <unordered_map>
 #include <utility>
+#include <vector>
 
 #include "atom.h"
 #include "bridge_model.hpp"
@@ -105,6 +106,14 @@ void PairPendular::parse_error(const std::string& message) {
   error->all(FLERR, "pair_style pendular: " + message);
 }
 
+// Two spheres at one position have no contact normal: an input error, not a NaN force.
+void PairPendular::coincident_spheres(int i, int j) {
+  error->one(FLERR,
+             fmt::format("pair_style pendular: atoms {} and {} are at the same position "
+                         "({}, {}, {}) m",
+                         atom->tag[i], atom->tag[j], atom->x[i][0], atom->x[i][1], atom->x[i][2]));
+}
+
 /* ----------------------------------------------------------------------
    pair_style pendular TABLE|none keyword value ...
 ------------------------------------------------------------------------- */
@@ -118,13 +127,18 @@ void PairPendular::settings(int narg, char** arg) {
        have_ratio = false, have_friction = false;
   suction_variable_.clear();
   history_path_.clear();
+  std::vector<std::string> seen;
   for (int k = 1; k < narg; k += 2) {
     const std::string key = arg[k];
     if (k + 1 >= narg) parse_error("keyword '" + key + "' needs a value");
+    if (std::find(seen.begin(), seen.end(), key) != seen.end())
+      parse_error("keyword '" + key + "' is given twice");
+    seen.push_back(key);
     const char* value = arg[k + 1];
     double x = 0.0;
-    auto number = [&](double lo, const char* range) {
-      if (!parse_number(value, x) || !(x >= lo))
+    auto number = [&](double lo, const char* range,
+                      double hi = std::numeric_limits<double>::infinity()) {
+      if (!parse_number(value, x) || !(x >= lo) || !(x <= hi))
         parse_error(key + " = '" + value + "' is not a number " + range);
       return x;
     };
@@ -145,15 +159,16 @@ void PairPendular::settings(int narg, char** arg) {
       }
       have_suction = true;
     } else if (key == "surface_tension") {
-      surface_tension_ = number(0.0, "> 0 (N/m)");
-      if (!(surface_tension_ > 0.0)) parse_error("surface_tension must be > 0 (N/m)");
+      surface_tension_ = number(0.0, "in (0, 10] (N/m)", 10.0);
+      if (!(surface_tension_ > 0.0)) parse_error("surface_tension must be in (0, 10] (N/m)");
       have_gamma = true;
     } else if (key == "kn_per_diameter") {
-      kn_per_diameter_ = number(0.0, "> 0 (Pa)");
-      if (!(kn_per_diameter_ > 0.0)) parse_error("kn_per_diameter must be > 0 (Pa)");
+      kn_per_diameter_ =
+          number(dem::ContactLaw::kMinNormalStiffnessPerDiameter, "in [1, 1e15] (Pa)",
+                 dem::ContactLaw::kMaxNormalStiffnessPerDiameter);
       have_kn = true;
     } else if (key == "stiffness_ratio") {
-      stiffness_ratio_ = number(0.0, ">= 0");
+      stiffness_ratio_ = number(0.0, "in [0, 100]", dem::ContactLaw::kMaxStiffnessRatio);
       have_ratio = true;
     } else if (key == "read_history") {
       history_path_ = value;

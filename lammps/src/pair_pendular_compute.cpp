@@ -166,6 +166,8 @@ void PairPendular::dry_pairs(bool store, double dt, const dem::ContactLaw& law, 
         }
         continue;
       }
+      if (dist2 == 0.0) [[unlikely]]
+        coincident_spheres(i, j);
       PairState s;
       load_state(h, s);
       dem::PairForce out;
@@ -282,6 +284,8 @@ void PairPendular::dry_pairs_lanes(bool store, double dt, const dem::ContactLaw&
         }
         continue;
       }
+      if (dist2 == 0.0) [[unlikely]]
+        coincident_spheres(i, j);
       gi[n] = static_cast<std::uint32_t>(i);
       gj[n] = static_cast<std::uint32_t>(j);
       load_state(h, gs[n]);
@@ -457,6 +461,8 @@ void PairPendular::wet_pairs_lanes(bool store, double dt, const dem::ContactLaw&
       tables::GapCell cell;
       bool cached;
       tables::PairPoint& point = load_cache(h, bridged, fresh, cell, cached);
+      if (dist2 == 0.0) [[unlikely]]
+        coincident_spheres(i, j);
       if (dist2 < rsum * rsum) {
         // Touching: sphere_sphere_wet's bridge half now (dem's bridge_update with the force
         // kept for the lane kernel), its contact half in the group.
@@ -559,6 +565,8 @@ void PairPendular::wet_pairs(bool store, double dt, const dem::ContactLaw& law, 
         }
         continue;
       }
+      if (dist2 == 0.0) [[unlikely]]
+        coincident_spheres(i, j);
       PairState s;
       load_state(h, s);
       dem::PairForce out;

@@ -61,7 +61,10 @@ set(bad_cases
   "unknown_keyword|unknown keyword 'frction'||pendular ${table} ${wet} kn_per_diameter 1e7 stiffness_ratio 0.5 frction 0.5"
   "bad_number|kn_per_diameter = 'abc' is not a number||pendular ${table} ${wet} kn_per_diameter abc stiffness_ratio 0.5 friction 0.5"
   "negative_friction|friction = '-1' is not a number >= 0||pendular ${table} ${wet} kn_per_diameter 1e7 stiffness_ratio 0.5 friction -1"
-  "zero_surface_tension|surface_tension must be > 0||pendular ${table} theta 10 suction 1e4 surface_tension 0 ${law}"
+  "zero_surface_tension|surface_tension must be in (0, 10||pendular ${table} theta 10 suction 1e4 surface_tension 0 ${law}"
+  "huge_stiffness_ratio|stiffness_ratio = '1e305' is not a number in||pendular ${table} ${wet} kn_per_diameter 1e7 stiffness_ratio 1e305 friction 0.5"
+  "huge_kn_per_diameter|kn_per_diameter = '1e300' is not a number in||pendular ${table} ${wet} kn_per_diameter 1e300 stiffness_ratio 0.5 friction 0.5"
+  "repeated_keyword|keyword 'theta' is given twice||pendular ${table} ${wet} ${law} theta 30"
 )
 add_test(NAME lammps.make_corrupt_table
   COMMAND sh -c "head -c 3000 ${table} > ${corrupt}")
@@ -102,8 +105,19 @@ add_test(NAME lammps.bad_input.not_units_si
   COMMAND env UNITS=cgs bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:lmp_pendular>
     cgs "requires units si" "" "pendular ${table} ${wet} ${law}"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# Two spheres at one position (no contact normal), dry and wet.
+add_test(NAME lammps.bad_input.coincident_spheres_dry
+  COMMAND env X2=0 bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:lmp_pendular>
+    coincident_dry "atoms 1 and 2 are at the same position" "" "pendular none ${law}"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME lammps.bad_input.coincident_spheres_wet
+  COMMAND env X2=0 bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:lmp_pendular>
+    coincident_wet "atoms 1 and 2 are at the same position" "" "pendular ${table} ${wet} ${law}"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(lammps.bad_input.radius_ratio_outside_table lammps.bad_input.not_atom_style_sphere
-  lammps.bad_input.not_units_si PROPERTIES FIXTURES_REQUIRED lammps_table ENVIRONMENT "${lammps_env}")
+  lammps.bad_input.not_units_si lammps.bad_input.coincident_spheres_dry
+  lammps.bad_input.coincident_spheres_wet PROPERTIES FIXTURES_REQUIRED lammps_table
+  ENVIRONMENT "${lammps_env}")
 
 # Domain decomposition: 1, 2 and 4 ranks over 1,000 steps of a wet periodic packing.
 if(PENDULAR_MPIEXEC)

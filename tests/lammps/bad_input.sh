@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One bad-input case of pair style pendular: runs lmp_pendular (under $LAUNCH, e.g. mpirun -np 2)
 # on two spheres with the given pair_style arguments and requires a LAMMPS error (exit 1, not a
-# signal) whose message contains EXPECTED. EXPECTED "OK" requires a clean run instead.
+# signal) whose message contains EXPECTED. EXPECTED "OK" requires a clean run instead. The
+# environment may set UNITS, D2 (the second sphere's diameter, m) and X2 (its x, m).
 # usage: bad_input.sh LMP_PENDULAR NAME EXPECTED "PRE-COMMANDS" "PAIR_STYLE ARGS" [ATOM_STYLE]
 set -u
 lmp=$1 name=$2 expected=$3 pre=$4 style=$5 atom_style=${6:-sphere}
@@ -15,7 +16,7 @@ comm_modify vel yes
 region box block -0.004 0.006 -0.004 0.004 -0.004 0.004
 create_box 1 box
 create_atoms 1 single 0 0 0
-create_atoms 1 single 0.0022 0 0
+create_atoms 1 single ${X2:-0.0022} 0 0
 $( [ "$atom_style" = sphere ] && echo "set atom 1 diameter 2e-3 density 2500" )
 $( [ "$atom_style" = sphere ] && echo "set atom 2 diameter ${D2:-2.4e-3} density 2500" )
 $( [ "$atom_style" = sphere ] || echo "mass 1 1.0" )

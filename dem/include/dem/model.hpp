@@ -21,6 +21,13 @@ struct ContactLaw {
   double normal_stiffness(double mean_diameter) const {
     return normal_stiffness_per_diameter * mean_diameter;
   }
+
+  // The ranges every front end (scenes, the LAMMPS pair style) accepts: they keep the time
+  // step, the forces and the energies representable (a stiffness ratio of 1e305 overflows the
+  // tangential spring to NaN).
+  static constexpr double kMinNormalStiffnessPerDiameter = 1.0;   ///< Pa
+  static constexpr double kMaxNormalStiffnessPerDiameter = 1e15;  ///< Pa
+  static constexpr double kMaxStiffnessRatio = 100.0;
 };
 
 /// Spheres as structure of arrays. Velocities are leapfrog half-step values v(t - dt/2).
