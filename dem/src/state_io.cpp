@@ -21,7 +21,9 @@ using binary::put_vec;
 
 // Binary state: magic, version, then each array as (count, raw bytes) (binary_io.hpp), and
 // from version 5 the XXH3-64 digest of all the bytes before it.
-//
+
+namespace {
+constexpr char kMagic[8] = {'D', 'E', 'M', 'S', 'T', 'A', 'T', 'E'};
 // Version 1 holds a 64-byte PairState (dry runs); versions 2 and later a 72-byte PairState
 // with bridge_force. Versions 1 and 2 also hold the per-pair force outputs and the per-particle
 // entry lists, derived data of the force loop, which load skips. Version 4 adds the capillary
