@@ -84,6 +84,18 @@ def generate_table(path, thetas=(10.0,), *, preset="default", threads=0, progres
                          overrides, threads, progress)
 
 
+def _field_names(fields):
+    if isinstance(fields, (str, bytes)) or not hasattr(fields, "__iter__"):
+        raise TypeError(f"fields must be None or a list of quantity names (e.g. ['force']), "
+                        f"not {type(fields).__name__}")
+    names = list(fields)
+    for k, name in enumerate(names):
+        if not isinstance(name, str):
+            raise TypeError(f"fields[{k}] must be a str (a name from pendular.FIELDS), "
+                            f"not {type(name).__name__}")
+    return names
+
+
 class Table:
     """A bridge table file (`bridgegen table`, `dem tables`), validated on open.
 
@@ -106,11 +118,12 @@ class Table:
         return self._t.path
 
     def query(self, ratio, theta, suction, gap, fields=None, *, threads=0):
-        """Interpolated quantities (all, or the named `fields`) and "status" ("ok",
-        "no_bridge", "out_of_range", "gap_below_range", "failed_node"); rupture_gap is given
-        wherever it is known."""
+        """Interpolated quantities and "status" ("ok", "no_bridge", "out_of_range",
+        "gap_below_range", "failed_node"). `fields`: None (every quantity) or a non-empty list
+        of names from FIELDS; the result holds those, and rupture_gap always (a property of the
+        (ratio, suction) point, given wherever it is known, also beyond rupture)."""
         shape, flat = _broadcast(ratio, theta, suction, gap)
-        names = None if fields is None else [str(f) for f in fields]
+        names = None if fields is None else _field_names(fields)
         return _shaped(self._t.query(*flat, names, threads), shape)
 
     def force(self, ratio, theta, suction, gap, *, threads=0):

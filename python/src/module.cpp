@@ -311,10 +311,24 @@ class Table {
         inputs({{"ratio", ratio}, {"theta", theta_deg}, {"suction", suction}, {"gap", gap}});
     tables::FieldMask mask = tables::FieldMask::all();
     if (fields) {
-      std::string list;
-      for (const std::string& f : *fields) list += (list.empty() ? "" : ",") + f;
-      mask = tables::FieldMask::parse(list);  // names the unknown entry and the known ones
+      if (fields->empty())
+        throw std::invalid_argument(fmt::format(
+            "fields = [] names no quantity; allowed: None (every quantity) or a non-empty list "
+            "of names from {}",
+            tables::FieldMask::all().names()));
+      mask = {};
+      for (std::size_t k = 0; k < fields->size(); ++k) {
+        const std::optional<tables::Field> f = tables::field_from_name((*fields)[k]);
+        if (!f)
+          throw std::invalid_argument(
+              fmt::format("fields[{}] = '{}' is not a quantity; allowed: {}", k, (*fields)[k],
+                          tables::FieldMask::all().names()));
+        mask = mask.with(*f);
+      }
     }
+    // rupture_gap belongs to the (ratio, suction) point, not to the gap: it is returned whatever
+    // `fields` names (locating the point computes it anyway).
+    mask = mask.with(tables::Field::kRuptureGap);
     const std::vector<std::size_t> table = table_of(in[1], in.n);
     std::vector<tables::BridgeQuantities> q(in.n);
     std::vector<tables::LookupStatus> st(in.n);
@@ -333,7 +347,7 @@ class Table {
     py::dict out;
     for (std::size_t f = 0; f < tables::kQuantityCount; ++f) {
       const tables::QuantityInfo& info = tables::kQuantities[f];
-      if (!mask.contains(tables::field_at(f)) && info.name != "rupture_gap") continue;
+      if (!mask.contains(tables::field_at(f))) continue;
       py::array_t<double> a = new_array(in.n);
       double* p = a.mutable_data();
       for (std::size_t k = 0; k < in.n; ++k) {

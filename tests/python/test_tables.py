@@ -85,7 +85,8 @@ def test_generate_table_writes_a_table_the_cli_reads(tmp_path, bridgegen):
 
 @pytest.mark.parametrize("call, error, message", [
     (lambda t: t.query(1.5, 45.0, 10.0, 0.01), ValueError, r"theta = 45 is not in the table"),
-    (lambda t: t.query(1.5, 0.0, 10.0, 0.01, fields=["forse"]), ValueError, "unknown field 'forse'"),
+    (lambda t: t.query(1.5, 0.0, 10.0, 0.01, fields=["forse"]), ValueError,
+     r"fields\[0\] = 'forse' is not a quantity; allowed: delta1,"),
     (lambda t: t.force(1.5, 0.0, 10.0, 0.01, threads=5000), ValueError, "threads = 5000"),
 ])
 def test_bad_table_calls_raise_naming_the_parameter(small_table, call, error, message):
@@ -103,3 +104,34 @@ def test_generate_table_rejects_bad_options(tmp_path):
         pendular.generate_table(tmp_path / "x.h5", ratio_max=0.5, progress=False)
     with pytest.raises(ValueError, match="preset"):
         pendular.generate_table(tmp_path / "x.h5", preset="huge", progress=False)
+
+
+# (ratio, theta, suction, gap): bridges, and beyond rupture (no_bridge) where only d_rupt exists.
+QUERY_POINTS = np.array([(1.5, 30.0, 25.0, 0.01), (1.2, 30.0, 5.0, 0.05), (1.5, 0.0, 10.0, 50.0),
+                         (1.8, 0.0, 80.0, -0.02)]).T
+
+
+@pytest.mark.parametrize("fields", [["force"], ["volume", "delta1"], ["rupture_gap"],
+                                    ["mu_gamma_axial", "force"]],
+                         ids=["force_alone", "two_fields", "rupture_gap_alone", "tensor_and_force"])
+def test_query_of_some_fields_returns_them_and_the_true_rupture_gap(small_table, fields):
+    t = pendular.Table(small_table)
+    every = t.query(*QUERY_POINTS)
+    some = t.query(*QUERY_POINTS, fields=fields)
+    assert set(some) == set(fields) | {"rupture_gap", "status"}
+    assert np.array_equal(some["status"], every["status"])
+    assert np.all(np.isfinite(some["rupture_gap"]))
+    for name in set(fields) | {"rupture_gap"}:
+        assert np.array_equal(some[name], every[name], equal_nan=True), name
+
+
+@pytest.mark.parametrize("fields, error, message", [
+    ([], ValueError, r"fields = \[\] names no quantity; allowed: None .* a non-empty list"),
+    ((), ValueError, r"fields = \[\] names no quantity"),
+    ("force", TypeError, "fields must be None or a list of quantity names"),
+    (["force", 3], TypeError, r"fields\[1\] must be a str"),
+    (["force", "all"], ValueError, r"fields\[1\] = 'all' is not a quantity"),
+], ids=["empty_list", "empty_tuple", "a_bare_string", "a_number_in_the_list", "all_is_not_a_name"])
+def test_query_refuses_fields_that_name_no_quantity(small_table, fields, error, message):
+    with pytest.raises(error, match=message):
+        pendular.Table(small_table).query(1.5, 30.0, 25.0, 0.01, fields=fields)
