@@ -119,7 +119,9 @@ class Table:
 
     def query(self, ratio, theta, suction, gap, fields=None, *, threads=0):
         """Interpolated quantities and "status" ("ok", "no_bridge", "out_of_range",
-        "gap_below_range", "failed_node"). `fields`: None (every quantity) or a non-empty list
+        "gap_below_range", "failed_node"). A NaN or a value outside the solver's ranges
+        (ratio [1, 1000], theta [0, 80], suction [-10, 1e5], gap [-0.1, inf)) is a ValueError
+        naming the parameter and element, as `bridgegen query` refuses it. `fields`: None (every quantity) or a non-empty list
         of names from FIELDS; the result holds those, and rupture_gap always (a property of the
         (ratio, suction) point, given wherever it is known, also beyond rupture)."""
         shape, flat = _broadcast(ratio, theta, suction, gap)
@@ -128,7 +130,7 @@ class Table:
 
     def force(self, ratio, theta, suction, gap, *, threads=0):
         """The interpolated force F/(gamma R1) alone, through the fast batched path; NaN where
-        there is no bridge or the point is outside the table."""
+        query's status is not "ok". Refuses (ValueError) what query refuses."""
         shape, flat = _broadcast(ratio, theta, suction, gap)
         out = self._t.force(*flat, threads).reshape(shape)
         return out[()] if shape == () else out

@@ -79,6 +79,21 @@ Inputs inputs(std::initializer_list<std::pair<const char*, Array>> named) {
   throw std::invalid_argument(message);
 }
 
+/// Refuses what `bridgegen query` and `solve` refuse, naming the element: NaN, ratio, theta or
+/// suction outside the solver's range, gap below -0.1 or not finite (BatchPoint::validate).
+/// Inputs are ratio, theta [deg], suction, gap. A valid point the table does not cover is a
+/// lookup status, not an error.
+void validate_points(const Inputs& in) {
+  for (std::size_t k = 0; k < in.n; ++k) {
+    const bridge::BatchPoint point{{in[0][k], in[1][k] * kDegree, in[2][k]}, in[3][k]};
+    try {
+      point.validate();
+    } catch (const std::invalid_argument& e) {
+      rethrow_at(e, k, in.n);
+    }
+  }
+}
+
 py::array_t<double> new_array(std::size_t n) {
   return py::array_t<double>(static_cast<py::ssize_t>(n));
 }
@@ -309,6 +324,7 @@ class Table {
                  const std::optional<std::vector<std::string>>& fields, int threads) {
     const Inputs in =
         inputs({{"ratio", ratio}, {"theta", theta_deg}, {"suction", suction}, {"gap", gap}});
+    validate_points(in);
     tables::FieldMask mask = tables::FieldMask::all();
     if (fields) {
       if (fields->empty())
@@ -368,6 +384,7 @@ class Table {
                             const Array& gap, int threads) {
     const Inputs in =
         inputs({{"ratio", ratio}, {"theta", theta_deg}, {"suction", suction}, {"gap", gap}});
+    validate_points(in);
     const std::vector<std::size_t> table = table_of(in[1], in.n);
     py::array_t<double> out = new_array(in.n);
     double* f = out.mutable_data();

@@ -135,3 +135,46 @@ def test_query_of_some_fields_returns_them_and_the_true_rupture_gap(small_table,
 def test_query_refuses_fields_that_name_no_quantity(small_table, fields, error, message):
     with pytest.raises(error, match=message):
         pendular.Table(small_table).query(1.5, 30.0, 25.0, 0.01, fields=fields)
+
+
+def query_force(t, *args):
+    return t.query(*args, fields=["force"])
+
+
+def batched_force(t, *args):
+    return t.force(*args)
+
+
+# What `bridgegen query` refuses (the solver's ranges, NaN, a gap below -0.1): a ValueError
+# naming the parameter and the allowed range, from query and from the force path alike.
+@pytest.mark.parametrize("lookup", [query_force, batched_force], ids=["query", "force"])
+@pytest.mark.parametrize("point, message", [
+    ((math.nan, 30.0, 25.0, 0.01), r"ratio = nan is outside the allowed range \[1, 1000\]"),
+    ((0.5, 30.0, 25.0, 0.01), r"ratio = 0.5 is outside the allowed range \[1, 1000\]"),
+    ((1.5, math.nan, 25.0, 0.01), r"theta = nan is outside the allowed range \[0, 80\]"),
+    ((1.5, 30.0, math.nan, 0.01), r"suction = nan is outside the allowed range \[-10, 1e5\]"),
+    ((1.5, 30.0, 2e5, 0.01), r"suction = 200000 is outside the allowed range \[-10, 1e5\]"),
+    ((1.5, 30.0, 25.0, math.nan), r"gap = nan is outside the allowed range \[-0.1, inf\)"),
+    ((1.5, 30.0, 25.0, math.inf), r"gap = inf is outside the allowed range \[-0.1, inf\)"),
+    ((1.5, 30.0, 25.0, -0.5), r"gap = -0.5 is outside the allowed range \[-0.1, inf\)"),
+    (([1.5, 1.2, math.nan], 30.0, 25.0, 0.01), r"ratio\[2\] = nan is outside the allowed range"),
+    ((1.5, 30.0, 25.0, [0.01, -0.2]), r"gap\[1\] = -0.2 is outside the allowed range"),
+], ids=["ratio_nan", "ratio_below_1", "theta_nan", "suction_nan", "suction_above_1e5", "gap_nan",
+        "gap_inf", "gap_below_minus_0.1", "array_names_the_index", "gap_array_names_the_index"])
+def test_lookups_refuse_what_bridgegen_query_refuses(small_table, lookup, point, message):
+    with pytest.raises(ValueError, match=message):
+        lookup(pendular.Table(small_table), *point)
+
+
+# Valid points the table does not cover keep their status; the force path gives NaN there.
+@pytest.mark.parametrize("point, status", [
+    ((1.5, 0.0, 10.0, 50.0), "no_bridge"),
+    ((3.0, 30.0, 25.0, 0.01), "out_of_range"),
+    ((1.5, 30.0, 500.0, 0.01), "out_of_range"),
+    ((1.5, 0.0, 10.0, -0.09), "gap_below_range"),
+], ids=["beyond_rupture", "ratio_above_the_table", "suction_above_the_table",
+        "gap_deeper_than_the_table"])
+def test_valid_points_outside_the_table_keep_their_status(small_table, point, status):
+    t = pendular.Table(small_table)
+    assert t.query(*point)["status"] == status
+    assert math.isnan(t.force(*point))
