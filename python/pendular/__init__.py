@@ -19,7 +19,7 @@ import tempfile
 
 import numpy as np
 
-from . import _core
+from . import _args, _core
 
 __all__ = ["solve", "family", "rupture_gap", "generate_table", "Table", "read_series",
            "Simulation", "SceneError", "FIELDS"]
@@ -48,7 +48,8 @@ def solve(ratio, theta, suction, gap, *, threads=0, integrator="dop853", rel_tol
     """The stable bridge at each (ratio, theta [deg], suction, gap): every field, "status",
     "reason" (why a solve failed), and the statistics "profiles", "steps", "force_drift"."""
     shape, flat = _broadcast(ratio, theta, suction, gap)
-    return _shaped(_core.solve(*flat, threads, integrator, rel_tol, abs_tol), shape)
+    return _shaped(_core.solve(*flat, _args.threads(threads), integrator, rel_tol, abs_tol),
+                   shape)
 
 
 def rupture_gap(ratio, theta, suction, *, threads=0, integrator="dop853", rel_tol=1e-12,
@@ -56,7 +57,8 @@ def rupture_gap(ratio, theta, suction, *, threads=0, integrator="dop853", rel_to
     """d_rupt = D_rupt/R1, the largest gap with a bridge, at each (ratio, theta [deg],
     suction); NaN where the rupture search failed."""
     shape, flat = _broadcast(ratio, theta, suction)
-    out = _core.rupture_gap(*flat, threads, integrator, rel_tol, abs_tol).reshape(shape)
+    out = _core.rupture_gap(*flat, _args.threads(threads), integrator, rel_tol,
+                            abs_tol).reshape(shape)
     return out[()] if shape == () else out
 
 
@@ -81,7 +83,7 @@ def generate_table(path, thetas=(10.0,), *, preset="default", threads=0, progres
                      suction_nodes=suction_nodes, gap_nodes=gap_nodes, gap_min=gap_min,
                      overlap_factor=overlap_factor)
     _core.generate_table(str(path), [float(t) for t in np.atleast_1d(thetas)], preset,
-                         overrides, threads, progress)
+                         overrides, _args.threads(threads), progress)
 
 
 def _field_names(fields):
@@ -126,13 +128,13 @@ class Table:
         (ratio, suction) point, given wherever it is known, also beyond rupture)."""
         shape, flat = _broadcast(ratio, theta, suction, gap)
         names = None if fields is None else _field_names(fields)
-        return _shaped(self._t.query(*flat, names, threads), shape)
+        return _shaped(self._t.query(*flat, names, _args.threads(threads)), shape)
 
     def force(self, ratio, theta, suction, gap, *, threads=0):
         """The interpolated force F/(gamma R1) alone, through the fast batched path; NaN where
         query's status is not "ok". Refuses (ValueError) what query refuses."""
         shape, flat = _broadcast(ratio, theta, suction, gap)
-        out = self._t.force(*flat, threads).reshape(shape)
+        out = self._t.force(*flat, _args.threads(threads)).reshape(shape)
         return out[()] if shape == () else out
 
     def __repr__(self):
@@ -211,13 +213,15 @@ class Simulation:
     output.series_every steps and at each stage end), as `read_series` gives a series.csv."""
 
     def __init__(self, scene, *, workdir=None, threads=1, progress=False):
+        # dem's -j range; 0 is dem's automatic count (at most one thread per 2,500 spheres).
+        threads = _args.threads(threads, " (0: automatic)")
         if isinstance(scene, dict):
             text, source = scene_text(scene), "<dict>"
         else:
             path = pathlib.Path(scene)
             text, source = path.read_text(), str(path)
         self.workdir = pathlib.Path(workdir or tempfile.mkdtemp(prefix="pendular-dem-"))
-        self._s = _core.Simulation(text, source, str(self.workdir), int(threads), bool(progress))
+        self._s = _core.Simulation(text, source, str(self.workdir), threads, bool(progress))
 
     def run(self, steps=None):
         """Runs `steps` steps of the protocol (None: every remaining stage). Returns True when

@@ -119,3 +119,16 @@ def test_a_bad_scene_is_a_scene_error_naming_the_key(tmp_path):
                              "stage": [{"type": "save", "file": "x"}]}, workdir=tmp_path)
     with pytest.raises(ValueError, match="steps = 0"):
         pendular.Simulation(PACKING, workdir=tmp_path).run(steps=0)
+
+
+@pytest.mark.parametrize("threads, error, message", [
+    (-1, ValueError, r"threads = -1 is out of range; allowed \[0, 1024\]"),
+    (5000, ValueError, r"threads = 5000 is out of range; allowed \[0, 1024\]"),
+    (1.5, TypeError, r"threads must be an integer in \[0, 1024\].*not float"),
+    (2.0, TypeError, r"threads must be an integer in \[0, 1024\].*not float"),
+    ("2", TypeError, r"threads must be an integer in \[0, 1024\].*not str"),
+    (True, TypeError, r"threads must be an integer in \[0, 1024\].*not a bool"),
+], ids=["negative", "above_1024", "fractional", "integral_float", "string", "bool"])
+def test_simulation_threads_outside_the_cli_range_are_refused(tmp_path, threads, error, message):
+    with pytest.raises(error, match=message):
+        pendular.Simulation(PACKING, workdir=tmp_path, threads=threads)

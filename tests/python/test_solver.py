@@ -118,3 +118,17 @@ def test_a_bad_element_of_an_array_is_named_with_its_index():
 def test_family_rejects_too_few_samples():
     with pytest.raises(ValueError, match="samples = 1"):
         pendular.family(1.0, 10.0, 25.0, samples=1)
+
+
+@pytest.mark.parametrize("call", [
+    lambda threads: pendular.solve(1.0, 10.0, 25.0, 0.02, threads=threads),
+    lambda threads: pendular.rupture_gap(1.0, 10.0, 25.0, threads=threads),
+], ids=["solve", "rupture_gap"])
+@pytest.mark.parametrize("threads, error, message", [
+    (1025, ValueError, r"threads = 1025 is out of range; allowed \[0, 1024\]"),
+    (True, TypeError, r"threads must be an integer .* not a bool"),
+    (1.0, TypeError, r"threads must be an integer .* not float"),
+], ids=["above_1024", "bool", "float"])
+def test_threads_must_be_an_integer_in_the_cli_range(call, threads, error, message):
+    with pytest.raises(error, match=message):
+        call(threads)

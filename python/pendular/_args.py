@@ -1,0 +1,27 @@
+"""Checks of the Python-level arguments, before any work: a wrong type is a TypeError and a bad
+value a ValueError, each naming the parameter and what is allowed."""
+import operator
+
+import numpy as np
+
+THREADS_MAX = 1024  #: the CLIs' bound on -j/--threads
+
+
+def integer(name, value, low, high=None, note=""):
+    """`value` as an int in [low, high] (high None: no bound). bool and float are refused, also
+    2.0: a count is never rounded."""
+    allowed = f"[{low}, {'inf)' if high is None else f'{high}]'}{note}"
+    if isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be an integer in {allowed}, not a bool ({value!r})")
+    try:
+        number = operator.index(value)
+    except TypeError:
+        raise TypeError(f"{name} must be an integer in {allowed}, not {type(value).__name__} "
+                        f"({value!r})") from None
+    if number < low or (high is not None and number > high):
+        raise ValueError(f"{name} = {number} is out of range; allowed {allowed}")
+    return number
+
+
+def threads(value, note=" (0: all cores)"):
+    return integer("threads", value, 0, THREADS_MAX, note)
