@@ -67,8 +67,9 @@ def family(ratio, theta, suction, samples=200, *, integrator="dop853", rel_tol=1
     """The delta1 family of one (ratio, theta [deg], suction): `samples` profiles over
     (0, delta1_max] plus the fold, with "gap", "dgap_ddelta1", "branch" ("stable", "unstable",
     "fold") and "status" (as `bridgegen family`)."""
-    return _core.family(float(ratio), float(theta), float(suction), int(samples), integrator,
-                        rel_tol, abs_tol)
+    samples = _args.integer("samples", samples, 2, 1000000)
+    return _core.family(float(ratio), float(theta), float(suction), samples, integrator, rel_tol,
+                        abs_tol)
 
 
 def generate_table(path, thetas=(10.0,), *, preset="default", threads=0, progress=True,
@@ -224,11 +225,12 @@ class Simulation:
         self._s = _core.Simulation(text, source, str(self.workdir), threads, bool(progress))
 
     def run(self, steps=None):
-        """Runs `steps` steps of the protocol (None: every remaining stage). Returns True when
-        every stage run so far met its end criterion."""
-        if steps is not None and int(steps) < 1:
-            raise ValueError(f"steps = {steps} is out of range; allowed [1, inf) or None")
-        return self._s.run(-1 if steps is None else int(steps), False)
+        """Runs `steps` steps of the protocol (None: every remaining stage; else an integer in
+        [1, 1e12], as `dem run --stop-after`). Returns True when every stage run so far met its
+        end criterion."""
+        if steps is not None:
+            steps = _args.integer("steps", steps, 1, 10**12, " or None (every remaining stage)")
+        return self._s.run(-1 if steps is None else steps, False)
 
     def run_stage(self):
         """Runs to the end of the current stage."""

@@ -132,3 +132,25 @@ def test_a_bad_scene_is_a_scene_error_naming_the_key(tmp_path):
 def test_simulation_threads_outside_the_cli_range_are_refused(tmp_path, threads, error, message):
     with pytest.raises(error, match=message):
         pendular.Simulation(PACKING, workdir=tmp_path, threads=threads)
+
+
+@pytest.mark.parametrize("steps, error, message", [
+    (0, ValueError, r"steps = 0 is out of range; allowed \[1, 1000000000000\] or None"),
+    (-5, ValueError, r"steps = -5 is out of range"),
+    (10**13, ValueError, r"steps = 10000000000000 is out of range"),
+    (1.9, TypeError, r"steps must be an integer in \[1, 1000000000000\] .*not float"),
+    (2.0, TypeError, r"steps must be an integer .*not float"),
+    (True, TypeError, r"steps must be an integer .*not a bool"),
+    ("3", TypeError, r"steps must be an integer .*not str"),
+], ids=["zero", "negative", "above_1e12", "fractional", "integral_float", "bool", "string"])
+def test_run_refuses_a_step_count_that_is_not_a_positive_integer(tmp_path, steps, error, message):
+    sim = pendular.Simulation(PACKING, workdir=tmp_path)
+    with pytest.raises(error, match=message):
+        sim.run(steps)
+    assert sim.step == 0
+
+
+def test_run_takes_numpy_integers_as_step_counts(tmp_path):
+    sim = pendular.Simulation(PACKING, workdir=tmp_path)
+    sim.run(np.int64(3))
+    assert sim.step == 3

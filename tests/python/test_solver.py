@@ -115,11 +115,6 @@ def test_a_bad_element_of_an_array_is_named_with_its_index():
         pendular.solve([1.0, 1.5, 0.9], 10.0, 25.0, 0.02)
 
 
-def test_family_rejects_too_few_samples():
-    with pytest.raises(ValueError, match="samples = 1"):
-        pendular.family(1.0, 10.0, 25.0, samples=1)
-
-
 @pytest.mark.parametrize("call", [
     lambda threads: pendular.solve(1.0, 10.0, 25.0, 0.02, threads=threads),
     lambda threads: pendular.rupture_gap(1.0, 10.0, 25.0, threads=threads),
@@ -132,3 +127,16 @@ def test_family_rejects_too_few_samples():
 def test_threads_must_be_an_integer_in_the_cli_range(call, threads, error, message):
     with pytest.raises(error, match=message):
         call(threads)
+
+
+@pytest.mark.parametrize("samples, error, message", [
+    (1, ValueError, r"samples = 1 is out of range; allowed \[2, 1000000\]"),
+    (2000000, ValueError, r"samples = 2000000 is out of range"),
+    (2.5, TypeError, r"samples must be an integer in \[2, 1000000\], not float"),
+    (60.0, TypeError, r"samples must be an integer .*not float"),
+    (True, TypeError, r"samples must be an integer .*not a bool"),
+    ("60", TypeError, r"samples must be an integer .*not str"),
+], ids=["one", "above_1e6", "fractional", "integral_float", "bool", "string"])
+def test_family_refuses_a_sample_count_that_is_not_an_integer_in_range(samples, error, message):
+    with pytest.raises(error, match=message):
+        pendular.family(1.0, 10.0, 25.0, samples=samples)
