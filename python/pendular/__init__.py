@@ -14,6 +14,7 @@ values raise ValueError naming the parameter, the element and the allowed range.
 """
 import csv
 import math
+import os
 import pathlib
 import tempfile
 
@@ -83,7 +84,8 @@ def generate_table(path, thetas=(10.0,), *, preset="default", threads=0, progres
                      suction_max=suction_max, suction_offset=suction_offset,
                      suction_nodes=suction_nodes, gap_nodes=gap_nodes, gap_min=gap_min,
                      overlap_factor=overlap_factor)
-    _core.generate_table(str(path), [float(t) for t in np.atleast_1d(thetas)], preset,
+    path = _args.path("path", path, "a table file")
+    _core.generate_table(path, [float(t) for t in np.atleast_1d(thetas)], preset,
                          overrides, _args.threads(threads), progress)
 
 
@@ -106,7 +108,7 @@ class Table:
     covers and its deepest gap."""
 
     def __init__(self, path):
-        self._t = _core.Table(str(path))
+        self._t = _core.Table(_args.path("path", path, "a table file"))
 
     @property
     def thetas(self):
@@ -145,7 +147,7 @@ class Table:
 def read_series(path):
     """A dem run's time series (RUN_DIR or RUN_DIR/series.csv) as a numpy structured array,
     one field per column (float64; 'nan' where undefined)."""
-    path = pathlib.Path(path)
+    path = pathlib.Path(_args.path("path", path, "a run directory or series.csv"))
     if path.is_dir():
         path = path / "series.csv"
     with open(path, newline="") as handle:
@@ -218,9 +220,14 @@ class Simulation:
         threads = _args.threads(threads, " (0: automatic)")
         if isinstance(scene, dict):
             text, source = scene_text(scene), "<dict>"
-        else:
-            path = pathlib.Path(scene)
+        elif isinstance(scene, (str, bytes, os.PathLike)):
+            path = pathlib.Path(_args.path("scene", scene, "a scene file"))
             text, source = path.read_text(), str(path)
+        else:
+            raise TypeError(f"scene must be a dict of sections or a scene file path (str, bytes "
+                            f"or os.PathLike), not {type(scene).__name__}")
+        if workdir is not None:
+            workdir = _args.path("workdir", workdir, "a directory")
         self.workdir = pathlib.Path(workdir or tempfile.mkdtemp(prefix="pendular-dem-"))
         self._s = _core.Simulation(text, source, str(self.workdir), threads, bool(progress))
 

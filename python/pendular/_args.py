@@ -1,6 +1,7 @@
 """Checks of the Python-level arguments, before any work: a wrong type is a TypeError and a bad
 value a ValueError, each naming the parameter and what is allowed."""
 import operator
+import os
 
 import numpy as np
 
@@ -25,3 +26,16 @@ def integer(name, value, low, high=None, note=""):
 
 def threads(value, note=" (0: all cores)"):
     return integer("threads", value, 0, THREADS_MAX, note)
+
+
+def path(name, value, what="a file"):
+    """`value` (str, bytes or os.PathLike) as a str path; never str() of another object."""
+    if not isinstance(value, (str, bytes, os.PathLike)):
+        raise TypeError(f"{name} must be {what} path (str, bytes or os.PathLike), not "
+                        f"{type(value).__name__} ({value!r})")
+    text = os.fsdecode(os.fspath(value))
+    if text == "":
+        raise ValueError(f"{name} = '' is empty; allowed: {what} path")
+    if "\0" in text:
+        raise ValueError(f"{name} = {text!r} holds a NUL character; allowed: {what} path")
+    return text
