@@ -79,12 +79,14 @@ def generate_table(path, thetas=(10.0,), *, preset="default", threads=0, progres
                    overlap_factor=None):
     """Generates a table file as `bridgegen table` does: the preset's resolution ("coarse",
     "default", "fine"), with any option given here replacing the preset's; a progress bar on
-    stderr when `progress`."""
+    stderr when `progress`. `path` is checked first: not a directory, in a writable directory
+    that exists."""
     overrides = dict(ratio_max=ratio_max, ratio_nodes=ratio_nodes, suction_min=suction_min,
                      suction_max=suction_max, suction_offset=suction_offset,
                      suction_nodes=suction_nodes, gap_nodes=gap_nodes, gap_min=gap_min,
                      overlap_factor=overlap_factor)
     path = _args.path("path", path, "a table file")
+    _args.output_file("path", path)
     _core.generate_table(path, [float(t) for t in np.atleast_1d(thetas)], preset,
                          overrides, _args.threads(threads), progress)
 

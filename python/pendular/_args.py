@@ -39,3 +39,17 @@ def path(name, value, what="a file"):
     if "\0" in text:
         raise ValueError(f"{name} = {text!r} holds a NUL character; allowed: {what} path")
     return text
+
+
+def output_file(name, path):
+    """Refuses, before any work, an output file that could not be written at the end: `path`
+    (a str) a directory, or in a directory that does not exist or is not writable (the file is
+    written beside itself and renamed into place). The checks `dem tables -o` makes."""
+    if os.path.isdir(path):
+        raise ValueError(f"{name} = '{path}' is a directory; name the file, e.g. "
+                         f"'{os.path.join(path, 'bridge_table.h5')}'")
+    parent = os.path.dirname(path) or "."
+    if not os.path.isdir(parent):
+        raise ValueError(f"{name} = '{path}': its directory '{parent}' does not exist")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise ValueError(f"{name} = '{path}': its directory '{parent}' is not writable")

@@ -178,3 +178,31 @@ def test_valid_points_outside_the_table_keep_their_status(small_table, point, st
     t = pendular.Table(small_table)
     assert t.query(*point)["status"] == status
     assert math.isnan(t.force(*point))
+
+
+def small_generation(path):
+    pendular.generate_table(path, thetas=[10], preset="coarse", ratio_max=1.2, suction_min=5,
+                            suction_max=10, progress=True, threads=1)
+
+
+# An output that cannot be written is refused before the solving (no progress bar printed).
+@pytest.mark.parametrize("target, message", [
+    (lambda d: d, r"path = '.*' is a directory; name the file, e.g. '.*/bridge_table.h5'"),
+    (lambda d: d / "missing" / "t.h5", r"path = '.*t.h5': its directory '.*missing' does not exist"),
+    (lambda d: d / "plain_file" / "t.h5", r"its directory '.*plain_file' does not exist"),
+], ids=["a_directory", "a_missing_directory", "a_file_as_directory"])
+def test_generate_table_checks_its_output_before_solving(tmp_path, capfd, target, message):
+    (tmp_path / "plain_file").write_text("")
+    with pytest.raises(ValueError, match=message):
+        small_generation(target(tmp_path))
+    assert capfd.readouterr().err == ""
+
+
+def test_generate_table_refuses_a_directory_it_cannot_write(tmp_path, capfd, monkeypatch):
+    # The tests run as root, for whom every directory is writable: os.access says no here.
+    real_access = pendular._args.os.access
+    monkeypatch.setattr(pendular._args.os, "access",
+                        lambda p, mode: False if p == str(tmp_path) else real_access(p, mode))
+    with pytest.raises(ValueError, match=r"its directory '.*' is not writable"):
+        small_generation(tmp_path / "t.h5")
+    assert capfd.readouterr().err == ""
