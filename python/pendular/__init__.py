@@ -14,7 +14,9 @@ values raise ValueError naming the parameter, the element and the allowed range.
 """
 import csv
 import math
+import numbers
 import os
+import re
 import pathlib
 import tempfile
 
@@ -81,14 +83,26 @@ def generate_table(path, thetas=(10.0,), *, preset="default", threads=0, progres
     "default", "fine"), with any option given here replacing the preset's; a progress bar on
     stderr when `progress`. `path` is checked first: not a directory, in a writable directory
     that exists."""
-    overrides = dict(ratio_max=ratio_max, ratio_nodes=ratio_nodes, suction_min=suction_min,
-                     suction_max=suction_max, suction_offset=suction_offset,
-                     suction_nodes=suction_nodes, gap_nodes=gap_nodes, gap_min=gap_min,
-                     overlap_factor=overlap_factor)
     path = _args.path("path", path, "a table file")
     _args.output_file("path", path)
-    _core.generate_table(path, [float(t) for t in np.atleast_1d(thetas)], preset,
-                         overrides, _args.threads(threads), progress)
+    if isinstance(thetas, numbers.Real) and not isinstance(thetas, (bool, np.bool_)):
+        thetas = [thetas]
+    elif isinstance(thetas, (str, bytes)) or not hasattr(thetas, "__iter__"):
+        raise TypeError(f"thetas must be a contact angle or a list of them (degrees), not "
+                        f"{type(thetas).__name__} ({thetas!r})")
+    thetas = [_args.real(f"thetas[{k}]", t, "a contact angle in degrees")
+              for k, t in enumerate(thetas)]
+    if not isinstance(preset, str):
+        raise TypeError(f"preset must be a str (coarse, default, fine), not "
+                        f"{type(preset).__name__}")
+    overrides = dict(ratio_max=ratio_max, suction_min=suction_min, suction_max=suction_max,
+                     suction_offset=suction_offset, gap_min=gap_min, overlap_factor=overlap_factor)
+    overrides = {k: None if v is None else _args.real(k, v) for k, v in overrides.items()}
+    # [4, 4096]: TableOptions::validate's range for every axis.
+    for name, nodes in (("ratio_nodes", ratio_nodes), ("suction_nodes", suction_nodes),
+                        ("gap_nodes", gap_nodes)):
+        overrides[name] = None if nodes is None else _args.integer(name, nodes, 4, 4096)
+    _core.generate_table(path, thetas, preset, overrides, _args.threads(threads), bool(progress))
 
 
 def _field_names(fields):
@@ -166,8 +180,23 @@ def read_series(path):
     return np.array(rows, dtype=[(n, np.float64) for n in names])
 
 
-def _toml_value(value):
-    if isinstance(value, bool):
+_BARE_KEY = re.compile(r"[A-Za-z0-9_-]+")
+_TOML_ESCAPES = {"\\": "\\\\", '"': '\\"', "\n": "\\n", "\t": "\\t", "\r": "\\r"}
+
+
+def _toml_string(text):
+    return '"' + "".join(_TOML_ESCAPES.get(c) or (f"\\u{ord(c):04x}" if ord(c) < 0x20 or
+                                                  ord(c) == 0x7F else c) for c in text) + '"'
+
+
+def _toml_key(where, key):
+    if not isinstance(key, str):
+        raise TypeError(f"scene key {where}{key!r} must be a str, not {type(key).__name__}")
+    return key if _BARE_KEY.fullmatch(key) else _toml_string(key)
+
+
+def _toml_value(where, value):
+    if isinstance(value, (bool, np.bool_)):
         return "true" if value else "false"
     if isinstance(value, (int, np.integer)):
         return str(int(value))
@@ -175,34 +204,49 @@ def _toml_value(value):
         v = float(value)
         return "inf" if v == math.inf else "-inf" if v == -math.inf else "nan" if v != v else repr(v)
     if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        return _toml_string(value)
     if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    raise ValueError(f"scene value {value!r}: allowed numbers, booleans, strings and lists")
+        return "[" + ", ".join(_toml_value(f"{where}[{k}]", v) for k, v in enumerate(value)) + "]"
+    raise TypeError(f"scene value {where} = {value!r} is a {type(value).__name__}; allowed: "
+                    f"numbers, booleans, strings and lists of them")
 
 
 def scene_text(scene):
     """The TOML text of a scene given as a dict: {"material": {...}, "sample": {...}, ...,
-    "stage": [{...}, ...]}; a nested dict is a sub-table ([capillary.generate])."""
+    "stage": [{...}, ...]}; a nested dict is a sub-table ([capillary.generate]). A wrong type
+    anywhere is a TypeError naming its key."""
+    if not isinstance(scene, dict):
+        raise TypeError(f"scene must be a dict of sections, not {type(scene).__name__}")
     lines = []
 
     def table(name, body):
-        scalars = {k: v for k, v in body.items() if not isinstance(v, dict)}
         lines.append(f"[{name}]")
-        lines.extend(f"{k} = {_toml_value(v)}" for k, v in scalars.items())
+        for k, v in body.items():
+            if not isinstance(v, dict):
+                lines.append(f"{_toml_key(name + '.', k)} = {_toml_value(f'{name}.{k}', v)}")
         for k, v in body.items():
             if isinstance(v, dict):
-                table(f"{name}.{k}", v)
+                table(f"{name}.{_toml_key(name + '.', k)}", v)
 
     for name, body in scene.items():
+        _toml_key("", name)
         if name == "stage":
-            for st in body:
+            if not isinstance(body, (list, tuple)):
+                raise TypeError(f"scene['stage'] must be a list of dicts, one per [[stage]] in "
+                                f"protocol order, not {type(body).__name__}")
+            for n, st in enumerate(body):
+                if not isinstance(st, dict):
+                    raise TypeError(f"scene['stage'][{n}] must be a dict of the stage's keys, "
+                                    f"not {type(st).__name__}")
                 lines.append("[[stage]]")
-                lines.extend(f"{k} = {_toml_value(v)}" for k, v in st.items())
+                where = f"stage[{n}]."
+                lines.extend(f"{_toml_key(where, k)} = {_toml_value(where + str(k), v)}"
+                             for k, v in st.items())
         elif isinstance(body, dict):
-            table(name, body)
+            table(_toml_key("", name), body)
         else:
-            raise ValueError(f"scene section {name!r} must be a dict (or 'stage': a list of dicts)")
+            raise TypeError(f"scene[{name!r}] must be a dict of the section's keys (and "
+                            f"scene['stage'] a list of dicts), not {type(body).__name__}")
     return "\n".join(lines) + "\n"
 
 

@@ -1,5 +1,6 @@
 """Checks of the Python-level arguments, before any work: a wrong type is a TypeError and a bad
 value a ValueError, each naming the parameter and what is allowed."""
+import numbers
 import operator
 import os
 
@@ -22,6 +23,13 @@ def integer(name, value, low, high=None, note=""):
     if number < low or (high is not None and number > high):
         raise ValueError(f"{name} = {number} is out of range; allowed {allowed}")
     return number
+
+
+def real(name, value, what="a real number"):
+    """`value` as a float: any real number (int, float, numpy's), never a bool or a string."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be {what}, not {type(value).__name__} ({value!r})")
+    return float(value)
 
 
 def threads(value, note=" (0: all cores)"):

@@ -1,6 +1,7 @@
 """pendular.Simulation against `dem run` on the same scene, run whole and in pieces."""
 import os
 import pathlib
+import re
 import subprocess
 
 import numpy as np
@@ -154,3 +155,31 @@ def test_run_takes_numpy_integers_as_step_counts(tmp_path):
     sim = pendular.Simulation(PACKING, workdir=tmp_path)
     sim.run(np.int64(3))
     assert sim.step == 3
+
+
+# A scene dict of the wrong shape is a TypeError naming the key, not an error of the TOML text.
+@pytest.mark.parametrize("scene, message", [
+    ({"stage": {"type": "compress", "pressure": 1e4}},
+     r"scene\['stage'\] must be a list of dicts, one per \[\[stage\]\] .*not dict"),
+    ({"stage": ["compress"]}, r"scene\['stage'\]\[0\] must be a dict of the stage's keys, not str"),
+    ({"material": 0.5}, r"scene\['material'\] must be a dict of the section's keys"),
+    ({"material": {"friction": {0.5}}}, r"scene value material.friction = \{0.5\} is a set"),
+    ({"material": {"friction": None}}, r"scene value material.friction = None is a NoneType"),
+    ({"stage": [{"type": "save", "file": None}]}, r"scene value stage\[0\].file = None"),
+    ({"material": {1: 0.5}}, r"scene key material.1 must be a str, not int"),
+    ({3: {}}, r"scene key 3 must be a str, not int"),
+    ([("material", {})], r"scene must be a dict of sections or a scene file path"),
+], ids=["stage_as_a_dict", "stage_entry_not_a_dict", "section_not_a_dict", "set_value",
+        "none_value", "none_in_a_stage", "integer_key", "integer_section", "list_of_pairs"])
+def test_a_scene_dict_of_the_wrong_shape_names_the_key(tmp_path, scene, message):
+    with pytest.raises(TypeError, match=message):
+        pendular.Simulation(scene, workdir=tmp_path)
+
+
+@pytest.mark.parametrize("key", ['a"b', "a\nb", "a b", "a\\b", "a\tb\x01"],
+                         ids=["quote", "newline", "space", "backslash", "control_characters"])
+def test_scene_keys_reach_dem_as_written(tmp_path, key):
+    # The TOML text quotes and escapes them: dem reads the key as given and names it.
+    with pytest.raises(pendular.SceneError, match="unknown key material." + re.escape(key) + ";"):
+        pendular.Simulation({"material": {key: 1}, "stage": [{"type": "save", "file": "x"}]},
+                            workdir=tmp_path)

@@ -206,3 +206,40 @@ def test_generate_table_refuses_a_directory_it_cannot_write(tmp_path, capfd, mon
     with pytest.raises(ValueError, match=r"its directory '.*' is not writable"):
         small_generation(tmp_path / "t.h5")
     assert capfd.readouterr().err == ""
+
+
+# Options of the wrong type are refused naming the option, before any solving.
+@pytest.mark.parametrize("options, error, message", [
+    (dict(ratio_nodes=4.7), TypeError, r"ratio_nodes must be an integer in \[4, 4096\], not float"),
+    (dict(gap_nodes=True), TypeError, r"gap_nodes must be an integer .* not a bool"),
+    (dict(suction_nodes="8"), TypeError, r"suction_nodes must be an integer .* not str"),
+    (dict(suction_nodes=2), ValueError, r"suction_nodes = 2 is out of range; allowed \[4, 4096\]"),
+    (dict(ratio_nodes=2**40), ValueError, r"ratio_nodes = 1099511627776 is out of range"),
+    (dict(ratio_max="2"), TypeError, r"ratio_max must be a real number, not str"),
+    (dict(gap_min=[-0.05]), TypeError, r"gap_min must be a real number, not list"),
+    (dict(overlap_factor=False), TypeError, r"overlap_factor must be a real number, not bool"),
+    (dict(thetas=None), TypeError, r"thetas must be a contact angle or a list of them"),
+    (dict(thetas="10"), TypeError, r"thetas must be a contact angle or a list of them"),
+    (dict(thetas=[10, "30"]), TypeError, r"thetas\[1\] must be a contact angle in degrees, not str"),
+    (dict(thetas=[10, math.nan]), ValueError, r"theta = nan is outside the allowed range"),
+    (dict(preset=None), TypeError, r"preset must be a str \(coarse, default, fine\)"),
+], ids=["fractional_nodes", "bool_nodes", "string_nodes", "too_few_nodes", "nodes_beyond_int",
+        "string_ratio_max", "list_gap_min", "bool_overlap_factor", "no_thetas", "string_thetas",
+        "string_in_thetas", "nan_theta", "no_preset"])
+def test_generate_table_names_an_option_of_the_wrong_type(tmp_path, capfd, options, error, message):
+    args = dict(thetas=[10], preset="coarse", ratio_max=1.2, suction_min=5, suction_max=10,
+                progress=True, threads=1)
+    args.update(options)
+    with pytest.raises(error, match=message):
+        pendular.generate_table(tmp_path / "t.h5", **args)
+    assert capfd.readouterr().err == "" and not (tmp_path / "t.h5").exists()
+
+
+def test_generate_table_takes_a_single_angle_and_numpy_numbers(tmp_path):
+    path = tmp_path / "t.h5"
+    pendular.generate_table(path, thetas=np.float64(10), preset="coarse", ratio_max=np.float32(1.2),
+                            ratio_nodes=np.int64(6), suction_min=5, suction_max=10, progress=False,
+                            threads=1)
+    t = pendular.Table(path)
+    assert t.thetas == pytest.approx([10.0])
+    assert t.ranges[0]["ratio"][1] == pytest.approx(1.2, rel=1e-6)
