@@ -16,9 +16,11 @@ import csv
 import math
 import numbers
 import os
-import re
 import pathlib
+import re
+import shutil
 import tempfile
+import weakref
 
 import numpy as np
 
@@ -254,7 +256,9 @@ class Simulation:
     """A dem scene (a TOML file, or a dict of its sections) run from Python, as `dem run` runs it,
     in pieces: `run(steps)`, `run_stage()`, `run()` to the end; the state is read between pieces
     and the suction can be changed (`set_suction`). No files are written but a generated table
-    and `save` stages, in `workdir` (a temporary directory by default).
+    and `save` stages, in `workdir`: by default a temporary directory, removed with everything
+    in it by `close()`, at the end of a `with` block, when the Simulation is garbage-collected
+    or at interpreter exit; a `workdir` given is never removed.
 
     positions, velocities, forces (n, 3) and radii (n,) are read-only copies of the state when
     read (SI units); `bridges()` the bridges of the current state; `series_row()` the current
@@ -262,6 +266,8 @@ class Simulation:
     output.series_every steps and at each stage end), as `read_series` gives a series.csv."""
 
     def __init__(self, scene, *, workdir=None, threads=1, progress=False):
+        self._s = None
+        self._remove_workdir = None
         # dem's -j range; 0 is dem's automatic count (at most one thread per 2,500 spheres).
         threads = _args.threads(threads, " (0: automatic)")
         if isinstance(scene, dict):
@@ -272,10 +278,42 @@ class Simulation:
         else:
             raise TypeError(f"scene must be a dict of sections or a scene file path (str, bytes "
                             f"or os.PathLike), not {type(scene).__name__}")
-        if workdir is not None:
+        if workdir is None:
+            workdir = tempfile.mkdtemp(prefix="pendular-dem-")
+            # Holds no reference to self, so it runs when self is collected (or at exit).
+            self._remove_workdir = weakref.finalize(self, shutil.rmtree, workdir,
+                                                    ignore_errors=True)
+        else:
             workdir = _args.path("workdir", workdir, "a directory")
-        self.workdir = pathlib.Path(workdir or tempfile.mkdtemp(prefix="pendular-dem-"))
-        self._s = _core.Simulation(text, source, str(self.workdir), threads, bool(progress))
+        self.workdir = pathlib.Path(workdir)
+        try:
+            self._s = _core.Simulation(text, source, workdir, threads, bool(progress))
+        except BaseException:
+            self.close()
+            raise
+
+    def close(self):
+        """Frees the engine and removes the temporary workdir (not a workdir given); the
+        Simulation cannot be used afterwards. Calling it again does nothing."""
+        self._s = None
+        if self._remove_workdir is not None:
+            self._remove_workdir()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    @property
+    def closed(self):
+        return self._s is None
+
+    @property
+    def _engine(self):
+        if self._s is None:
+            raise ValueError("the Simulation is closed")
+        return self._s
 
     def run(self, steps=None):
         """Runs `steps` steps of the protocol (None: every remaining stage; else an integer in
@@ -283,33 +321,33 @@ class Simulation:
         end criterion."""
         if steps is not None:
             steps = _args.integer("steps", steps, 1, 10**12, " or None (every remaining stage)")
-        return self._s.run(-1 if steps is None else steps, False)
+        return self._engine.run(-1 if steps is None else steps, False)
 
     def run_stage(self):
         """Runs to the end of the current stage."""
-        return self._s.run(-1, True)
+        return self._engine.run(-1, True)
 
     def set_suction(self, suction):
         """Holds u_c = `suction` (Pa) from now on (the scene's table must cover it)."""
-        self._s.set_suction(float(suction))
+        self._engine.set_suction(float(suction))
 
     def series_row(self):
-        return self._s.series_row()
+        return self._engine.series_row()
 
     def series(self):
-        names, values = self._s.series()
+        names, values = self._engine.series()
         return np.rec.fromarrays(values.T, names=names) if len(values) else \
             np.zeros(0, dtype=[(n, np.float64) for n in names])
 
     def bridges(self):
-        return self._s.bridges()
+        return self._engine.bridges()
 
-    finished = property(lambda self: self._s.finished)
-    stage = property(lambda self: self._s.stage)
-    stage_count = property(lambda self: self._s.stage_count)
-    step = property(lambda self: self._s.step)
-    time = property(lambda self: self._s.time)
-    positions = property(lambda self: self._s.positions)
-    velocities = property(lambda self: self._s.velocities)
-    forces = property(lambda self: self._s.forces)
-    radii = property(lambda self: self._s.radii)
+    finished = property(lambda self: self._engine.finished)
+    stage = property(lambda self: self._engine.stage)
+    stage_count = property(lambda self: self._engine.stage_count)
+    step = property(lambda self: self._engine.step)
+    time = property(lambda self: self._engine.time)
+    positions = property(lambda self: self._engine.positions)
+    velocities = property(lambda self: self._engine.velocities)
+    forces = property(lambda self: self._engine.forces)
+    radii = property(lambda self: self._engine.radii)

@@ -1,8 +1,10 @@
 """pendular.Simulation against `dem run` on the same scene, run whole and in pieces."""
+import gc
 import os
 import pathlib
 import re
 import subprocess
+import tempfile
 
 import numpy as np
 import pytest
@@ -183,3 +185,71 @@ def test_scene_keys_reach_dem_as_written(tmp_path, key):
     with pytest.raises(pendular.SceneError, match="unknown key material." + re.escape(key) + ";"):
         pendular.Simulation({"material": {key: 1}, "stage": [{"type": "save", "file": "x"}]},
                             workdir=tmp_path)
+
+
+@pytest.fixture
+def private_tmp(tmp_path, monkeypatch):
+    """tempfile's directory for this test alone: the temporary workdirs made are counted."""
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    return tmp_path
+
+
+def keep(sim):
+    pass
+
+
+def close(sim):
+    sim.close()
+
+
+def leave_with_block(sim):
+    with sim:
+        sim.run(steps=2)
+
+
+# (what ends the Simulation's use, whether the last reference is then dropped)
+ENDS = [(keep, True), (close, False), (leave_with_block, False)]
+END_IDS = ["garbage_collected", "closed", "with_block_left"]
+
+
+@pytest.mark.parametrize("end, collect", ENDS, ids=END_IDS)
+def test_the_temporary_workdir_is_removed_with_the_simulation(private_tmp, end, collect):
+    sim = pendular.Simulation(PACKING)
+    workdir = sim.workdir
+    assert workdir.parent == private_tmp and workdir.is_dir()
+    end(sim)
+    if collect:
+        del sim
+        gc.collect()
+    assert not workdir.exists() and list(private_tmp.iterdir()) == []
+
+
+@pytest.mark.parametrize("end, collect", ENDS, ids=END_IDS)
+def test_a_workdir_given_is_kept(tmp_path, end, collect):
+    workdir = tmp_path / "mine"
+    workdir.mkdir()
+    (workdir / "notes.txt").write_text("keep")
+    sim = pendular.Simulation(PACKING, workdir=workdir)
+    end(sim)
+    if collect:
+        del sim
+        gc.collect()
+    assert (workdir / "notes.txt").read_text() == "keep"
+
+
+def test_a_refused_scene_leaves_no_temporary_workdir(private_tmp):
+    with pytest.raises(pendular.SceneError):
+        pendular.Simulation({"material": {"frictoin": 0.3}, "stage": [{"type": "save",
+                                                                       "file": "x"}]})
+    assert list(private_tmp.iterdir()) == []
+
+
+def test_a_closed_simulation_refuses_to_run(private_tmp):
+    sim = pendular.Simulation(PACKING)
+    sim.close()
+    sim.close()  # a second close does nothing
+    assert sim.closed
+    with pytest.raises(ValueError, match="the Simulation is closed"):
+        sim.run(steps=1)
+    with pytest.raises(ValueError, match="the Simulation is closed"):
+        sim.positions
