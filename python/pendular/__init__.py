@@ -20,6 +20,7 @@ import pathlib
 import re
 import shutil
 import tempfile
+import warnings
 import weakref
 
 import numpy as np
@@ -162,24 +163,63 @@ class Table:
         return f"pendular.Table({self.path!r}, thetas={self.thetas})"
 
 
+SERIES_HEADER_START = ("step", "time", "stage")  #: the first columns of every dem series
+
+
 def read_series(path):
-    """A dem run's time series (RUN_DIR or RUN_DIR/series.csv) as a numpy structured array,
-    one field per column (float64; 'nan' where undefined)."""
+    """A dem run's time series as a numpy structured array, one float64 field per column
+    ('nan' where undefined).
+
+    `path`: a run directory (its series.csv is read) or a series file written by dem, under any
+    name; its header must start with step,time,stage. A last line without its newline is a row
+    that a running dem is writing or that an interrupted run cut off: it is dropped, with a
+    warning (warnings.warn, RuntimeWarning). Any other malformed line is a ValueError naming
+    the file and the line."""
     path = pathlib.Path(_args.path("path", path, "a run directory or series.csv"))
-    if path.is_dir():
-        path = path / "series.csv"
-    with open(path, newline="") as handle:
-        reader = csv.reader(handle)
+    file = path / "series.csv" if path.is_dir() else path
+    try:
+        text = file.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise ValueError(f"{file}: not a dem series (not UTF-8 text: {e.reason} at byte "
+                         f"{e.start})") from None
+    lines = text.split("\n")
+    tail = lines.pop()  # "" when the file ends with its newline, as dem ends every line
+    if tail and not lines:
+        raise ValueError(f"{file}:1: the header has no newline: a cut-off file, not a dem series")
+    if not lines:
+        raise ValueError(f"{file}: empty file, not a dem series")
+    if tail:
+        warnings.warn(f"{file}:{len(lines) + 1}: dropped the last line, which has no newline "
+                      f"(a row being written by a running dem, or cut off by an interrupted run)",
+                      RuntimeWarning, stacklevel=2)
+    rows = csv.reader(lines)
+    names = next(rows)
+    if tuple(names[:3]) != SERIES_HEADER_START:
+        raise ValueError(f"{file}:1: not a dem series: the header starts "
+                         f"{','.join(names[:3])!r}, a dem series.csv starts "
+                         f"{','.join(SERIES_HEADER_START)!r}")
+    for k, name in enumerate(names):
+        if name in names[:k]:
+            raise ValueError(f"{file}:1: column '{name}' appears twice")
+    values = []
+    for line, row in enumerate(rows, start=2):
+        if len(row) != len(names):
+            raise ValueError(f"{file}:{line}: {len(row)} values, the header has {len(names)}")
         try:
-            names = next(reader)
-        except StopIteration:
-            raise ValueError(f"{path}: empty file, not a dem series") from None
-        rows = []
-        for line, row in enumerate(reader, start=2):
-            if len(row) != len(names):
-                raise ValueError(f"{path}:{line}: {len(row)} values, the header has {len(names)}")
-            rows.append(tuple(float(v) for v in row))
-    return np.array(rows, dtype=[(n, np.float64) for n in names])
+            values.append(tuple(map(float, row)))
+        except ValueError:
+            k = next(k for k, v in enumerate(row) if not _is_number(v))
+            raise ValueError(f"{file}:{line}: column '{names[k]}': {row[k]!r} is not a "
+                             f"number") from None
+    return np.array(values, dtype=[(n, np.float64) for n in names])
+
+
+def _is_number(text):
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
 
 
 _BARE_KEY = re.compile(r"[A-Za-z0-9_-]+")
