@@ -35,12 +35,6 @@ SceneError = _core.SceneError  #: a scene that dem refuses (a ValueError)
 FIELDS = tuple(_core.field_names)  #: the bridge quantities, in the project's order
 
 
-def _broadcast(*args):
-    arrays = np.broadcast_arrays(*(np.asarray(a, dtype=np.float64) for a in args))
-    shape = arrays[0].shape
-    return shape, [np.ascontiguousarray(a).reshape(-1) for a in arrays]
-
-
 def _shaped(result, shape):
     out = {}
     for key, value in result.items():
@@ -53,18 +47,18 @@ def solve(ratio, theta, suction, gap, *, threads=0, integrator="dop853", rel_tol
           abs_tol=1e-14):
     """The stable bridge at each (ratio, theta [deg], suction, gap): every field, "status",
     "reason" (why a solve failed), and the statistics "profiles", "steps", "force_drift"."""
-    shape, flat = _broadcast(ratio, theta, suction, gap)
-    return _shaped(_core.solve(*flat, _args.threads(threads), integrator, rel_tol, abs_tol),
-                   shape)
+    shape, flat = _args.real_arrays(ratio=ratio, theta=theta, suction=suction, gap=gap)
+    options = _args.solver_options(integrator, rel_tol, abs_tol)
+    return _shaped(_core.solve(*flat, _args.threads(threads), *options), shape)
 
 
 def rupture_gap(ratio, theta, suction, *, threads=0, integrator="dop853", rel_tol=1e-12,
                 abs_tol=1e-14):
     """d_rupt = D_rupt/R1, the largest gap with a bridge, at each (ratio, theta [deg],
     suction); NaN where the rupture search failed."""
-    shape, flat = _broadcast(ratio, theta, suction)
-    out = _core.rupture_gap(*flat, _args.threads(threads), integrator, rel_tol,
-                            abs_tol).reshape(shape)
+    shape, flat = _args.real_arrays(ratio=ratio, theta=theta, suction=suction)
+    options = _args.solver_options(integrator, rel_tol, abs_tol)
+    out = _core.rupture_gap(*flat, _args.threads(threads), *options).reshape(shape)
     return out[()] if shape == () else out
 
 
@@ -74,8 +68,9 @@ def family(ratio, theta, suction, samples=200, *, integrator="dop853", rel_tol=1
     (0, delta1_max] plus the fold, with "gap", "dgap_ddelta1", "branch" ("stable", "unstable",
     "fold") and "status" (as `bridgegen family`)."""
     samples = _args.integer("samples", samples, 2, 1000000)
-    return _core.family(float(ratio), float(theta), float(suction), samples, integrator, rel_tol,
-                        abs_tol)
+    point = [_args.real(name, value) for name, value in
+             (("ratio", ratio), ("theta", theta), ("suction", suction))]
+    return _core.family(*point, samples, *_args.solver_options(integrator, rel_tol, abs_tol))
 
 
 def generate_table(path, thetas=(10.0,), *, preset="default", threads=0, progress=True,
@@ -148,14 +143,14 @@ class Table:
         naming the parameter and element, as `bridgegen query` refuses it. `fields`: None (every quantity) or a non-empty list
         of names from FIELDS; the result holds those, and rupture_gap always (a property of the
         (ratio, suction) point, given wherever it is known, also beyond rupture)."""
-        shape, flat = _broadcast(ratio, theta, suction, gap)
+        shape, flat = _args.real_arrays(ratio=ratio, theta=theta, suction=suction, gap=gap)
         names = None if fields is None else _field_names(fields)
         return _shaped(self._t.query(*flat, names, _args.threads(threads)), shape)
 
     def force(self, ratio, theta, suction, gap, *, threads=0):
         """The interpolated force F/(gamma R1) alone, through the fast batched path; NaN where
         query's status is not "ok". Refuses (ValueError) what query refuses."""
-        shape, flat = _broadcast(ratio, theta, suction, gap)
+        shape, flat = _args.real_arrays(ratio=ratio, theta=theta, suction=suction, gap=gap)
         out = self._t.force(*flat, _args.threads(threads)).reshape(shape)
         return out[()] if shape == () else out
 
@@ -369,7 +364,7 @@ class Simulation:
 
     def set_suction(self, suction):
         """Holds u_c = `suction` (Pa) from now on (the scene's table must cover it)."""
-        self._engine.set_suction(float(suction))
+        self._engine.set_suction(_args.real("suction", suction, "a suction in Pa"))
 
     def series_row(self):
         return self._engine.series_row()

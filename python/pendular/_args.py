@@ -32,6 +32,34 @@ def real(name, value, what="a real number"):
     return float(value)
 
 
+def real_arrays(**named):
+    """The named inputs as float64 arrays broadcast against each other (numpy's rules), flat and
+    contiguous, and the broadcast shape. A value that is not real numbers (a string, None, a
+    bool, a complex number) is a TypeError naming it; shapes that do not broadcast are a
+    ValueError naming every input and its shape."""
+    arrays = {}
+    for name, value in named.items():
+        a = np.asarray(value)
+        if a.dtype.kind not in "iuf":
+            what = type(value).__name__ if a.ndim == 0 else f"an array of {a.dtype}"
+            raise TypeError(f"{name} must be a real number or an array of them, not {what}")
+        arrays[name] = a.astype(np.float64, copy=False)
+    try:
+        broadcast = np.broadcast_arrays(*arrays.values())
+    except ValueError:
+        shapes = ", ".join(f"{n} {a.shape}" for n, a in arrays.items())
+        raise ValueError(f"the inputs do not broadcast together: {shapes}") from None
+    return broadcast[0].shape, [np.ascontiguousarray(a).reshape(-1) for a in broadcast]
+
+
+def solver_options(integrator, rel_tol, abs_tol):
+    """The solver options' types; their values are checked by the solver (ValueError)."""
+    if not isinstance(integrator, str):
+        raise TypeError(f"integrator must be a str (dop853 or cvodes), not "
+                        f"{type(integrator).__name__}")
+    return integrator, real("rel_tol", rel_tol), real("abs_tol", abs_tol)
+
+
 def threads(value, note=" (0: all cores)"):
     return integer("threads", value, 0, THREADS_MAX, note)
 

@@ -110,6 +110,13 @@ def test_a_suction_outside_the_table_is_refused_naming_the_range(wet_sim):
         wet_sim.set_suction(-1.0)
 
 
+@pytest.mark.parametrize("suction", ["1e4", None, True], ids=["string", "None", "bool"])
+def test_set_suction_takes_a_real_number(tmp_path, suction):
+    sim = pendular.Simulation(PACKING, workdir=tmp_path)
+    with pytest.raises(TypeError, match="suction must be a suction in Pa, not"):
+        sim.set_suction(suction)
+
+
 def test_a_dry_scene_has_no_suction(tmp_path):
     sim = pendular.Simulation(PACKING, workdir=tmp_path)
     with pytest.raises(ValueError, match="dry"):

@@ -140,3 +140,39 @@ def test_threads_must_be_an_integer_in_the_cli_range(call, threads, error, messa
 def test_family_refuses_a_sample_count_that_is_not_an_integer_in_range(samples, error, message):
     with pytest.raises(error, match=message):
         pendular.family(1.0, 10.0, 25.0, samples=samples)
+
+
+# Inputs that are not real numbers are refused naming the parameter, never converted: "1.5"
+# was parsed, True was 1, None was NaN.
+@pytest.mark.parametrize("kwargs, error, message", [
+    (dict(ratio="1.5"), TypeError, r"ratio must be a real number or an array of them, not str"),
+    (dict(theta=None), TypeError, r"theta must be a real number or an array of them, not NoneType"),
+    (dict(suction=True), TypeError, r"suction must be a real number .*not bool"),
+    (dict(gap=[0.01, "x"]), TypeError, r"gap must be a real number or an array of them, not an "
+                                       r"array of <U"),
+    (dict(gap=[0.01, None]), TypeError, r"gap must be .* not an array of object"),
+    (dict(ratio=1 + 2j), TypeError, r"ratio must be a real number .*not complex"),
+    (dict(ratio=[1.0, 1.5], gap=[0.01, 0.02, 0.03]), ValueError,
+     r"the inputs do not broadcast together: ratio \(2,\), theta \(\), suction \(\), gap \(3,\)"),
+    (dict(integrator=None), TypeError, r"integrator must be a str \(dop853 or cvodes\)"),
+    (dict(rel_tol="1e-9"), TypeError, r"rel_tol must be a real number, not str"),
+], ids=["string_ratio", "none_theta", "bool_suction", "string_in_gap_array", "none_in_gap_array",
+        "complex_ratio", "shapes_that_do_not_broadcast", "none_integrator", "string_rel_tol"])
+def test_inputs_of_the_wrong_type_are_refused_naming_the_parameter(kwargs, error, message):
+    args = dict(ratio=1.0, theta=10.0, suction=25.0, gap=0.02)
+    options = {k: kwargs.pop(k) for k in list(kwargs) if k in ("integrator", "rel_tol")}
+    args.update(kwargs)
+    with pytest.raises(error, match=message):
+        pendular.solve(**args, **options)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(ratio="1.0"), r"ratio must be a real number, not str"),
+    (dict(suction=None), r"suction must be a real number, not NoneType"),
+    (dict(theta=[10.0]), r"theta must be a real number, not list"),
+], ids=["string_ratio", "none_suction", "list_theta"])
+def test_family_takes_one_point_of_real_numbers(kwargs, message):
+    args = dict(ratio=1.0, theta=10.0, suction=25.0)
+    args.update(kwargs)
+    with pytest.raises(TypeError, match=message):
+        pendular.family(**args, samples=10)

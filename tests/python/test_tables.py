@@ -243,3 +243,9 @@ def test_generate_table_takes_a_single_angle_and_numpy_numbers(tmp_path):
     t = pendular.Table(path)
     assert t.thetas == pytest.approx([10.0])
     assert t.ranges[0]["ratio"][1] == pytest.approx(1.2, rel=1e-6)
+
+
+@pytest.mark.parametrize("lookup", [query_force, batched_force], ids=["query", "force"])
+def test_lookup_inputs_that_are_not_numbers_are_refused(small_table, lookup):
+    with pytest.raises(TypeError, match=r"ratio must be a real number or an array of them"):
+        lookup(pendular.Table(small_table), "1.5", 30.0, 25.0, 0.01)
