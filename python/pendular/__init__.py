@@ -10,7 +10,8 @@ Functions broadcast their array arguments against each other as numpy's ufuncs d
 GIL and run in parallel (threads=0: all cores). Results are dicts of numpy arrays under the
 project's field names (delta1 ... mu_gamma_transverse, rupture_gap) plus "status", the CLIs'
 status names ("ok", "no_bridge", ...); a quantity that does not exist at a point is NaN. Bad
-values raise ValueError naming the parameter, the element and the allowed range.
+values (NaN included) raise ValueError naming the parameter, the element and the allowed range,
+and arguments of the wrong type TypeError naming the parameter, before any work.
 """
 import csv
 import math
@@ -140,9 +141,11 @@ class Table:
         """Interpolated quantities and "status" ("ok", "no_bridge", "out_of_range",
         "gap_below_range", "failed_node"). A NaN or a value outside the solver's ranges
         (ratio [1, 1000], theta [0, 80], suction [-10, 1e5], gap [-0.1, inf)) is a ValueError
-        naming the parameter and element, as `bridgegen query` refuses it. `fields`: None (every quantity) or a non-empty list
-        of names from FIELDS; the result holds those, and rupture_gap always (a property of the
-        (ratio, suction) point, given wherever it is known, also beyond rupture)."""
+        naming the parameter and element, as `bridgegen query` refuses it.
+
+        `fields`: None (every quantity) or a non-empty list of names from FIELDS; the result
+        holds those, and rupture_gap always (a property of the (ratio, suction) point, given
+        wherever it is known, also beyond rupture)."""
         shape, flat = _args.real_arrays(ratio=ratio, theta=theta, suction=suction, gap=gap)
         names = None if fields is None else _field_names(fields)
         return _shaped(self._t.query(*flat, names, _args.threads(threads)), shape)

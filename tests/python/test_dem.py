@@ -1,6 +1,5 @@
 """pendular.Simulation against `dem run` on the same scene, run whole and in pieces."""
 import gc
-import os
 import pathlib
 import re
 import subprocess

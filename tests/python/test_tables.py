@@ -188,7 +188,8 @@ def small_generation(path):
 # An output that cannot be written is refused before the solving (no progress bar printed).
 @pytest.mark.parametrize("target, message", [
     (lambda d: d, r"path = '.*' is a directory; name the file, e.g. '.*/bridge_table.h5'"),
-    (lambda d: d / "missing" / "t.h5", r"path = '.*t.h5': its directory '.*missing' does not exist"),
+    (lambda d: d / "missing" / "t.h5",
+     r"path = '.*t.h5': its directory '.*missing' does not exist"),
     (lambda d: d / "plain_file" / "t.h5", r"its directory '.*plain_file' does not exist"),
 ], ids=["a_directory", "a_missing_directory", "a_file_as_directory"])
 def test_generate_table_checks_its_output_before_solving(tmp_path, capfd, target, message):
@@ -220,7 +221,8 @@ def test_generate_table_refuses_a_directory_it_cannot_write(tmp_path, capfd, mon
     (dict(overlap_factor=False), TypeError, r"overlap_factor must be a real number, not bool"),
     (dict(thetas=None), TypeError, r"thetas must be a contact angle or a list of them"),
     (dict(thetas="10"), TypeError, r"thetas must be a contact angle or a list of them"),
-    (dict(thetas=[10, "30"]), TypeError, r"thetas\[1\] must be a contact angle in degrees, not str"),
+    (dict(thetas=[10, "30"]), TypeError,
+     r"thetas\[1\] must be a contact angle in degrees, not str"),
     (dict(thetas=[10, math.nan]), ValueError, r"theta = nan is outside the allowed range"),
     (dict(preset=None), TypeError, r"preset must be a str \(coarse, default, fine\)"),
 ], ids=["fractional_nodes", "bool_nodes", "string_nodes", "too_few_nodes", "nodes_beyond_int",
