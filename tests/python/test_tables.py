@@ -88,7 +88,7 @@ def test_generate_table_writes_a_table_the_cli_reads(tmp_path, bridgegen):
     (lambda t: t.query(1.5, 0.0, 10.0, 0.01, fields=["forse"]), ValueError,
      r"fields\[0\] = 'forse' is not a quantity; allowed: delta1,"),
     (lambda t: t.force(1.5, 0.0, 10.0, 0.01, threads=5000), ValueError, "threads = 5000"),
-])
+], ids=["theta_not_in_the_table", "unknown_field", "threads_above_1024"])
 def test_bad_table_calls_raise_naming_the_parameter(small_table, call, error, message):
     with pytest.raises(error, match=message):
         call(pendular.Table(small_table))
