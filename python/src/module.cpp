@@ -79,6 +79,21 @@ Inputs inputs(std::initializer_list<std::pair<const char*, Array>> named) {
   throw std::invalid_argument(message);
 }
 
+/// Refuses what `bridgegen query` and `solve` refuse, naming the element: NaN, ratio, theta or
+/// suction outside the solver's range, gap below -0.1 or not finite (BatchPoint::validate).
+/// Inputs are ratio, theta [deg], suction, gap. A valid point the table does not cover is a
+/// lookup status, not an error.
+void validate_points(const Inputs& in) {
+  for (std::size_t k = 0; k < in.n; ++k) {
+    const bridge::BatchPoint point{{in[0][k], in[1][k] * kDegree, in[2][k]}, in[3][k]};
+    try {
+      point.validate();
+    } catch (const std::invalid_argument& e) {
+      rethrow_at(e, k, in.n);
+    }
+  }
+}
+
 py::array_t<double> new_array(std::size_t n) {
   return py::array_t<double>(static_cast<py::ssize_t>(n));
 }
@@ -309,12 +324,27 @@ class Table {
                  const std::optional<std::vector<std::string>>& fields, int threads) {
     const Inputs in =
         inputs({{"ratio", ratio}, {"theta", theta_deg}, {"suction", suction}, {"gap", gap}});
+    validate_points(in);
     tables::FieldMask mask = tables::FieldMask::all();
     if (fields) {
-      std::string list;
-      for (const std::string& f : *fields) list += (list.empty() ? "" : ",") + f;
-      mask = tables::FieldMask::parse(list);  // names the unknown entry and the known ones
+      if (fields->empty())
+        throw std::invalid_argument(fmt::format(
+            "fields = [] names no quantity; allowed: None (every quantity) or a non-empty list "
+            "of names from {}",
+            tables::FieldMask::all().names()));
+      mask = {};
+      for (std::size_t k = 0; k < fields->size(); ++k) {
+        const std::optional<tables::Field> f = tables::field_from_name((*fields)[k]);
+        if (!f)
+          throw std::invalid_argument(
+              fmt::format("fields[{}] = '{}' is not a quantity; allowed: {}", k, (*fields)[k],
+                          tables::FieldMask::all().names()));
+        mask = mask.with(*f);
+      }
     }
+    // rupture_gap belongs to the (ratio, suction) point, not to the gap: it is returned whatever
+    // `fields` names (locating the point computes it anyway).
+    mask = mask.with(tables::Field::kRuptureGap);
     const std::vector<std::size_t> table = table_of(in[1], in.n);
     std::vector<tables::BridgeQuantities> q(in.n);
     std::vector<tables::LookupStatus> st(in.n);
@@ -333,7 +363,7 @@ class Table {
     py::dict out;
     for (std::size_t f = 0; f < tables::kQuantityCount; ++f) {
       const tables::QuantityInfo& info = tables::kQuantities[f];
-      if (!mask.contains(tables::field_at(f)) && info.name != "rupture_gap") continue;
+      if (!mask.contains(tables::field_at(f))) continue;
       py::array_t<double> a = new_array(in.n);
       double* p = a.mutable_data();
       for (std::size_t k = 0; k < in.n; ++k) {
@@ -354,6 +384,7 @@ class Table {
                             const Array& gap, int threads) {
     const Inputs in =
         inputs({{"ratio", ratio}, {"theta", theta_deg}, {"suction", suction}, {"gap", gap}});
+    validate_points(in);
     const std::vector<std::size_t> table = table_of(in[1], in.n);
     py::array_t<double> out = new_array(in.n);
     double* f = out.mutable_data();

@@ -115,6 +115,64 @@ def test_a_bad_element_of_an_array_is_named_with_its_index():
         pendular.solve([1.0, 1.5, 0.9], 10.0, 25.0, 0.02)
 
 
-def test_family_rejects_too_few_samples():
-    with pytest.raises(ValueError, match="samples = 1"):
-        pendular.family(1.0, 10.0, 25.0, samples=1)
+@pytest.mark.parametrize("call", [
+    lambda threads: pendular.solve(1.0, 10.0, 25.0, 0.02, threads=threads),
+    lambda threads: pendular.rupture_gap(1.0, 10.0, 25.0, threads=threads),
+], ids=["solve", "rupture_gap"])
+@pytest.mark.parametrize("threads, error, message", [
+    (1025, ValueError, r"threads = 1025 is out of range; allowed \[0, 1024\]"),
+    (True, TypeError, r"threads must be an integer .* not a bool"),
+    (1.0, TypeError, r"threads must be an integer .* not float"),
+], ids=["above_1024", "bool", "float"])
+def test_threads_must_be_an_integer_in_the_cli_range(call, threads, error, message):
+    with pytest.raises(error, match=message):
+        call(threads)
+
+
+@pytest.mark.parametrize("samples, error, message", [
+    (1, ValueError, r"samples = 1 is out of range; allowed \[2, 1000000\]"),
+    (2000000, ValueError, r"samples = 2000000 is out of range"),
+    (2.5, TypeError, r"samples must be an integer in \[2, 1000000\], not float"),
+    (60.0, TypeError, r"samples must be an integer .*not float"),
+    (True, TypeError, r"samples must be an integer .*not a bool"),
+    ("60", TypeError, r"samples must be an integer .*not str"),
+], ids=["one", "above_1e6", "fractional", "integral_float", "bool", "string"])
+def test_family_refuses_a_sample_count_that_is_not_an_integer_in_range(samples, error, message):
+    with pytest.raises(error, match=message):
+        pendular.family(1.0, 10.0, 25.0, samples=samples)
+
+
+# Inputs that are not real numbers are refused naming the parameter, never converted: "1.5"
+# was parsed, True was 1, None was NaN.
+@pytest.mark.parametrize("kwargs, error, message", [
+    (dict(ratio="1.5"), TypeError, r"ratio must be a real number or an array of them, not str"),
+    (dict(theta=None), TypeError, r"theta must be a real number or an array of them, not NoneType"),
+    (dict(suction=True), TypeError, r"suction must be a real number .*not bool"),
+    (dict(gap=[0.01, "x"]), TypeError, r"gap must be a real number or an array of them, not an "
+                                       r"array of <U"),
+    (dict(gap=[0.01, None]), TypeError, r"gap must be .* not an array of object"),
+    (dict(ratio=1 + 2j), TypeError, r"ratio must be a real number .*not complex"),
+    (dict(ratio=[1.0, 1.5], gap=[0.01, 0.02, 0.03]), ValueError,
+     r"the inputs do not broadcast together: ratio \(2,\), theta \(\), suction \(\), gap \(3,\)"),
+    (dict(integrator=None), TypeError, r"integrator must be a str \(dop853 or cvodes\)"),
+    (dict(rel_tol="1e-9"), TypeError, r"rel_tol must be a real number, not str"),
+], ids=["string_ratio", "none_theta", "bool_suction", "string_in_gap_array", "none_in_gap_array",
+        "complex_ratio", "shapes_that_do_not_broadcast", "none_integrator", "string_rel_tol"])
+def test_inputs_of_the_wrong_type_are_refused_naming_the_parameter(kwargs, error, message):
+    args = dict(ratio=1.0, theta=10.0, suction=25.0, gap=0.02)
+    options = {k: kwargs.pop(k) for k in list(kwargs) if k in ("integrator", "rel_tol")}
+    args.update(kwargs)
+    with pytest.raises(error, match=message):
+        pendular.solve(**args, **options)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(ratio="1.0"), r"ratio must be a real number, not str"),
+    (dict(suction=None), r"suction must be a real number, not NoneType"),
+    (dict(theta=[10.0]), r"theta must be a real number, not list"),
+], ids=["string_ratio", "none_suction", "list_theta"])
+def test_family_takes_one_point_of_real_numbers(kwargs, message):
+    args = dict(ratio=1.0, theta=10.0, suction=25.0)
+    args.update(kwargs)
+    with pytest.raises(TypeError, match=message):
+        pendular.family(**args, samples=10)
