@@ -2,7 +2,7 @@
 // The subcommands of `dem`. Each registers its options on the CLI11 app and returns its
 // action, run after parsing when the subcommand was chosen. An action returns dem's exit code:
 // 0 success, 1 run-time failure, 2 bad scene or arguments, 3 a stage stopped at max_steps
-// before its end criterion.
+// before its end criterion, 130 or 143 a run stopped by SIGINT or SIGTERM (with a checkpoint).
 
 #include <CLI/CLI.hpp>
 #include <functional>

@@ -1,7 +1,7 @@
 // dem: command-line front end. All logic lives in the dem library; each subcommand
 // (commands.hpp) maps its arguments to the library's options and its errors to exit codes
 // (2: bad scene or arguments, 1: run-time failure, 3: a stage stopped at max_steps before its
-// end criterion).
+// end criterion, 128 + N: `dem run` stopped by signal N, SIGINT or SIGTERM, with a checkpoint).
 
 #include <fmt/format.h>
 

@@ -1,12 +1,16 @@
 // `dem run SCENE`: sample preparation and protocol stages, with outputs, checkpoints and
 // restarts (docs/dem-cli.md).
 #include <fmt/format.h>
+#include <signal.h>
 
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <memory>
 #include <new>
 #include <string>
+#include <system_error>
 #include <utility>
 
 #include "commands.hpp"
@@ -16,6 +20,32 @@
 namespace dem::cli {
 
 namespace {
+
+// The signal (SIGINT, SIGTERM) that asks the run to stop, or 0. Set by the handler, read by the
+// Runner after each step (RunOptions::stop_request).
+volatile std::sig_atomic_t stop_signal = 0;
+
+extern "C" void request_stop(int signal_number) {
+  stop_signal = signal_number;
+}
+
+/// SIGINT and SIGTERM stop the run after the step in progress, with a checkpoint; a second one
+/// ends the process at once (the handler is reset to the default by the first). A signal the
+/// process was started with ignored (nohup, a background job) stays ignored.
+void install_stop_handlers() {
+  struct sigaction action {};
+  action.sa_handler = request_stop;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART | SA_RESETHAND;
+  const auto check = [](int result) {
+    if (result != 0) throw std::system_error(errno, std::generic_category(), "sigaction");
+  };
+  for (const int signal_number : {SIGINT, SIGTERM}) {
+    struct sigaction old {};
+    check(::sigaction(signal_number, nullptr, &old));
+    if (old.sa_handler != SIG_IGN) check(::sigaction(signal_number, &action, nullptr));
+  }
+}
 
 struct RunArgs {
   std::string scene_path;
@@ -32,6 +62,7 @@ int run_scene(RunArgs& args) {
   opt.output_dir = args.output;
   opt.progress = !args.quiet;
   opt.check_memory = !args.ignore_memory_check;
+  opt.stop_request = &stop_signal;
   try {
     const std::size_t n_stages = scene->stages.size();
     Runner runner(std::move(*scene), opt);
@@ -46,12 +77,22 @@ int run_scene(RunArgs& args) {
           wet->table_path.string(), wet->generated ? "generated" : "read", wet->range.ratio_max,
           wet->range.suction_min, wet->range.suction_max, wet->rupture_distance_max,
           sim.numerics().interaction_margin, wet->cell_fit_error);
+    install_stop_handlers();
     const bool met = runner.run();
     const auto& t = runner.simulation().timings();
     fmt::print(
         "[dem] time split: neighbour search {:.2f} s ({} rebuilds), forces {:.2f} s, "
         "integration {:.2f} s, output {:.2f} s\n",
         t.neighbour_search, t.rebuilds, t.forces, t.integration, runner.output_seconds());
+    if (const int signal_number = runner.stopped_by_signal()) {
+      // 128 + N: the status a shell gives a process ended by signal N.
+      fmt::print(stderr,
+                 "dem: stopped by {} at step {}: series.csv holds the rows so far, checkpoint "
+                 "written; continue with --restart {}\n",
+                 signal_number == SIGINT ? "SIGINT" : "SIGTERM", runner.simulation().step_count(),
+                 (opt.output_dir / output_files::kCheckpoint).string());
+      return 128 + signal_number;
+    }
     if (runner.protocol().stage < n_stages) {
       fmt::print("[dem] stopped at step {} (--stop-after); continue with --restart {}\n",
                  runner.simulation().step_count(),

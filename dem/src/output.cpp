@@ -209,11 +209,9 @@ std::vector<std::string> SeriesWriter::convert_rows_(std::istream& in, const std
 void SeriesWriter::create_(const std::filesystem::path& path,
                            const std::vector<std::string>& kept) {
   out_ = OutputFile::create(path);
-  std::ostream& os = out_->stream();
-  os << header_();
-  for (const auto& l : kept) os << l << '\n';
+  out_->write_record(header_());
+  for (const auto& l : kept) out_->write_record(l + '\n');
   rows_ = kept.size();
-  out_->check();
 }
 
 void SeriesWriter::open(const std::filesystem::path& path, std::int64_t keep_until_step) {
@@ -270,9 +268,10 @@ void SeriesWriter::write(const SeriesContext& ctx) {
     row += std::isnan(v) ? std::string("nan") : fmt::format("{}", v);
   }
   row += '\n';
-  out_->stream() << row;
+  // Whole rows only reach the file, so that a kill at any moment leaves none cut (and a full
+  // disk stops the run at the row that did not fit).
+  out_->write_record(row);
   ++rows_;
-  out_->check();  // a full disk stops the run at the row that did not fit
 }
 
 namespace {

@@ -68,6 +68,22 @@ class OutputFile::Buffer : public std::streambuf {
   int error() const { return error_; }
   std::uint64_t size() const { return written_ + static_cast<std::uint64_t>(pptr() - pbase()); }
   FileDescriptor& fd() { return fd_; }
+  /// Appends [data, data + size) so that no write(2) ends inside it: the buffered bytes are
+  /// written first when it does not fit after them, and a record larger than the buffer is
+  /// written by itself. False on failure.
+  bool append_record(const char* data, std::size_t size) {
+    if (error_ != 0) return false;
+    if (size > static_cast<std::size_t>(epptr() - pptr()) && !drain()) return false;
+    if (size > data_.size()) {
+      error_ = write_all(fd_.get(), data, size);
+      if (error_ != 0) return false;
+      written_ += size;
+      return true;
+    }
+    std::memcpy(pptr(), data, size);
+    pbump(static_cast<int>(size));
+    return true;
+  }
   /// Writes the buffered bytes; false on failure (error() tells why).
   bool drain() {
     if (error_ != 0) return false;
@@ -129,6 +145,11 @@ std::uint64_t OutputFile::size() const {
 void OutputFile::check() const {
   if (buffer_->error() != 0) throw FileError(path_, "write", buffer_->error());
   if (!buffer_->fd().valid()) throw std::logic_error("write to the closed file " + path_.string());
+}
+
+void OutputFile::write_record(std::string_view record) {
+  if (!buffer_->append_record(record.data(), record.size()))
+    throw FileError(path_, "write", buffer_->error());
 }
 
 void OutputFile::flush() {

@@ -571,6 +571,7 @@ void Runner::progress_(const StageSpec& s, bool force) {
 bool Runner::run() {
   start_seconds_ = wall_seconds();
   start_step_ = sim_.step_count();
+  stopped_by_signal_ = 0;
   if (proto_.last_row_step < 0) {
     write_row_();
     write_snapshot_();
@@ -656,11 +657,18 @@ bool Runner::run() {
         proto_.stage_step = 0;
       }
       const std::int64_t step = sim_.step_count();
-      const bool stop = opt_.stop_after_steps >= 0 && step - start_step_ >= opt_.stop_after_steps;
+      // A stop request is taken after a step (not a save), as --stop-after is.
+      const int requested = opt_.stop_request && s.type != StageType::kSave && !finished()
+                                ? static_cast<int>(*opt_.stop_request)
+                                : 0;
+      const bool stop =
+          (opt_.stop_after_steps >= 0 && step - start_step_ >= opt_.stop_after_steps) ||
+          requested != 0;
       if (opt_.write_files && s.type != StageType::kSave &&
           ((scene_.checkpoint_every > 0 && step % scene_.checkpoint_every == 0) || stop))
         save_checkpoint(opt_.output_dir / output_files::kCheckpoint);
       if (stop) {
+        stopped_by_signal_ = requested;
         if (opt_.write_files) series_.close();
         return false;
       }

@@ -148,6 +148,7 @@ pendular_reliability_test(full_disk_streams full-disk-streams)
 pendular_reliability_test(corrupt_files corrupt-files ${CMAKE_CURRENT_BINARY_DIR}/fixture/prep.state)
 set_tests_properties(dem.reliability_corrupt_files PROPERTIES FIXTURES_REQUIRED dem_small_packing)
 pendular_reliability_test(memory memory)
+pendular_reliability_test(interrupt interrupt 500000)
 if(TARGET bridgegen_core)
   pendular_reliability_test(kill_restart_wet kill-restart ${CMAKE_CURRENT_SOURCE_DIR}/small_wet.toml
     8 200 500)

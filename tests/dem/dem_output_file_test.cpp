@@ -8,7 +8,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "dem/memory_check.hpp"
 #include "dem/output.hpp"
@@ -59,6 +61,33 @@ TEST(OutputFile, ResumeKeepsTheFirstBytesAndAppends) {
   file->stream() << "row2\n";
   file->close();
   EXPECT_EQ(test::read_file(dir / "f"), "header\nrow1\nrow2\n");
+  fs::remove_all(dir);
+}
+
+// A kill between two write(2) calls must leave whole records (series rows): the bytes on the
+// disk always end at a record boundary, also around records larger than the buffer (64 KiB).
+TEST(OutputFile, RecordsReachTheFileWhole) {
+  const fs::path dir = temp_dir("records");
+  const auto file = OutputFile::create(dir / "f");
+  std::set<std::uintmax_t> boundaries{0};
+  std::string expected;
+  int size_changes = 0;
+  std::uintmax_t on_disk = 0;
+  for (int k = 0; k < 6000; ++k) {
+    const std::size_t length = k % 1500 == 1499 ? 100000 : 37 + static_cast<std::size_t>(k % 91);
+    const std::string record = std::string(length, static_cast<char>('a' + k % 26)) + '\n';
+    file->write_record(record);
+    expected += record;
+    boundaries.insert(expected.size());
+    const std::uintmax_t now = fs::file_size(dir / "f");
+    if (now != on_disk) ++size_changes;
+    on_disk = now;
+    ASSERT_TRUE(boundaries.contains(now))
+        << "a record cut at byte " << now << " after record " << k;
+  }
+  EXPECT_GE(size_changes, 8);  // full buffers and records larger than one
+  file->close();
+  EXPECT_EQ(test::read_file(dir / "f"), expected);
   fs::remove_all(dir);
 }
 
@@ -125,6 +154,39 @@ TEST(Series, ResumeCutsTheFileBackToTheCheckpoint) {
   other.resume(dir / "series.csv", 19, 2);
   other.close();
   EXPECT_EQ(test::read_file(dir / "series.csv"), "step,q,p\n0,nan,10\n100,nan,11\n");
+  fs::remove_all(dir);
+}
+
+// Rows of the width of a wet series (41 columns): the file on the disk holds whole rows after
+// every row written.
+TEST(Series, RowsReachTheFileWhole) {
+  const fs::path dir = temp_dir("series_rows");
+  std::vector<SeriesColumn> columns;
+  std::uintmax_t header = 0;  // "c0,c1,...,c40\n"
+  for (int k = 0; k < 41; ++k) {
+    std::string name = "c";
+    name += std::to_string(k);
+    header += name.size() + 1;
+    columns.push_back(
+        SeriesColumn{std::move(name), "", "", [](const SeriesContext&) { return 1.0 / 3.0; }});
+  }
+  SeriesWriter writer(std::move(columns));
+  writer.open(dir / "series.csv", -1);
+  const Simulation sim = test::random_gas(8, 0.2, 0.5, 0.05, 0.3, 0.1);
+  const Measurement m{};
+  const SeriesContext ctx{sim, m};
+  const std::uintmax_t row = 41 * 19;  // "0.3333333333333333" and ',' or '\n'
+  std::set<std::uintmax_t> sizes;
+  for (int k = 0; k < 500; ++k) {
+    writer.write(ctx);
+    const std::uintmax_t now = fs::file_size(dir / "series.csv");
+    sizes.insert(now);
+    ASSERT_TRUE(now == 0 || (now >= header && (now - header) % row == 0))
+        << "a row cut at byte " << now << " after row " << k;
+  }
+  EXPECT_GT(sizes.size(), 3u);  // written out several times while the rows were added
+  writer.close();
+  EXPECT_EQ(fs::file_size(dir / "series.csv"), header + 500 * row);
   fs::remove_all(dir);
 }
 

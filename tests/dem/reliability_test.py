@@ -8,6 +8,8 @@
     reliability_test.py DEM full-disk-streams          each output stream on /dev/full
     reliability_test.py DEM corrupt-files SCENE        a flipped bit in a state, a checkpoint
     reliability_test.py DEM memory                     a scene too large for the memory
+    reliability_test.py DEM interrupt STEPS            SIGKILL, SIGINT, SIGTERM at random times
+                                                       during a run of STEPS steps
 
 Run from the tests' build directory (the scenes' relative paths start there). Exits 0 on
 success, 1 on failure, 77 when the case cannot run here (CTest SKIP_RETURN_CODE).
@@ -324,6 +326,88 @@ def memory(dem):
     shutil.rmtree(work)
 
 
+def whole_rows(path, where):
+    """The number of data rows of the series `path`; fails unless every line ends with a newline
+    and has the header's field count."""
+    data = open(path, "rb").read()
+    if not data.endswith(b"\n"):
+        fail(f"{where}: series.csv ends inside a row: ...{data[-60:]!r}")
+    lines = data.decode().split("\n")[:-1]
+    width = len(lines[0].split(","))
+    for k, line in enumerate(lines):
+        if len(line.split(",")) != width:
+            fail(f"{where}: line {k + 1} of series.csv has {len(line.split(','))} fields, "
+                 f"the header {width}")
+    return len(lines) - 1
+
+
+def interrupt(dem, steps):
+    """8 spheres loaded for `steps` steps, a series row every 50 (megabytes of rows a second),
+    no checkpoints of the scene's own. Killed at random moments by SIGKILL (between two system
+    calls), series.csv holds whole rows; stopped by SIGINT or SIGTERM, the run writes a checkpoint, says so and exits
+    with 128 + the signal, its series holds whole rows, and the restart from that checkpoint ends
+    with the uninterrupted run's series, byte for byte."""
+    work = fresh_dir("reliability_interrupt")
+    scene = os.path.join(work, "long.toml")
+    with open(scene, "w") as f:
+        f.write("[sample]\ncount = 8\nseed = 3\n[output]\nprogress_seconds = 0\n"
+                "snapshots = false\nseries_every = 50\n[[stage]]\ntype = \"load\"\nR = 1.0\n"
+                f"strain_rate = 1e-3\ntarget_strain = 0.5\nmax_steps = {steps}\n")
+    reference = os.path.join(work, "reference")
+    t0 = time.monotonic()
+    r = run(dem, [scene, "--output", reference, "--quiet", "-j1"])
+    duration = time.monotonic() - t0
+    if r.returncode not in (0, 3):
+        fail(f"uninterrupted run failed ({r.returncode}): {r.stderr}")
+    rows = whole_rows(os.path.join(reference, "series.csv"), "uninterrupted run")
+    seed = int(os.environ.get("RELIABILITY_SEED", random.SystemRandom().randrange(1 << 30)))
+    rng = random.Random(seed)
+    print(f"uninterrupted run: {duration:.2f} s, {rows} rows; seed {seed} (RELIABILITY_SEED)",
+          flush=True)
+    cases = [signal.SIGKILL] * 4 + [signal.SIGINT, signal.SIGTERM] * 2
+    for k, sig in enumerate(cases):
+        out = os.path.join(work, f"run{k}")
+        # (SIGINT at its default: a harness may run its tests with it ignored)
+        p = subprocess.Popen([dem, "run", scene, "--output", out, "--quiet", "-j1"],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+        series = os.path.join(out, "series.csv")
+        # The kill is due once rows are being written, at a random moment of the run.
+        deadline = time.monotonic() + duration
+        while time.monotonic() < deadline and p.poll() is None and not (
+                os.path.exists(series) and os.path.getsize(series) > 0):
+            time.sleep(0.001)
+        time.sleep(rng.uniform(0.05, 0.6) * duration)
+        if p.poll() is not None:
+            fail(f"{sig.name}: the run ended before the signal: the test proves nothing")
+        if sig == signal.SIGKILL:
+            # Stopped first, so that the kill lands between two system calls: a SIGKILL inside
+            # a write(2) can end it part-way (docs/reliability.md), which no writer prevents.
+            p.send_signal(signal.SIGSTOP)
+        p.send_signal(sig)
+        _, err = p.communicate()
+        where = f"{sig.name} after {os.path.getsize(series)} bytes"
+        kept = whole_rows(series, where)
+        if sig == signal.SIGKILL:
+            if p.returncode != -signal.SIGKILL:
+                fail(f"{where}: exit {p.returncode}: {err}")
+            print(f"{where}: {kept} whole rows", flush=True)
+            continue
+        checkpoint = os.path.join(out, "checkpoint.state")
+        if p.returncode != 128 + sig:
+            fail(f"{where}: exit {p.returncode} (expected {128 + sig}): {err}")
+        for needed in (f"stopped by {sig.name}", f"--restart {checkpoint}"):
+            if needed not in err:
+                fail(f"{where}: the message does not say '{needed}': {err}")
+        r = run(dem, [scene, "--output", out, "--quiet", "-j1", "--restart", checkpoint])
+        if r.returncode not in (0, 3):
+            fail(f"{where}: the restart failed ({r.returncode}): {r.stderr}")
+        compare_outputs(reference, out)
+        print(f"{where}: {kept} whole rows, exit {128 + sig}: {err.strip()}; the restart "
+              f"gives the uninterrupted run's files", flush=True)
+    shutil.rmtree(work)
+
+
 def main():
     dem, case, rest = sys.argv[1], sys.argv[2], sys.argv[3:]
     if case == "kill-restart":
@@ -338,6 +422,8 @@ def main():
         corrupt_files(dem, rest[0])
     elif case == "memory":
         memory(dem)
+    elif case == "interrupt":
+        interrupt(dem, int(rest[0]))
     else:
         fail(f"unknown case {case}")
 

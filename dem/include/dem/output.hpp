@@ -39,7 +39,9 @@ std::vector<SeriesColumn> default_series_columns();
 std::vector<SeriesColumn> capillary_series_columns();
 
 /// CSV writer: header line of column names, then one row per call, full double precision.
-/// Every write is checked: a failure throws FileError naming the file and the OS error.
+/// Every write is checked: a failure throws FileError naming the file and the OS error. Rows
+/// reach the file whole (OutputFile::write_record): a run killed at any moment leaves a file of
+/// whole lines.
 class SeriesWriter {
  public:
   SeriesWriter(std::vector<SeriesColumn> columns) : columns_(std::move(columns)) {}

@@ -11,6 +11,7 @@
 #include <ostream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace dem {
 
@@ -73,6 +74,10 @@ class OutputFile {
   const std::filesystem::path& path() const { return path_; }
   /// Bytes in the file once flushed (the kept ones of resume() included).
   std::uint64_t size() const;
+  /// Appends `record` (e.g. a text line) so that it reaches the file whole: the buffer is
+  /// written out at record boundaries only, so a kill between two write(2) calls leaves whole
+  /// records. Not to be mixed with stream() on one file. Throws FileError on failure.
+  void write_record(std::string_view record);
   /// Throws FileError if a write has failed so far.
   void check() const;
   /// Writes the buffer out; throws FileError on failure.

@@ -2,6 +2,7 @@
 // Runs a scene: sample set-up, the protocol stages, outputs, checkpoints and restarts.
 
 #include <array>
+#include <csignal>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -28,6 +29,9 @@ struct RunOptions {
                                        ///< memory (memory_check.hpp)
   bool stop_at_stage_end = false;      ///< run() returns at the end of each stage (scripting)
   bool keep_rows = false;              ///< keep every series row in memory (Runner::rows)
+  /// Set (e.g. by a signal handler) to a nonzero signal number: run() stops after the step in
+  /// progress, writing a checkpoint as --stop-after does (Runner::stopped_by_signal).
+  const volatile std::sig_atomic_t* stop_request = nullptr;
 };
 
 /// Protocol position and bookkeeping; saved in checkpoints so a restart is bit-identical.
@@ -97,6 +101,8 @@ class Runner {
   void set_stop_at_stage_end(bool stop) { opt_.stop_at_stage_end = stop; }
   /// Every stage has run.
   bool finished() const { return proto_.stage >= scene_.stages.size(); }
+  /// The signal number of RunOptions::stop_request that stopped the last run(), or 0.
+  int stopped_by_signal() const { return stopped_by_signal_; }
   const Scene& scene() const { return scene_; }
   /// Replaces the suction schedule by the constant u_c = `suction` (Pa), effective at once if
   /// capillarity is on. Throws std::invalid_argument when the scene is dry, or when the table
@@ -141,6 +147,7 @@ class Runner {
   double last_progress_ = -1e300;
   double start_seconds_ = 0.0;
   std::int64_t start_step_ = 0;
+  int stopped_by_signal_ = 0;
 };
 
 /// 64-bit FNV-1a (stable across platforms), for scene identity in checkpoints.
