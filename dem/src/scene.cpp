@@ -100,6 +100,16 @@ class TableReader {
     return *s;
   }
 
+  /// A file path: like string(), but a key that is present must not be empty (an empty path
+  /// would silently mean the key's absence). `absent` says what leaving the key out does.
+  std::string path(const std::string& key, const std::string& absent) {
+    std::string s = string(key, "");
+    if (has(key) && s.empty())
+      throw SceneError(
+          fmt::format("{} = \"\" must name a file; leave the key out to {}", name_(key), absent));
+    return s;
+  }
+
   /// The raw node of `key` (marked as read), or null.
   const toml::node* raw(const std::string& key, bool required = false) {
     return find_(key, required);
@@ -288,7 +298,7 @@ void parse_capillary(const toml::table* t, CapillarySpec& c) {
   }
   c.surface_tension = r.number("surface_tension", c.surface_tension, {0.0, 10.0, true});
   c.contact_angle = r.number("contact_angle", c.contact_angle, {0.0, 80.0});
-  c.table = r.string("table", "");
+  c.table = r.path("table", "use the output directory's bridge_table.h5");
   c.exact_outputs = r.boolean("exact_outputs", false);
   c.overlap_warning = r.number("overlap_warning", c.overlap_warning, {0.0, 1.0});
   const std::string fusion = r.string("fusion", "none");
@@ -400,7 +410,7 @@ Scene parse_scene(const std::string& text, const std::string& source) {
   }
   {
     TableReader r(subtable(root, "sample"), "sample");
-    sc.state_file = r.string("state", "");
+    sc.state_file = r.path("state", "generate a cloud (sample.count)");
     if (!sc.state_file.empty()) {
       for (const char* k :
            {"count", "diameter_min", "diameter_max", "seed", "cloud_solid_fraction"})

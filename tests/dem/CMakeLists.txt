@@ -59,6 +59,14 @@ gtest_discover_tests(dem_protocol_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem."
 add_test(NAME dem.cli_bad_scene_exit_code
   COMMAND sh -c "printf '[material]\\nfrictoin = 0.3\\n[[stage]]\\ntype=\"save\"\\nfile=\"x\"\\n' > bad_scene.toml; $<TARGET_FILE:dem> check bad_scene.toml 2> err.txt; rc=$?; cat err.txt; grep -q 'material.frictoin' err.txt && test $rc -eq 2"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# Bad arguments and path keys: exit 2 and a message naming the argument (cli_errors_test.sh).
+foreach(case sample_state_empty_check sample_state_empty_run)
+  add_test(NAME dem.cli_errors.${case}
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors_test.sh $<TARGET_FILE:dem>
+      ${CMAKE_CURRENT_BINARY_DIR}/fixture/prep.state ${case}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(dem.cli_errors.${case} PROPERTIES FIXTURES_REQUIRED dem_small_packing)
+endforeach()
 add_test(NAME dem.cli_check_default_scene
   COMMAND $<TARGET_FILE:dem> check ${PROJECT_SOURCE_DIR}/dem/scenes/default.toml)
 add_test(NAME dem.cli_check_default_wet_scene

@@ -95,7 +95,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"SaveOverTheSeries", "[[stage]]\ntype = \"save\"\nfile = \"series.csv\"",
                  "would overwrite the run's own output series.csv"},
         BadScene{"SaveIntoTheSnapshots", "[[stage]]\ntype = \"save\"\nfile = \"snapshots/a.state\"",
-                 "would overwrite the run's own output snapshots"}),
+                 "would overwrite the run's own output snapshots"},
+        BadScene{"EmptyStatePath", "[sample]\nstate = \"\"",
+                 "sample.state = \"\" must name a file; leave the key out to generate a cloud"},
+        BadScene{"EmptyTablePath", "[capillary]\nsuction = 1e3\ntable = \"\"",
+                 "capillary.table = \"\" must name a file; leave the key out to use"},
+        BadScene{"EmptySaveFile", "[[stage]]\ntype = \"save\"\nfile = \"\"",
+                 "stage[0].file must not be empty"}),
     test::bad_scene_name);
 
 // A restart keeps the series rows up to its step in the current columns, matched by name: a

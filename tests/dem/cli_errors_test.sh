@@ -1,0 +1,49 @@
+#!/bin/sh
+# Bad command-line input to `dem` (CTest dem.cli_errors.CASE): cli_errors_test.sh DEM STATE CASE
+# runs one case of the table below: the command must exit with the expected code and its
+# stderr must hold the expected message, which names the argument, option or scene key at
+# fault. STATE is a valid state file (the prepared small packing).
+set -u
+dem=$1
+state=$2
+name=$3
+fail() {
+  echo "FAIL: $name: $*"
+  exit 1
+}
+
+dir=cli_errors_$name
+rm -rf "$dir" && mkdir "$dir" && cd "$dir" || fail "cannot make $dir/"
+mkdir a_dir
+printf 'x' > a_file
+printf '[[stage]]\ntype = "compress"\npressure = 1e4\nmax_steps = 10\n' > tiny.toml
+printf '[sample]\nstate = ""\n[[stage]]\ntype = "compress"\npressure = 1e4\nmax_steps = 10\n' \
+  > empty_state.toml
+printf '[sample]\nstate = "a_dir"\n[[stage]]\ntype = "compress"\npressure = 1e4\nmax_steps = 10\n' \
+  > dir_state.toml
+
+# expect CODE MESSAGE COMMAND...: COMMAND exits with CODE and prints MESSAGE on stderr (on
+# stdout for CODE 0).
+expect() {
+  code=$1
+  message=$2
+  shift 2
+  "$@" > out.txt 2> err.txt
+  rc=$?
+  cat out.txt err.txt
+  test "$rc" -eq "$code" || fail "exit $rc, expected $code: $*"
+  stream=err.txt
+  test "$code" -eq 0 && stream=out.txt
+  grep -qF -- "$message" $stream || fail "$stream lacks \"$message\": $*"
+}
+
+subcommands="allowed: run, check, tables, export, coordination"
+eps_range="give comma-separated numbers in [0, 1]"
+case $name in
+  sample_state_empty_check)
+    expect 2 "sample.state = \"\" must name a file" "$dem" check empty_state.toml ;;
+  sample_state_empty_run)
+    expect 2 "sample.state = \"\" must name a file" "$dem" run empty_state.toml -o out -q ;;
+  *)
+    fail "unknown case" ;;
+esac
