@@ -2,10 +2,14 @@
 // project's convention and Yade's, and over the bridged pairs.
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <exception>
 #include <memory>
+#include <stdexcept>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "commands.hpp"
@@ -18,9 +22,37 @@ namespace {
 
 struct CoordinationArgs {
   std::string state_path;
-  std::vector<double> eps{0.0, 1e-3, 5e-3, 1e-2, 2e-2};
+  std::string eps_list;  ///< --eps as given
   bool json = false;
 };
+
+/// The detection gaps of `--eps LIST` (fractions of D_mean); throws std::invalid_argument naming
+/// --eps and the item that is empty, not a number, or outside [0, 1].
+std::vector<double> parse_eps(const std::string& list) {
+  std::vector<double> eps;
+  std::size_t begin = 0;
+  for (int item = 1;; ++item) {
+    const std::size_t end = std::min(list.find(',', begin), list.size());
+    std::string text = list.substr(begin, end - begin);
+    text.erase(0, std::min(text.find_first_not_of(' '), text.size()));
+    text.erase(text.find_last_not_of(' ') + 1);
+    const auto fail = [&](const char* what) {
+      return std::invalid_argument(
+          fmt::format("--eps '{}': item {} ('{}') {}; give comma-separated numbers in [0, 1]", list,
+                      item, text, what));
+    };
+    if (text.empty()) throw fail("is empty");
+    double value = 0.0;
+    const char* first = text.data() + (text[0] == '+' ? 1 : 0);
+    const auto [ptr, ec] = std::from_chars(first, text.data() + text.size(), value);
+    if (ec == std::errc::result_out_of_range) throw fail("is out of range");
+    if (ec != std::errc() || ptr != text.data() + text.size()) throw fail("is not a number");
+    if (!(value >= 0.0 && value <= 1.0)) throw fail("is out of range");
+    eps.push_back(value);
+    if (end == list.size()) return eps;
+    begin = end + 1;
+  }
+}
 
 /// The table (or JSON object) of coordination_within over the gaps eps D_mean, and of
 /// coordination_with_bridges.
@@ -71,15 +103,21 @@ Command register_coordination_command(CLI::App& app) {
       "this project's convention and Yade's (wall contacts counted), and counting bridged pairs");
   command->add_option("STATE", args->state_path, "state file (prepared.state, final.state)")
       ->required();
-  command
-      ->add_option("--eps", args->eps,
-                   "detection gaps as fractions of the mean diameter (comma-separated)")
-      ->delimiter(',')
-      ->check(CLI::Range(0.0, 1.0));
+  CLI::Option* eps_option = command->add_option(
+      "--eps", args->eps_list,
+      "detection gaps as fractions of the mean diameter, comma-separated numbers in [0, 1] "
+      "(default: 0,0.001,0.005,0.01,0.02)");
   command->add_flag("--json", args->json, "one JSON object on stdout");
-  return {command, [args] {
+  return {command, [args, eps_option] {
+            std::vector<double> eps{0.0, 1e-3, 5e-3, 1e-2, 2e-2};
             try {
-              return print_coordination(args->state_path, args->eps, args->json);
+              if (eps_option->count() > 0) eps = parse_eps(args->eps_list);
+            } catch (const std::invalid_argument& e) {
+              fmt::print(stderr, "dem coordination: {}\n", e.what());
+              return 2;
+            }
+            try {
+              return print_coordination(args->state_path, eps, args->json);
             } catch (const std::exception& e) {
               fmt::print(stderr, "dem: error: {}\n", e.what());
               return 1;

@@ -44,6 +44,36 @@ case $name in
     expect 2 "sample.state = \"\" must name a file" "$dem" check empty_state.toml ;;
   sample_state_empty_run)
     expect 2 "sample.state = \"\" must name a file" "$dem" run empty_state.toml -o out -q ;;
+  eps_nan)
+    expect 2 "--eps 'nan': item 1 ('nan') is out of range; $eps_range" \
+      "$dem" coordination "$state" --eps nan ;;
+  eps_inf)
+    expect 2 "--eps '0,inf': item 2 ('inf') is out of range; $eps_range" \
+      "$dem" coordination "$state" --eps 0,inf ;;
+  eps_negative)
+    expect 2 "--eps '-0.01': item 1 ('-0.01') is out of range; $eps_range" \
+      "$dem" coordination "$state" --eps=-0.01 ;;
+  eps_above_one)
+    expect 2 "--eps '0.01,2': item 2 ('2') is out of range; $eps_range" \
+      "$dem" coordination "$state" --eps 0.01,2 ;;
+  eps_empty_item)
+    expect 2 "--eps '0,,1': item 2 ('') is empty; $eps_range" \
+      "$dem" coordination "$state" --eps 0,,1 ;;
+  eps_trailing_comma)
+    expect 2 "--eps '0,': item 2 ('') is empty; $eps_range" \
+      "$dem" coordination "$state" --eps 0, ;;
+  eps_empty)
+    expect 2 "--eps '': item 1 ('') is empty; $eps_range" \
+      "$dem" coordination "$state" --eps "" ;;
+  eps_not_a_number)
+    expect 2 "--eps 'abc': item 1 ('abc') is not a number; $eps_range" \
+      "$dem" coordination "$state" --eps abc ;;
+  eps_number_with_a_tail)
+    expect 2 "--eps '0.01x': item 1 ('0.01x') is not a number; $eps_range" \
+      "$dem" coordination "$state" --eps 0.01x ;;
+  eps_valid_list)
+    expect 0 "D_mean" "$dem" coordination "$state" --eps "0, 0.01,+0.02"
+    test "$(grep -cE '^ +(0|0\.01|0\.02) ' out.txt)" -eq 3 || fail "not one row per eps" ;;
   *)
     fail "unknown case" ;;
 esac
