@@ -11,7 +11,9 @@ namespace dem::cli {
 Command register_check_command(CLI::App& app) {
   auto scene_path = std::make_shared<std::string>();
   CLI::App* check = app.add_subcommand("check", "validate a scene file and print its stages");
-  check->add_option("SCENE", *scene_path, "scene file (TOML)")->required();
+  check->add_option("SCENE", *scene_path, "scene file (TOML)")
+      ->required()
+      ->check(not_a_directory());
   return {check, [scene_path] {
             const std::optional<Scene> scene = load_scene_or_report(*scene_path);
             if (!scene) return 2;

@@ -26,6 +26,10 @@ Command register_coordination_command(CLI::App& app);
 
 /// Refuses an empty string (a file or directory name).
 const CLI::Validator& not_empty();
+/// Refuses a path that names an existing directory (where a file is meant).
+const CLI::Validator& not_a_directory();
+/// Refuses an output directory path that names an existing file, or lies under one.
+const CLI::Validator& output_directory();
 
 /// The scene of `path`, or nullopt once the reason is printed (the caller exits with 2).
 std::optional<Scene> load_scene_or_report(const std::string& path);

@@ -102,7 +102,8 @@ Command register_coordination_command(CLI::App& app) {
       "z_c of a saved state counting the pairs whose gap is below eps D_mean, for each eps, in "
       "this project's convention and Yade's (wall contacts counted), and counting bridged pairs");
   command->add_option("STATE", args->state_path, "state file (prepared.state, final.state)")
-      ->required();
+      ->required()
+      ->check(not_a_directory());
   CLI::Option* eps_option = command->add_option(
       "--eps", args->eps_list,
       "detection gaps as fractions of the mean diameter, comma-separated numbers in [0, 1] "

@@ -49,7 +49,8 @@ Command register_export_command(CLI::App& app) {
       "(.py: walls, law)");
   command->add_option("STATE", args->state_path, "state file (e.g. a run's final.state)")
       ->required()
-      ->check(not_empty());
+      ->check(not_empty())
+      ->check(not_a_directory());
   command->add_option("--format", args->format, "lammps or yade")->required();
   command
       ->add_option("-o,--output", args->output,

@@ -119,14 +119,20 @@ int run_scene(RunArgs& args) {
 Command register_run_command(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* run = app.add_subcommand("run", "run a scene (sample preparation and protocol stages)");
-  run->add_option("SCENE", args->scene_path, "scene file (TOML)")->required();
-  run->add_option("-o,--output", args->output, "output directory (created)")->check(not_empty());
+  run->add_option("SCENE", args->scene_path, "scene file (TOML)")
+      ->required()
+      ->check(not_a_directory());
+  run->add_option("-o,--output", args->output, "output directory (created)")
+      ->check(not_empty())
+      ->check(output_directory());
   RunOptions& opt = args->options;
   auto* restart =
       run->add_option("--restart", opt.restart_file, "continue from a checkpoint of the same scene")
-          ->check(not_empty());
+          ->check(not_empty())
+          ->check(not_a_directory());
   run->add_option("--from", opt.from_state, "start from a saved state instead of sample.*")
       ->check(not_empty())
+      ->check(not_a_directory())
       ->excludes(restart);
   run->add_option("-j,--threads", opt.threads, "OpenMP threads (default: numerics.threads)")
       ->check(CLI::Range(0, 1024));

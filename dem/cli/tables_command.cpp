@@ -121,7 +121,8 @@ Command register_tables_command(CLI::App& app) {
       "open (or generate and write) the bridge table of a wet scene, print its slice and the "
       "largest rupture distance; --check N compares it with N exact solves");
   tables->add_option("SCENE", args->scene_path, "scene file (TOML) with a [capillary] section")
-      ->required();
+      ->required()
+      ->check(not_a_directory());
   tables
       ->add_option("-o,--output", args->table_file,
                    "the slice's table file, read if it exists, else generated and written there "

@@ -6,10 +6,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <system_error>
 
 #include "binary_io.hpp"
 #include "dem/generate.hpp"
@@ -98,6 +100,10 @@ Simulation load_named(std::istream& in, const std::string& path) {
 }  // namespace
 
 Simulation load_state_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw std::runtime_error(
+        fmt::format("cannot read state file '{}': it is a directory, not a state file", path));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(fmt::format("cannot open state file '{}'", path));
   return load_named(in, path);
@@ -112,6 +118,14 @@ Simulation make_simulation(const Scene& scene, const std::string& state_override
       2.0 * scene.cloud.diameter_min / (scene.cloud.diameter_min + scene.cloud.diameter_max);
   const double reach = (scene.verlet_skin + scene.interaction_margin) * d_ratio;
   if (!state.empty()) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(state, ec)) {
+      if (state_override.empty())
+        throw SceneError(
+            fmt::format("sample.state = \"{}\" is a directory; it must name a state file", state));
+      throw std::runtime_error(
+          fmt::format("cannot read state file '{}': it is a directory, not a state file", state));
+    }
     std::ifstream in(state, std::ios::binary);
     if (!in) throw std::runtime_error("cannot open state file " + state);
     if (check_memory_first) {

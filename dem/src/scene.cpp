@@ -10,6 +10,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <system_error>
 #include <vector>
 
 namespace dem {
@@ -473,6 +474,9 @@ Scene parse_scene(const std::string& text, const std::string& source) {
 }
 
 Scene load_scene(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw SceneError(fmt::format("the scene file {} is a directory, not a TOML file", path));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(fmt::format("cannot open scene file {}", path));
   std::ostringstream ss;

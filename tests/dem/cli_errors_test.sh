@@ -40,10 +40,34 @@ expect() {
 subcommands="allowed: run, check, tables, export, coordination"
 eps_range="give comma-separated numbers in [0, 1]"
 case $name in
+  run_scene_is_a_directory)
+    expect 2 "SCENE: 'a_dir' is a directory; it must name a file" "$dem" run a_dir ;;
+  check_scene_is_a_directory)
+    expect 2 "SCENE: 'a_dir' is a directory; it must name a file" "$dem" check a_dir ;;
+  output_is_a_file)
+    expect 2 "--output: 'a_file' is a file; it must name the output directory" \
+      "$dem" run tiny.toml -o a_file -q ;;
+  output_inside_a_file)
+    expect 2 "--output: 'a_file' is a file, so the output directory 'a_file/out' cannot be made" \
+      "$dem" run tiny.toml -o a_file/out -q ;;
+  from_is_a_directory)
+    expect 2 "--from: 'a_dir' is a directory; it must name a file" \
+      "$dem" run tiny.toml --from a_dir -o out -q ;;
+  restart_is_a_directory)
+    expect 2 "--restart: 'a_dir' is a directory; it must name a file" \
+      "$dem" run tiny.toml --restart a_dir -o out -q ;;
+  sample_state_is_a_directory)
+    expect 2 "sample.state = \"a_dir\" is a directory; it must name a state file" \
+      "$dem" run dir_state.toml -o out -q ;;
   sample_state_empty_check)
     expect 2 "sample.state = \"\" must name a file" "$dem" check empty_state.toml ;;
   sample_state_empty_run)
     expect 2 "sample.state = \"\" must name a file" "$dem" run empty_state.toml -o out -q ;;
+  export_state_is_a_directory)
+    expect 2 "STATE: 'a_dir' is a directory; it must name a file" \
+      "$dem" export a_dir --format lammps -o x.data ;;
+  coordination_state_is_a_directory)
+    expect 2 "STATE: 'a_dir' is a directory; it must name a file" "$dem" coordination a_dir ;;
   eps_nan)
     expect 2 "--eps 'nan': item 1 ('nan') is out of range; $eps_range" \
       "$dem" coordination "$state" --eps nan ;;

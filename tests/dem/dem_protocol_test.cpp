@@ -104,6 +104,25 @@ INSTANTIATE_TEST_SUITE_P(
                  "stage[0].file must not be empty"}),
     test::bad_scene_name);
 
+// A directory where a scene or state file is meant is named as such, not read as an empty or
+// foreign file ("the scene has no [[stage]]", "not a dem state file").
+TEST(ScenePaths, ADirectoryIsRefusedAsASceneOrStateFile) {
+  const fs::path dir = temp_dir("directory_paths");
+  EXPECT_THAT([&] { (void)load_scene(dir.string()); },
+              ThrowsMessage<SceneError>(HasSubstr("is a directory, not a TOML file")));
+  EXPECT_THAT([&] { (void)load_state_file(dir.string()); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("is a directory, not a state file")));
+  const Scene scene = parse_scene(
+      "[sample]\nstate = \"" + dir.string() + "\"\n[[stage]]\ntype = \"save\"\nfile = \"x\"\n",
+      "test.toml");
+  EXPECT_THAT([&] { (void)make_simulation(scene); },
+              ThrowsMessage<SceneError>(HasSubstr("sample.state = \"" + dir.string() +
+                                                  "\" is a directory; it must name a state file")));
+  EXPECT_THAT([&] { (void)make_simulation(scene, dir.string()); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("is a directory, not a state file")));
+  fs::remove_all(dir);
+}
+
 // A restart keeps the series rows up to its step in the current columns, matched by name: a
 // file written with other columns (e.g. by another version of dem) stays consistent.
 TEST(Series, RestartRewritesTheKeptRowsInTheCurrentColumns) {
