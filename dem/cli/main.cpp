@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdio>
 #include <pendular/version.hpp>
+#include <string>
 
 #include "commands.hpp"
 
@@ -25,6 +26,21 @@ int run(int argc, char** argv) {
       dem::cli::register_run_command(app), dem::cli::register_check_command(app),
       dem::cli::register_tables_command(app), dem::cli::register_export_command(app),
       dem::cli::register_coordination_command(app)};
+  // CLI11 reports a mistyped subcommand only as "A subcommand is required": name it, and the
+  // valid ones. The top level has flags only, so its first other argument is the subcommand.
+  for (int k = 1; k < argc; ++k) {
+    const std::string word = argv[k];
+    if (word.starts_with('-')) continue;
+    std::string names;
+    bool known = false;
+    for (const dem::cli::Command& command : commands) {
+      known = known || command.app->check_name(word);
+      names += (names.empty() ? "" : ", ") + command.app->get_name();
+    }
+    if (known) break;
+    fmt::print(stderr, "dem: '{}' is not a subcommand; allowed: {} (dem --help)\n", word, names);
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -60,11 +60,12 @@ add_test(NAME dem.cli_bad_scene_exit_code
   COMMAND sh -c "printf '[material]\\nfrictoin = 0.3\\n[[stage]]\\ntype=\"save\"\\nfile=\"x\"\\n' > bad_scene.toml; $<TARGET_FILE:dem> check bad_scene.toml 2> err.txt; rc=$?; cat err.txt; grep -q 'material.frictoin' err.txt && test $rc -eq 2"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # Bad arguments and path keys: exit 2 and a message naming the argument (cli_errors_test.sh).
-foreach(case run_scene_is_a_directory check_scene_is_a_directory output_is_a_file
-    output_inside_a_file from_is_a_directory restart_is_a_directory sample_state_is_a_directory
-    sample_state_empty_check sample_state_empty_run export_state_is_a_directory
-    coordination_state_is_a_directory eps_nan eps_inf eps_negative eps_above_one eps_empty_item
-    eps_trailing_comma eps_empty eps_not_a_number eps_number_with_a_tail eps_valid_list)
+foreach(case unknown_subcommand unknown_subcommand_after_a_flag run_scene_is_a_directory
+    check_scene_is_a_directory output_is_a_file output_inside_a_file from_is_a_directory
+    restart_is_a_directory sample_state_is_a_directory sample_state_empty_check
+    sample_state_empty_run export_state_is_a_directory coordination_state_is_a_directory eps_nan
+    eps_inf eps_negative eps_above_one eps_empty_item eps_trailing_comma eps_empty eps_not_a_number
+    eps_number_with_a_tail eps_valid_list)
   add_test(NAME dem.cli_errors.${case}
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors_test.sh $<TARGET_FILE:dem>
       ${CMAKE_CURRENT_BINARY_DIR}/fixture/prep.state ${case}
