@@ -10,6 +10,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <system_error>
 #include <vector>
 
 namespace dem {
@@ -98,6 +99,16 @@ class TableReader {
     auto s = node->value_exact<std::string>();
     if (!s) throw SceneError(fmt::format("{} must be a string", name_(key)));
     return *s;
+  }
+
+  /// A file path: like string(), but a key that is present must not be empty (an empty path
+  /// would silently mean the key's absence). `absent` says what leaving the key out does.
+  std::string path(const std::string& key, const std::string& absent) {
+    std::string s = string(key, "");
+    if (has(key) && s.empty())
+      throw SceneError(
+          fmt::format("{} = \"\" must name a file; leave the key out to {}", name_(key), absent));
+    return s;
   }
 
   /// The raw node of `key` (marked as read), or null.
@@ -288,7 +299,7 @@ void parse_capillary(const toml::table* t, CapillarySpec& c) {
   }
   c.surface_tension = r.number("surface_tension", c.surface_tension, {0.0, 10.0, true});
   c.contact_angle = r.number("contact_angle", c.contact_angle, {0.0, 80.0});
-  c.table = r.string("table", "");
+  c.table = r.path("table", "use the output directory's bridge_table.h5");
   c.exact_outputs = r.boolean("exact_outputs", false);
   c.overlap_warning = r.number("overlap_warning", c.overlap_warning, {0.0, 1.0});
   const std::string fusion = r.string("fusion", "none");
@@ -400,7 +411,7 @@ Scene parse_scene(const std::string& text, const std::string& source) {
   }
   {
     TableReader r(subtable(root, "sample"), "sample");
-    sc.state_file = r.string("state", "");
+    sc.state_file = r.path("state", "generate a cloud (sample.count)");
     if (!sc.state_file.empty()) {
       for (const char* k :
            {"count", "diameter_min", "diameter_max", "seed", "cloud_solid_fraction"})
@@ -463,6 +474,9 @@ Scene parse_scene(const std::string& text, const std::string& source) {
 }
 
 Scene load_scene(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw SceneError(fmt::format("the scene file {} is a directory, not a TOML file", path));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(fmt::format("cannot open scene file {}", path));
   std::ostringstream ss;

@@ -59,6 +59,19 @@ gtest_discover_tests(dem_protocol_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem."
 add_test(NAME dem.cli_bad_scene_exit_code
   COMMAND sh -c "printf '[material]\\nfrictoin = 0.3\\n[[stage]]\\ntype=\"save\"\\nfile=\"x\"\\n' > bad_scene.toml; $<TARGET_FILE:dem> check bad_scene.toml 2> err.txt; rc=$?; cat err.txt; grep -q 'material.frictoin' err.txt && test $rc -eq 2"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# Bad arguments and path keys: exit 2 and a message naming the argument (cli_errors_test.sh).
+foreach(case unknown_subcommand unknown_subcommand_after_a_flag run_scene_is_a_directory
+    check_scene_is_a_directory output_is_a_file output_inside_a_file from_is_a_directory
+    restart_is_a_directory sample_state_is_a_directory sample_state_empty_check
+    sample_state_empty_run export_state_is_a_directory coordination_state_is_a_directory eps_nan
+    eps_inf eps_negative eps_above_one eps_empty_item eps_trailing_comma eps_empty eps_not_a_number
+    eps_number_with_a_tail eps_valid_list)
+  add_test(NAME dem.cli_errors.${case}
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors_test.sh $<TARGET_FILE:dem>
+      ${CMAKE_CURRENT_BINARY_DIR}/fixture/prep.state ${case}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(dem.cli_errors.${case} PROPERTIES FIXTURES_REQUIRED dem_small_packing)
+endforeach()
 add_test(NAME dem.cli_check_default_scene
   COMMAND $<TARGET_FILE:dem> check ${PROJECT_SOURCE_DIR}/dem/scenes/default.toml)
 add_test(NAME dem.cli_check_default_wet_scene
@@ -148,6 +161,7 @@ pendular_reliability_test(full_disk_streams full-disk-streams)
 pendular_reliability_test(corrupt_files corrupt-files ${CMAKE_CURRENT_BINARY_DIR}/fixture/prep.state)
 set_tests_properties(dem.reliability_corrupt_files PROPERTIES FIXTURES_REQUIRED dem_small_packing)
 pendular_reliability_test(memory memory)
+pendular_reliability_test(interrupt interrupt 500000)
 if(TARGET bridgegen_core)
   pendular_reliability_test(kill_restart_wet kill-restart ${CMAKE_CURRENT_SOURCE_DIR}/small_wet.toml
     8 200 500)
