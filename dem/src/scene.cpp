@@ -399,12 +399,14 @@ Scene parse_scene(const std::string& text, const std::string& source) {
 
   {
     TableReader r(subtable(root, "material"), "material");
-    // Lower bounds keep the time step and the energies representable (a density of 1e-300
-    // or a stiffness of 1e-30 gave NaN stresses).
+    // The bounds keep the time step and the energies representable (a density of 1e-300 or
+    // a stiffness of 1e-30 gives NaN stresses).
     sc.density = r.number("density", sc.density, {1e-3, 1e9});
     sc.law.normal_stiffness_per_diameter = r.number(
-        "normal_stiffness_per_diameter", sc.law.normal_stiffness_per_diameter, {1.0, 1e15});
-    sc.law.stiffness_ratio = r.number("stiffness_ratio", sc.law.stiffness_ratio, {0.0, 100.0});
+        "normal_stiffness_per_diameter", sc.law.normal_stiffness_per_diameter,
+        {ContactLaw::kMinNormalStiffnessPerDiameter, ContactLaw::kMaxNormalStiffnessPerDiameter});
+    sc.law.stiffness_ratio =
+        r.number("stiffness_ratio", sc.law.stiffness_ratio, {0.0, ContactLaw::kMaxStiffnessRatio});
     sc.law.friction = r.number("friction", sc.law.friction, {0.0, kInf});
     sc.law.wall_friction = r.number("wall_friction", sc.law.wall_friction, {0.0, kInf});
     r.finish();
