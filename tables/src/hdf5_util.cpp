@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "digest.hpp"
@@ -131,6 +132,19 @@ void fail(std::string_view call, std::string_view object) {
     text += (i == first ? ": " : "; ") + messages[i];
   }
   throw std::runtime_error(text);
+}
+
+namespace {
+void silence_error_stack() {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+}  // namespace
+
+void quiet_shutdown_after_failure() {
+  // HDF5 registers its shutdown with atexit when the library starts, before any read: handlers
+  // run in reverse order, so this one runs first.
+  static const bool registered = std::atexit(silence_error_stack) == 0;
+  static_cast<void>(registered);
 }
 
 QuietErrors::QuietErrors() {

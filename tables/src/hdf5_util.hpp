@@ -39,6 +39,14 @@ class QuietErrors {
   void* data_ = nullptr;
 };
 
+/// Keeps HDF5's library shutdown at process exit from printing "HDF5: infinite loop closing
+/// library" and a line of its interface names. HDF5 1.10 leaks free-list blocks of its metadata
+/// cache when an object header fails its checksum (every identifier is closed: the count of
+/// open objects is 0), and its shutdown then loops on them and prints that, unless the error
+/// stack's automatic printing is off. Call after a refused read: registers (once) an exit
+/// handler, run before HDF5's own, that turns the printing off.
+void quiet_shutdown_after_failure();
+
 /// Owns one HDF5 id and closes it with `Close`.
 template <herr_t (*Close)(hid_t)>
 class Handle {

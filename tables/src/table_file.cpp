@@ -594,6 +594,7 @@ TableSet read_table_file(const std::filesystem::path& path, TableFileCheck* chec
     if (check != nullptr) *check = std::move(report);
     return set;
   } catch (const std::exception& e) {
+    h5::quiet_shutdown_after_failure();
     throw std::runtime_error(concat("cannot read bridge table file '", file_text, "': ", e.what()));
   }
 }

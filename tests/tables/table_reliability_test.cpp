@@ -3,15 +3,18 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/mount.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <string_view>
 #include <thread>
 
@@ -302,6 +305,52 @@ TEST_P(CorruptionSweep, EveryChangeInADatasetIsRefused) {
 INSTANTIATE_TEST_SUITE_P(Flips, CorruptionSweep,
                          testing::Values(Flip{"Bit", flip_bit}, Flip{"Word", flip_word}),
                          [](const auto& tp) { return std::string(tp.param.name); });
+
+// Refused files leave no HDF5 identifier open, and the process exits without HDF5's shutdown
+// loop ("HDF5: infinite loop closing library" and a line of its interface names on stderr,
+// which HDF5 1.10 prints after refusing an object header whose checksum fails). A child process
+// reads a table file (two angles, as bridgegen writes them) with one byte changed at a time,
+// then exits through exit(), as a program does; its stderr goes to a file.
+TEST(CorruptFile, RefusedReadsLeaveNoHdf5ObjectOpenAndExitQuietly) {
+  const ScratchDir dir;
+  const auto good = dir.file("good.h5");
+  const auto bad = dir.file("bad.h5");
+  const auto log = dir.file("stderr.txt");
+  TableSet set = small_set(0.2);
+  set.add(synthetic::make_table(test::small_grid(6, 7, 5, 0.5)));
+  write_table_file(good, set);
+  const std::vector<char> bytes = test::read_bytes(good);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0 || ::dup2(fd, STDERR_FILENO) < 0) ::_exit(3);
+    int refused = 0;
+    bool leaked = false;
+    for (std::size_t at = 0; at < bytes.size(); at += bytes.size() / 300) {
+      std::vector<char> damaged = bytes;
+      damaged[at] = static_cast<char>(damaged[at] ^ 0x5a);
+      test::write_bytes(bad, damaged);
+      try {
+        read_table_file(bad);
+      } catch (const std::runtime_error&) {
+        ++refused;
+      }
+      if (H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) != 0) {
+        std::fprintf(stderr, "byte %zu: HDF5 objects left open\n", at);
+        leaked = true;
+      }
+    }
+    std::fprintf(stderr, "refused %d\n", refused);
+    std::exit(leaked ? 1 : refused > 0 ? 0 : 2);  // exit(): HDF5's shutdown runs
+  }
+  ASSERT_GT(pid, 0);
+  EXPECT_EQ(wait_exit_code(pid), 0);
+  std::ifstream in(log);
+  const std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(err, testing::Not(HasSubstr("infinite loop"))) << err.substr(0, 400);
+  EXPECT_THAT(err, testing::Not(HasSubstr("left open"))) << err.substr(0, 400);
+  EXPECT_THAT(err, testing::StartsWith("refused ")) << err.substr(0, 400);
+}
 
 // Older files have no digests: they still read, with a note.
 TEST(Digests, FileWithoutDigestsReadsWithANote) {
