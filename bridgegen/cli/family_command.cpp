@@ -27,7 +27,7 @@ struct FamilyArgs {
 
 void run_family(const FamilyArgs& args) {
   const BridgeParams params{args.ratio, args.theta_deg * std::numbers::pi / 180.0, args.suction};
-  params.validate();
+  params.validate_imposed_suction();
   BridgeSolver solver(args.options);
   const std::vector<FamilyPoint> points = solver.family(params, args.samples);
   OutputFile output(args.output, "--output");

@@ -137,7 +137,7 @@ BatchPoint to_batch_point(const InputRow& row) {
 
 void validate_row(const InputRow& row) {
   const BatchPoint point = to_batch_point(row);
-  point.params.validate();
+  point.params.validate_imposed_suction();
   if (!(point.gap >= -0.1 && std::isfinite(point.gap))) {
     throw std::invalid_argument("gap = " + format_double(row.gap) +
                                 " is outside the allowed range [-0.1, inf) (D/R1)");

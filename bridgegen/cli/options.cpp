@@ -9,7 +9,9 @@ namespace {
 
 constexpr const char* kRatioHelp = "radius ratio r = R2/R1 (R1 the smaller radius), [1, 1000]";
 constexpr const char* kThetaHelp = "contact angle [degrees], [0, 80]";
-constexpr const char* kSuctionHelp = "suction s = u_c R1/gamma, [-10, 1e5]";
+// Imposed suction (solve, family, query) starts at 0; references scans convex bridges too.
+constexpr const char* kSuctionHelp = "suction s = u_c R1/gamma, [0, 1e5]";
+constexpr const char* kSuctionListHelp = "suction s = u_c R1/gamma, [-10, 1e5]";
 constexpr const char* kGapHelp = "gap d = D/R1, >= -0.1 (negative: overlap)";
 
 std::string list_help(const char* help) {
@@ -35,7 +37,7 @@ CLI::Option* add_suction_option(CLI::App& command, double& suction) {
 }
 
 CLI::Option* add_suction_list_option(CLI::App& command, std::string& suctions) {
-  return command.add_option("--suction", suctions, list_help(kSuctionHelp));
+  return command.add_option("--suction", suctions, list_help(kSuctionListHelp));
 }
 
 CLI::Option* add_gap_option(CLI::App& command, double& gap) {

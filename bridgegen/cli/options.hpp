@@ -16,9 +16,9 @@ CLI::Option* add_ratio_option(CLI::App& command, double& ratio);
 CLI::Option* add_theta_option(CLI::App& command, double& theta_deg);
 /// --theta: comma-separated contact angles in degrees (parse_number_list reads them).
 CLI::Option* add_theta_list_option(CLI::App& command, std::string& theta_deg);
-/// --suction: s = u_c R1/gamma.
+/// --suction: s = u_c R1/gamma, imposed: [0, 1e5].
 CLI::Option* add_suction_option(CLI::App& command, double& suction);
-/// --suction: comma-separated suctions.
+/// --suction: comma-separated suctions, [-10, 1e5] (references).
 CLI::Option* add_suction_list_option(CLI::App& command, std::string& suctions);
 /// --gap: d = D/R1.
 CLI::Option* add_gap_option(CLI::App& command, double& gap);

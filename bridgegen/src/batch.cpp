@@ -10,7 +10,7 @@
 namespace bridge {
 
 void BatchPoint::validate() const {
-  params.validate();
+  params.validate_imposed_suction();
   if (!(gap >= -0.1 && std::isfinite(gap))) {
     throw std::invalid_argument(fmt::format(
         "gap = {} is outside the allowed range [-0.1, inf) (D/R1, negative: overlap)", gap));

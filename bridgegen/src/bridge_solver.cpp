@@ -21,8 +21,11 @@ namespace {
 using std::numbers::pi;
 constexpr double kThetaMax = 80.0 * pi / 180.0;
 constexpr double kSuctionMax = 1e5;
-// Negative suction (convex, barrel-shaped bridges) is allowed down to here.
+// Negative suction (convex, barrel-shaped bridges) is allowed down to here: the fixed-volume
+// rupture search and the references scan it. The imposed-suction model (solve_batch, family,
+// the tables) starts at 0.
 constexpr double kSuctionMin = -10.0;
+constexpr double kImposedSuctionMin = 0.0;
 constexpr double kRatioMax = 1000.0;
 
 std::string range_error(const char* name, double value, const char* range) {
@@ -41,6 +44,15 @@ void BridgeParams::validate() const {
   }
   if (!(suction >= kSuctionMin && suction <= kSuctionMax)) {
     throw std::invalid_argument(range_error("suction", suction, "[-10, 1e5] (u_c R1/gamma)"));
+  }
+}
+
+void BridgeParams::validate_imposed_suction() const {
+  validate();
+  if (!(suction >= kImposedSuctionMin)) {
+    throw std::invalid_argument(range_error(
+        "suction", suction,
+        "[0, 1e5] (u_c R1/gamma; negative suction only in references and fixed-volume rupture)"));
   }
 }
 
@@ -511,7 +523,7 @@ BridgeResult BridgeSolver::solve(const BridgeParams& params, double gap, const R
 }
 
 std::vector<FamilyPoint> BridgeSolver::family(const BridgeParams& params, int samples) {
-  params.validate();
+  params.validate_imposed_suction();
   if (samples < 2 || samples > 1000000) {
     throw std::invalid_argument(range_error("samples", samples, "[2, 1e6]"));
   }

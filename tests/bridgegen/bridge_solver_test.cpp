@@ -15,6 +15,7 @@
 #include <string>
 #include <tuple>
 
+#include "bridgegen/batch.hpp"
 #include "bridgegen/bridge_geometry.hpp"
 
 namespace bridge {
@@ -403,6 +404,26 @@ TEST(BridgeParams, ErrorShowsTheRejectedValueAsGiven) {
     EXPECT_THAT([&params] { params.validate(); },
                 ThrowsMessage<std::invalid_argument>(HasSubstr(text)));
   }
+}
+
+// The imposed-suction model (solve_batch, family; the Python binding calls these) starts at
+// s = 0; the profiles and the solve at a known fold keep s down to -10 (references).
+TEST(ImposedSuction, BatchPointsAndFamiliesRefuseNegativeSuction) {
+  const auto in_range = ThrowsMessage<std::invalid_argument>(
+      HasSubstr("suction = -2 is outside the allowed range [0, 1e5]"));
+  const BatchPoint point{{1.0, degrees(10), -2.0}, 0.01};
+  EXPECT_THAT([&point] { point.validate(); }, in_range);
+  BridgeSolver solver;
+  EXPECT_THAT([&] { solver.family(point.params, 3); }, in_range);
+  EXPECT_NO_THROW((BatchPoint{{1.0, degrees(10), 0.0}, 0.01}.validate()));
+}
+
+TEST(ImposedSuction, ProfilesAndSolvesAtAFoldTakeNegativeSuction) {
+  BridgeSolver solver;
+  const BridgeParams params{1.0, 0.0, -0.5};
+  const Rupture fold = solver.rupture(params);
+  ASSERT_EQ(fold.status, Status::kOk) << fold.reason;
+  EXPECT_EQ(solver.solve(params, 0.5 * fold.gap, fold).status, Status::kOk);
 }
 
 TEST(SolverOptions, RejectsBadTolerances) {

@@ -27,6 +27,8 @@ fs::path scratch() {
   static const test_support::ScratchDir dir("cli_test_scratch", [](const fs::path& path) {
     std::ofstream(path / "pts.csv") << "ratio,theta,suction,gap\n1,10,1,0.1\n2,20,10,0.05\n";
     std::ofstream(path / "hex.csv") << "ratio,theta,suction,gap\n0x2,10,1,0.1\n";
+    std::ofstream(path / "negative_suction.csv") << "ratio,theta,suction,gap\n1,10,1,0.1\n"
+                                                     "1,10,-5,0.1\n";
   });
   return dir.path();
 }
@@ -286,17 +288,45 @@ TEST(CliFamily, AbsTolAtItsBoundsSolves) {
   }
 }
 
-// A family of nothing but failures is a failure (exit 1, as `solve`'s), rows still written.
-// r = 1000, s = -10: every profile runs into DOP853's step limit.
-TEST(CliFamily, EveryProfileFailedExitsWithOne) {
-  const Outcome r =
-      run({"family", "--ratio", "1000", "--theta", "0", "--suction", "-10", "--samples", "2"});
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("bridgegen: failure: solver failure: every profile of the family failed "
-                       "(first: DOP853: step_limit"),
-            std::string::npos)
-      << r.err;
-  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3) << r.out;  // header + 2 rows
+// --- imposed suction is s >= 0: solve and family refuse a negative one before solving (only
+// references goes down to -10) ---
+
+const std::string kImposedSuctionRange = "is outside the allowed range [0, 1e5]";
+
+INSTANTIATE_TEST_SUITE_P(
+    NegativeSuction, CliBadInput,
+    testing::Values(
+        BadInput{"solve_single",
+                 {"solve", "--ratio", "1", "--theta", "10", "--suction", "-2", "--gap", "0.01"},
+                 "bridgegen: error: --suction = -2 " + kImposedSuctionRange},
+        BadInput{"solve_just_below_zero",
+                 {"solve", "--ratio", "1", "--theta", "10", "--suction", "-1e-300", "--gap",
+                  "0.01"},
+                 "--suction = -1e-300 " + kImposedSuctionRange},
+        BadInput{"solve_batch_row",
+                 {"solve", "--input", "negative_suction.csv"},
+                 "--input: negative_suction.csv:3: suction = -5 " + kImposedSuctionRange},
+        BadInput{"family",
+                 {"family", "--ratio", "1", "--theta", "10", "--suction", "-10", "--samples", "3"},
+                 "bridgegen: error: --suction = -10 " + kImposedSuctionRange},
+        BadInput{"family_below_references_range",
+                 {"family", "--ratio", "1", "--theta", "10", "--suction", "-11"},
+                 "--suction = -11 is outside the allowed range [-10, 1e5]"},
+        BadInput{"references_below_its_range",
+                 {"references", "--suction", "-10.5"},
+                 "--suction = -10.5 is outside the allowed range [-10, 1e5]"}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+// Zero is the catenoid family, in range; references keeps its negative suctions.
+TEST(CliSuction, ZeroSolvesAndReferencesTakesNegativeSuction) {
+  const Outcome zero =
+      run({"solve", "--ratio", "1", "--theta", "10", "--suction", "0", "--gap", "0.01"});
+  EXPECT_EQ(zero.exit_code, 0) << zero.err;
+  EXPECT_NE(zero.out.find("\"status\": \"ok\""), std::string::npos) << zero.out;
+  const Outcome references =
+      run({"references", "--ratio", "1", "--theta", "0", "--suction", "-0.5", "--points", "3"});
+  EXPECT_EQ(references.exit_code, 0) << references.err;
+  EXPECT_EQ(std::count(references.out.begin(), references.out.end(), '\n'), 4) << references.out;
 }
 
 // --- CLI11's own parse errors carry bridgegen's prefix, as every other error does ---
@@ -352,7 +382,8 @@ TEST(CliHelp, BridgeParametersHaveOneHelpText) {
        {"solve", "family", "query", "references"}},
       {"contact angle [degrees], [0, 80]",
        {"solve", "family", "query", "references", "table", "table-bench"}},
-      {"suction s = u_c R1/gamma, [-10, 1e5]", {"solve", "family", "query", "references"}},
+      {"suction s = u_c R1/gamma, [0, 1e5]", {"solve", "family", "query"}},
+      {"suction s = u_c R1/gamma, [-10, 1e5]; a comma-separated list", {"references"}},
       {"gap d = D/R1, >= -0.1 (negative: overlap)", {"solve", "query"}},
   };
   for (const auto& [text, commands] : texts) {

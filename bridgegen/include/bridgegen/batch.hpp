@@ -15,7 +15,8 @@ struct BatchPoint {
   BridgeParams params;
   double gap = 0.0;  ///< d = D/R1, allowed [-0.1, inf)
 
-  /// Throws std::invalid_argument naming the parameter and its allowed range.
+  /// Throws std::invalid_argument naming the parameter and its allowed range (suction
+  /// [0, 1e5]: BridgeParams::validate_imposed_suction).
   void validate() const;
 };
 

@@ -19,8 +19,12 @@ struct BridgeParams {
   double theta = 0.0;    ///< contact angle [rad], allowed [0, 80°]
   double suction = 1.0;  ///< s = u_c R1/γ, allowed [-10, 1e5]; 0 is the catenoid
 
-  /// Throws std::invalid_argument naming the parameter and its allowed range.
+  /// Throws std::invalid_argument naming the parameter and its allowed range. Suction down to
+  /// −10 (convex bridges): profiles, rupture and solve at a given fold, fixed-volume rupture.
   void validate() const;
+  /// validate() with the imposed-suction range s in [0, 1e5] of solve_batch and family (the
+  /// model of the tables and the DEM; at r = 1 no fold is found below s ≈ −1 to −1.5).
+  void validate_imposed_suction() const;
 };
 
 /// Integrator of the profile ODE.
@@ -122,7 +126,8 @@ class BridgeSolver {
   /// Same, reusing a rupture already located for these params (sweeps over gap).
   BridgeResult solve(const BridgeParams& params, double gap, const Rupture& rupture);
 
-  /// `samples` profiles with δ1 spread over (0, delta1_max], plus the fold itself.
+  /// `samples` profiles with δ1 spread over (0, delta1_max], plus the fold itself. Throws
+  /// std::invalid_argument unless params.validate_imposed_suction() holds.
   std::vector<FamilyPoint> family(const BridgeParams& params, int samples);
 
  private:
