@@ -68,7 +68,9 @@ void register_export_yade_command(CLI::App& app) {
   command->add_option("--ratios", args->ratios,
                       "radius ratios R2/R1, comma-separated and increasing (default: Yade's "
                       "set 1,1.1,1.25,1.5,1.75,2,3,4,5,10, the files its law loads)");
-  command->add_option("--output,-o", args->output, "directory to write the files into")->required();
+  command->add_option("--output,-o", args->output, "directory to write the files into (created)")
+      ->required()
+      ->check(output_directory_check());
   command
       ->add_option("--distances", args->options.distances,
                    "distance blocks per file, uniform from 0 to the rupture distance at "

@@ -80,7 +80,8 @@ void register_family_command(CLI::App& app) {
   add_suction_option(*command, args->suction)->required();
   command->add_option("--samples", args->samples, "profiles spread over (0, delta1_max], [2, 1e6]")
       ->capture_default_str();
-  command->add_option("--output", args->output, "CSV file (default: stdout)");
+  command->add_option("--output", args->output, "CSV file (default: stdout)")
+      ->check(output_file_check());
   add_solver_options(*command, args->options);
   command->callback([args] { run_family(*args); });
 }

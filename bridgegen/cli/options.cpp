@@ -51,6 +51,14 @@ void add_point_options(CLI::App& command, InputRow& row) {
   add_gap_option(command, row.gap);
 }
 
+CLI::Validator output_file_check() {
+  return {[](const std::string& path) { return output_file_problem(path); }, "FILE"};
+}
+
+CLI::Validator output_directory_check() {
+  return {[](const std::string& path) { return output_directory_problem(path); }, "DIR"};
+}
+
 CLI::Option* add_threads_option(CLI::App& command, int& threads) {
   return command.add_option("--threads", threads, "OpenMP threads, [0, 1024] (0: all cores)")
       ->capture_default_str();

@@ -25,6 +25,13 @@ CLI::Option* add_gap_option(CLI::App& command, double& gap);
 /// --ratio, --theta, --suction and --gap of one point.
 void add_point_options(CLI::App& command, InputRow& row);
 
+/// Check of an output file option (--output, --csv) at parse time, before any work:
+/// output_file_problem() (an empty path, a directory, a directory part missing or not
+/// writable). Not giving the option is how to write to standard output.
+CLI::Validator output_file_check();
+/// The same for an output directory option (created when missing): output_directory_problem().
+CLI::Validator output_directory_check();
+
 /// --threads: OpenMP threads, 0 for all cores; resolve_threads() checks it.
 CLI::Option* add_threads_option(CLI::App& command, int& threads);
 /// Number of OpenMP threads to use: --threads, or all cores when 0. Throws UsageError unless

@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <stdexcept>
 #include <streambuf>
@@ -171,6 +172,61 @@ void OutputFile::close() {
     throw std::runtime_error("cannot write '" + path_ + "': renaming '" + temporary_ +
                              "' into place: " + reason(rename_error));
   }
+}
+
+namespace {
+
+// "" when `directory` is a directory this process can create files in.
+std::string directory_problem(const std::string& directory) {
+  struct stat info {};
+  if (::stat(directory.c_str(), &info) != 0) {
+    return fmt::format("directory '{}': {}", directory, reason(errno));
+  }
+  if (!S_ISDIR(info.st_mode)) return fmt::format("'{}' is not a directory", directory);
+  if (::access(directory.c_str(), W_OK | X_OK) != 0) {
+    return fmt::format("cannot create files in '{}': {}", directory, reason(errno));
+  }
+  return "";
+}
+
+std::string parent_of(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  return parent.empty() ? std::string(".") : parent.string();
+}
+
+}  // namespace
+
+std::string output_file_problem(const std::string& path) {
+  if (path.empty()) return "an empty path is not a file name";
+  struct stat info {};
+  if (::stat(path.c_str(), &info) == 0) {
+    if (S_ISDIR(info.st_mode)) return fmt::format("'{}' is a directory, not a file", path);
+    struct stat link {};
+    // A device, a pipe or a symbolic link is written in place (see OutputFile).
+    if (::lstat(path.c_str(), &link) == 0 && !S_ISREG(link.st_mode)) {
+      if (::access(path.c_str(), W_OK) != 0) {
+        return fmt::format("cannot write '{}': {}", path, reason(errno));
+      }
+      return "";
+    }
+  }
+  const std::string problem = directory_problem(parent_of(path));
+  return problem.empty() ? "" : fmt::format("cannot write '{}': {}", path, problem);
+}
+
+std::string output_directory_problem(const std::string& path) {
+  if (path.empty()) return "an empty path is not a directory name";
+  // The nearest existing ancestor: the directories below it are created.
+  std::string existing = path;
+  struct stat info {};
+  while (::stat(existing.c_str(), &info) != 0) {
+    if (errno != ENOENT && errno != ENOTDIR) return fmt::format("cannot write into '{}': {}", path, reason(errno));
+    const std::string parent = parent_of(existing);
+    if (parent == existing) break;
+    existing = parent;
+  }
+  const std::string problem = directory_problem(existing);
+  return problem.empty() ? "" : fmt::format("cannot write into '{}': {}", path, problem);
 }
 
 void check_standard_output() {

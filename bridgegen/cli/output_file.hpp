@@ -35,6 +35,14 @@ class OutputFile {
   bool closed_ = false;
 };
 
+/// Why `path` cannot be given as an output file, or "" when it can: an empty path, a directory,
+/// a directory part that is missing, not a directory or not writable, an existing device or
+/// pipe that is not writable. Checked before any work, so that a run does not end on it.
+std::string output_file_problem(const std::string& path);
+/// The same for an output directory, created when missing: an empty path, an existing path that
+/// is not a writable directory, a missing one whose nearest existing ancestor is not.
+std::string output_directory_problem(const std::string& path);
+
 /// Flushes standard output and throws std::runtime_error "cannot write standard output:
 /// <reason>" if anything written to it was lost (for `bridgegen ... > /dev/full`).
 void check_standard_output();

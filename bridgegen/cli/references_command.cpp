@@ -110,7 +110,8 @@ void register_references_command(CLI::App& app) {
   add_suction_list_option(*command, args->suctions)->capture_default_str();
   command->add_option("--points", args->points, "gaps per suction, [2, 1e5]")
       ->capture_default_str();
-  command->add_option("--output", args->output, "CSV file (default: stdout)");
+  command->add_option("--output", args->output, "CSV file (default: stdout)")
+      ->check(output_file_check());
   command->callback([args] { run_references(*args); });
 }
 

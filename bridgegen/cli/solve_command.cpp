@@ -72,7 +72,8 @@ void register_solve_command(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--input", args->input,
                       "CSV with columns ratio,theta,suction,gap (theta in degrees)");
-  command->add_option("--output", args->output, "output file (default: stdout)");
+  command->add_option("--output", args->output, "output file (default: stdout)")
+      ->check(output_file_check());
   add_threads_option(*command, args->threads);
   add_solver_options(*command, args->options);
   command->callback([args, command] { run_solve(*args, *command); });

@@ -489,7 +489,8 @@ void register_table_bench_command(CLI::App& app) {
       ->capture_default_str();
   add_threads_option(*command, args->threads);
   command->add_option("--seed", args->seed, "random seed")->capture_default_str();
-  command->add_option("--csv", args->csv, "also write the rows as CSV (scripts/plot_pareto.py)");
+  command->add_option("--csv", args->csv, "also write the rows as CSV (scripts/plot_pareto.py)")
+      ->check(output_file_check());
   command->add_option("--keep", args->keep, "directory where the generated tables are kept");
   command->add_option("--table", args->table,
                       "benchmark this table file (its --theta table) instead of generating "

@@ -218,7 +218,9 @@ void register_table_commands(CLI::App& app) {
         "table",
         "Generate an HDF5 table (one group per contact angle) of exact bridges over "
         "(r, s, gap), in parallel");
-    command->add_option("--output,-o", args->output, "HDF5 file to write")->required();
+    command->add_option("--output,-o", args->output, "HDF5 file to write")
+        ->required()
+        ->check(output_file_check());
     command->add_option("--preset", args->preset, "resolution: coarse, default, fine")
         ->capture_default_str();
     add_theta_list_option(*command, args->theta)->capture_default_str();
@@ -248,7 +250,8 @@ void register_table_commands(CLI::App& app) {
         ->check(CLI::IsMember({"json", "csv"}))
         ->capture_default_str();
     command->add_option("--input", args->input, "CSV with columns ratio,theta,suction,gap");
-    command->add_option("--output", args->output, "output file (default: stdout)");
+    command->add_option("--output", args->output, "output file (default: stdout)")
+        ->check(output_file_check());
     command->callback([args, command] { run_query(*args, *command); });
   }
   {

@@ -27,6 +27,7 @@ fs::path scratch() {
   static const test_support::ScratchDir dir("cli_test_scratch", [](const fs::path& path) {
     std::ofstream(path / "pts.csv") << "ratio,theta,suction,gap\n1,10,1,0.1\n2,20,10,0.05\n";
     std::ofstream(path / "hex.csv") << "ratio,theta,suction,gap\n0x2,10,1,0.1\n";
+    fs::create_directories(path / "out_dir");
     std::ofstream(path / "negative_suction.csv") << "ratio,theta,suction,gap\n1,10,1,0.1\n"
                                                      "1,10,-5,0.1\n";
   });
@@ -79,6 +80,11 @@ const std::string kThreadsRange = "is outside the allowed range [0, 1024]";
 // generating anything.
 const std::vector<std::string> kSmallTable = {
     "table", "-o", "cli_bad.h5", "--ratio-nodes", "4", "--suction-nodes", "4", "--gap-nodes", "4"};
+
+// A quick table written to `output`.
+std::vector<std::string> table_to(const std::string& output) {
+  return {"table", "-o", output, "--ratio-nodes", "4", "--suction-nodes", "4", "--gap-nodes", "4"};
+}
 
 std::vector<std::string> small_table(std::vector<std::string> extra) {
   std::vector<std::string> args = kSmallTable;
@@ -327,6 +333,59 @@ TEST(CliSuction, ZeroSolvesAndReferencesTakesNegativeSuction) {
       run({"references", "--ratio", "1", "--theta", "0", "--suction", "-0.5", "--points", "3"});
   EXPECT_EQ(references.exit_code, 0) << references.err;
   EXPECT_EQ(std::count(references.out.begin(), references.out.end(), '\n'), 4) << references.out;
+}
+
+// --- output paths are checked before any work: an empty path, a directory, a missing or
+// unwritable directory part are bad usage (exit 2), not a failure at the end of the run ---
+
+INSTANTIATE_TEST_SUITE_P(
+    OutputPaths, CliBadInput,
+    testing::Values(
+        BadInput{"table_directory", table_to("out_dir"),
+                 "bridgegen: error: --output: 'out_dir' is a directory, not a file"},
+        BadInput{"table_missing_directory",
+                 table_to("no_such_dir/t.h5"),
+                 "bridgegen: error: --output: cannot write 'no_such_dir/t.h5': directory "
+                 "'no_such_dir': No such file or directory"},
+        BadInput{"table_directory_part_is_a_file", table_to("pts.csv/t.h5"),
+                 "--output: cannot write 'pts.csv/t.h5': 'pts.csv' is not a directory"},
+        BadInput{"table_empty", table_to(""),
+                 "--output: an empty path is not a file name"},
+        BadInput{"solve_directory", solve_point({"--output", "out_dir"}),
+                 "--output: 'out_dir' is a directory, not a file"},
+        BadInput{"solve_empty", solve_point({"--output", ""}),
+                 "bridgegen: error: --output: an empty path is not a file name"},
+        BadInput{"solve_batch_missing_directory",
+                 {"solve", "--input", "pts.csv", "--output", "no_such_dir/out.csv"},
+                 "--output: cannot write 'no_such_dir/out.csv'"},
+        BadInput{"family_empty", family({"--output", ""}),
+                 "--output: an empty path is not a file name"},
+        BadInput{"query_directory",
+                 {"query", "--table", "none.h5", "--input", "pts.csv", "--output", "out_dir"},
+                 "--output: 'out_dir' is a directory, not a file"},
+        BadInput{"references_missing_directory",
+                 {"references", "--output", "no_such_dir/refs.csv"},
+                 "--output: cannot write 'no_such_dir/refs.csv'"},
+        BadInput{"table_bench_csv_directory",
+                 {"table-bench", "--csv", "out_dir"},
+                 "--csv: 'out_dir' is a directory, not a file"},
+        BadInput{"export_yade_into_a_file",
+                 {"export-yade", "--theta", "10", "--output", "pts.csv"},
+                 "--output: cannot write into 'pts.csv': 'pts.csv' is not a directory"},
+        BadInput{"export_yade_below_a_file",
+                 {"export-yade", "--theta", "10", "--output", "pts.csv/yade"},
+                 "--output: cannot write into 'pts.csv/yade': 'pts.csv' is not a directory"},
+        BadInput{"export_yade_empty",
+                 {"export-yade", "--theta", "10", "--output", ""},
+                 "--output: an empty path is not a directory name"}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+// A refused table path leaves nothing behind (no lock file beside it).
+TEST(CliOutput, RefusedTablePathLeavesNoLockFile) {
+  fs::remove(scratch() / "out_dir.lock");
+  const Outcome r = run(table_to("out_dir"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_FALSE(fs::exists(scratch() / "out_dir.lock"));
 }
 
 // --- CLI11's own parse errors carry bridgegen's prefix, as every other error does ---

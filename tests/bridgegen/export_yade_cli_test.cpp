@@ -102,11 +102,14 @@ TEST(ExportYade, WritesTheNamedFilesOnly) {
   EXPECT_NE(r.out.find("1 files"), std::string::npos) << r.out;
 }
 
-TEST(ExportYade, AnOutputThatIsAFileIsARunTimeFailure) {
+// Bad usage found before any solving, not a failure at the end of the run.
+TEST(ExportYade, AnOutputThatIsAFileIsRefusedUpFront) {
   const Outcome r = run({"--theta", "0", "--ratios", "1", "--distances", "3", "--pressures", "3",
                          "--output", "a_file", "--quiet"});
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("cannot create directory 'a_file'"), std::string::npos) << r.err;
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--output: cannot write into 'a_file': 'a_file' is not a directory"),
+            std::string::npos)
+      << r.err;
 }
 
 }  // namespace
