@@ -255,7 +255,7 @@ std::vector<InputRow> read_points_csv(const std::string& path) {
       // The command line's rules: stod alone would read "0x10" as 16.
       values[k] = parse_number(cell, where);
     }
-    InputRow row{values[0], values[1], values[2], values[3]};
+    InputRow row{values[0], values[1], values[2], values[3], record.line};
     try {
       validate_row(row);
     } catch (const std::invalid_argument& e) {

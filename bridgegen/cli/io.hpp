@@ -27,6 +27,7 @@ struct InputRow {
   double theta_deg = 0;
   double suction = 0;
   double gap = 0;
+  long line = 0;  ///< line in the --input file (for messages); 0 on the command line
 };
 
 BatchPoint to_batch_point(const InputRow& row);

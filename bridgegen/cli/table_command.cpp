@@ -79,21 +79,30 @@ struct QueryArgs {
   std::string output;
 };
 
+// The table of the row's contact angle. Throws UsageError naming --theta, or for a row of
+// --input `input` its file and line, with the angles the file holds.
+const tables::BridgeTable& table_of(const tables::TableSet& set, const InputRow& row,
+                                    const std::string& input) {
+  const tables::BridgeTable* table = set.find(row.theta_deg * pi / 180.0, 1e-9);
+  if (table != nullptr) return *table;
+  std::string available;
+  for (const auto& t : set.tables()) {
+    available += (available.empty() ? "" : ", ") + format_double(t.theta() * 180.0 / pi);
+  }
+  const std::string where = input.empty()
+                                ? fmt::format("--theta {}", format_double(row.theta_deg))
+                                : fmt::format("--input: {}:{}: column 'theta' = {}", input,
+                                              row.line, format_double(row.theta_deg));
+  throw UsageError(fmt::format(
+      "{}: the table has no contact angle within 1e-9 rad of it (available: {} degrees)", where,
+      available));
+}
+
 ResultRecord lookup_record(const tables::TableSet& set, const InputRow& row,
                            std::vector<std::unique_ptr<tables::Interpolator>>& cache,
                            tables::LookupStatus& status) {
   ResultRecord record;
-  const double theta = row.theta_deg * pi / 180.0;
-  const tables::BridgeTable* table = set.find(theta, 1e-9);
-  if (table == nullptr) {
-    std::string available;
-    for (const auto& t : set.tables()) {
-      available += (available.empty() ? "" : ", ") + format_double(t.theta() * 180.0 / pi);
-    }
-    throw UsageError(fmt::format(
-        "--theta {}: the table has no contact angle within 1e-9 rad of it (available: {} degrees)",
-        format_double(row.theta_deg), available));
-  }
+  const tables::BridgeTable* table = &table_of(set, row, "");
   const std::size_t index = static_cast<std::size_t>(table - set.tables().data());
   if (cache.size() < set.size()) cache.resize(set.size());
   if (!cache[index]) cache[index] = std::make_unique<tables::Interpolator>(*table);
@@ -128,6 +137,8 @@ void run_query(const QueryArgs& args, const CLI::App& command) {
   tables::LookupStatus status = tables::LookupStatus::kOk;
   if (batch) {
     const std::vector<InputRow> rows = read_points_csv(args.input);
+    // Every row's angle is checked before the first row is written.
+    for (const InputRow& row : rows) table_of(set, row, args.input);
     OutputFile output(args.output, "--output");
     std::ostream& out = output.stream();
     write_csv_header(out, false);

@@ -548,6 +548,20 @@ TEST_F(CliQuery, BatchRowsCarryTheStatusNames) {
   }
 }
 
+// A batch row whose angle the table lacks names the file and line, as the other batch errors
+// do, before any row is written (also on standard output).
+TEST_F(CliQuery, BatchRowWithAMissingAngleNamesItsLine) {
+  std::ofstream(scratch() / "query_angles.csv")
+      << "ratio,theta,suction,gap\n1.5,10,5,0.01\n1.5,20,5,0.01\n";
+  const Outcome r = run({"query", "--table", "query.h5", "--input", "query_angles.csv"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("bridgegen: error: --input: query_angles.csv:3: column 'theta' = 20: the "
+                       "table has no contact angle within 1e-9 rad of it (available: 10 degrees)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
 // --- table: whatever it accepts to write, it reads back ---
 
 struct TableRange {
