@@ -49,6 +49,22 @@ std::string with_option_names(const CLI::App& app, const std::string& message) {
   return out;
 }
 
+// CLI11 says only "A subcommand is required" when the first word is not a subcommand: name the
+// word (the first argument that is not an option: the top level has only flags) and the
+// subcommands.
+std::string without_subcommand(const CLI::App& app, int argc, char** argv) {
+  std::string names;
+  for (const CLI::App* command : app.get_subcommands({})) {
+    names += (names.empty() ? "" : ", ") + command->get_name();
+  }
+  for (int i = 1; i < argc; ++i) {
+    if (argv[i][0] != '-') {
+      return fmt::format("unknown subcommand '{}' (one of: {})", argv[i], names);
+    }
+  }
+  return fmt::format("a subcommand is required (one of: {})", names);
+}
+
 int run(int argc, char** argv) {
   // Help, info and bench text goes through C stdio, which keeps a write error's flag but not
   // its errno once the buffer is dropped: a buffer larger than any of these texts defers the
@@ -87,7 +103,10 @@ int run(int argc, char** argv) {
       }
       return 0;
     }
-    fmt::print(stderr, "bridgegen: error: {}\nRun with --help for more information.\n", e.what());
+    const bool no_subcommand = app.get_subcommands().empty() &&
+                               dynamic_cast<const CLI::RequiredError*>(&e) != nullptr;
+    fmt::print(stderr, "bridgegen: error: {}\nRun with --help for more information.\n",
+               no_subcommand ? without_subcommand(app, argc, argv) : std::string(e.what()));
     return 2;
   } catch (const bridge::cli::UsageError& e) {
     fmt::print(stderr, "bridgegen: error: {}\n", e.what());

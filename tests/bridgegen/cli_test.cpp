@@ -408,7 +408,18 @@ INSTANTIATE_TEST_SUITE_P(
                  "bridgegen: error: --format: xml not in {json,csv}\n"},
         BadInput{"option_twice", solve_point({"--ratio", "3"}),
                  "bridgegen: error: --ratio: At Most 1 required but received 2\n"},
-        BadInput{"no_subcommand", {}, "bridgegen: error: A subcommand is required\n"},
+        BadInput{"no_subcommand",
+                 {},
+                 "bridgegen: error: a subcommand is required (one of: solve, family, table, "
+                 "query, info, references, bench, table-bench, export-yade)\n"},
+        // A mistyped subcommand is named, with the valid ones.
+        BadInput{"unknown_subcommand",
+                 {"slove", "--ratio", "1"},
+                 "bridgegen: error: unknown subcommand 'slove' (one of: solve, family, table, "
+                 "query, info, references, bench, table-bench, export-yade)\n"},
+        BadInput{"unknown_subcommand_after_a_flag",
+                 {"--help-me", "slove"},
+                 "bridgegen: error: unknown subcommand 'slove' (one of: solve,"},
         BadInput{"missing_positional", {"info"}, "bridgegen: error: table is required\n"}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
