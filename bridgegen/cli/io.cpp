@@ -8,9 +8,11 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <ostream>
+#include <regex>
 #include <stdexcept>
 
 #include "csv/csv_reader.hpp"
@@ -102,6 +104,26 @@ void check_range(const std::string& option, double value, double lo, double hi,
   }
 }
 
+namespace {
+
+// The allowed range an option's help text gives, "[2, 1e6]" or "(0, 1]" (the first bracket
+// pair holding two numbers), or "" if it gives none.
+std::string help_range(const std::string& help) {
+  static const std::regex range(R"([\[(]-?[0-9][0-9.e+]*, -?[0-9][0-9.e+]*[\])])");
+  std::smatch match;
+  return std::regex_search(help, match, range) ? match.str() : std::string();
+}
+
+// An integer beyond int, which CLI11 could only report as "Could not convert".
+bool beyond_int(const std::string& text) {
+  long long value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  return error != std::errc() || value < std::numeric_limits<int>::min() ||
+         value > std::numeric_limits<int>::max();
+}
+
+}  // namespace
+
 void require_decimal_numbers(CLI::App& app) {
   for (CLI::App* command : app.get_subcommands({})) {
     for (CLI::Option* option : command->get_options({})) {
@@ -109,10 +131,12 @@ void require_decimal_numbers(CLI::App& app) {
       const bool integer = type == "INT" || type == "UINT";
       const bool non_negative = type == "UINT";
       if (!integer && type != "FLOAT") continue;
+      // Every INT option's range lies within int: a value beyond it is outside that range.
+      const std::string range = type == "INT" ? help_range(option->get_description()) : "";
       // transform, not check: it runs before the other validators and may rewrite the text
       // (check hands its validators a copy).
       option->transform(CLI::Validator(
-          [integer, non_negative](std::string& text) -> std::string {
+          [integer, non_negative, range](std::string& text) -> std::string {
             if (!is_decimal(text, integer) && (integer || !is_special(text))) {
               return "'" + text + "' is not a decimal " + (integer ? "integer" : "number");
             }
@@ -122,7 +146,11 @@ void require_decimal_numbers(CLI::App& app) {
               // would make it octal.
               const bool negative = text.front() == '-';
               const std::size_t first = text.find_first_not_of("+-0");
+              const std::string given = text;
               text = first == std::string::npos ? "0" : (negative ? "-" : "") + text.substr(first);
+              if (!range.empty() && beyond_int(text)) {
+                return "'" + given + "' is outside the allowed range " + range;
+              }
             }
             return std::string();
           },

@@ -236,13 +236,13 @@ void register_table_commands(CLI::App& app) {
         ->capture_default_str();
     add_theta_list_option(*command, args->theta)->capture_default_str();
     command->add_option("--ratio-max", args->ratio_max, "largest r = R2/R1 (axis from 1)");
-    command->add_option("--ratio-nodes", args->ratio_nodes, "nodes in ln r");
+    command->add_option("--ratio-nodes", args->ratio_nodes, "nodes in ln r, [4, 4096]");
     command->add_option("--suction-min", args->suction_min, "smallest s = u_c R1/gamma");
     command->add_option("--suction-max", args->suction_max, "largest s");
     command->add_option("--suction-offset", args->suction_offset,
                         "s0 of the ln(s + s0) suction axis");
-    command->add_option("--suction-nodes", args->suction_nodes, "nodes in ln(s + s0)");
-    command->add_option("--gap-nodes", args->gap_nodes, "nodes in w (gap coordinate)");
+    command->add_option("--suction-nodes", args->suction_nodes, "nodes in ln(s + s0), [4, 4096]");
+    command->add_option("--gap-nodes", args->gap_nodes, "nodes in w (gap coordinate), [4, 4096]");
     command->add_option("--gap-min", args->gap_min, "deepest overlap d = D/R1, in [-0.1, 0)");
     command->add_option("--overlap-factor", args->overlap_factor,
                         "tabulate overlaps of small bridges to about -k d_rupt only (0: all "

@@ -404,6 +404,17 @@ INSTANTIATE_TEST_SUITE_P(
                  "bridgegen: error: --ratio: 'x' is not a decimal number\n"},
         BadInput{"bad_integer", small_table({"--threads", "1.5"}),
                  "bridgegen: error: --threads: '1.5' is not a decimal integer\n"},
+        // An integer beyond int names the option's range, not only "Could not convert".
+        BadInput{"integer_overflow_names_the_range",
+                 small_table({"--ratio-nodes", "99999999999999999999"}),
+                 "bridgegen: error: --ratio-nodes: '99999999999999999999' is outside the allowed "
+                 "range [4, 4096]\n"},
+        BadInput{"integer_beyond_int_names_the_range",
+                 family({"--samples", "-2147483649"}),
+                 "--samples: '-2147483649' is outside the allowed range [2, 1e6]\n"},
+        BadInput{"integer_overflow_of_threads",
+                 solve_point({"--threads", "+0099999999999"}),
+                 "--threads: '+0099999999999' is outside the allowed range [0, 1024]\n"},
         BadInput{"not_a_choice", solve_point({"--format", "xml"}),
                  "bridgegen: error: --format: xml not in {json,csv}\n"},
         BadInput{"option_twice", solve_point({"--ratio", "3"}),
