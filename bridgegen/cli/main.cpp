@@ -103,8 +103,8 @@ int run(int argc, char** argv) {
       }
       return 0;
     }
-    const bool no_subcommand = app.get_subcommands().empty() &&
-                               dynamic_cast<const CLI::RequiredError*>(&e) != nullptr;
+    const bool no_subcommand =
+        app.get_subcommands().empty() && dynamic_cast<const CLI::RequiredError*>(&e) != nullptr;
     fmt::print(stderr, "bridgegen: error: {}\nRun with --help for more information.\n",
                no_subcommand ? without_subcommand(app, argc, argv) : std::string(e.what()));
     return 2;

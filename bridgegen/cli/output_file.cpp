@@ -220,7 +220,8 @@ std::string output_directory_problem(const std::string& path) {
   std::string existing = path;
   struct stat info {};
   while (::stat(existing.c_str(), &info) != 0) {
-    if (errno != ENOENT && errno != ENOTDIR) return fmt::format("cannot write into '{}': {}", path, reason(errno));
+    if (errno != ENOENT && errno != ENOTDIR)
+      return fmt::format("cannot write into '{}': {}", path, reason(errno));
     const std::string parent = parent_of(existing);
     if (parent == existing) break;
     existing = parent;

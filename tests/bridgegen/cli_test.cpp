@@ -29,7 +29,7 @@ fs::path scratch() {
     std::ofstream(path / "hex.csv") << "ratio,theta,suction,gap\n0x2,10,1,0.1\n";
     fs::create_directories(path / "out_dir");
     std::ofstream(path / "negative_suction.csv") << "ratio,theta,suction,gap\n1,10,1,0.1\n"
-                                                     "1,10,-5,0.1\n";
+                                                    "1,10,-5,0.1\n";
   });
   return dir.path();
 }
@@ -305,10 +305,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"solve_single",
                  {"solve", "--ratio", "1", "--theta", "10", "--suction", "-2", "--gap", "0.01"},
                  "bridgegen: error: --suction = -2 " + kImposedSuctionRange},
-        BadInput{"solve_just_below_zero",
-                 {"solve", "--ratio", "1", "--theta", "10", "--suction", "-1e-300", "--gap",
-                  "0.01"},
-                 "--suction = -1e-300 " + kImposedSuctionRange},
+        BadInput{
+            "solve_just_below_zero",
+            {"solve", "--ratio", "1", "--theta", "10", "--suction", "-1e-300", "--gap", "0.01"},
+            "--suction = -1e-300 " + kImposedSuctionRange},
         BadInput{"solve_batch_row",
                  {"solve", "--input", "negative_suction.csv"},
                  "--input: negative_suction.csv:3: suction = -5 " + kImposedSuctionRange},
@@ -343,14 +343,12 @@ INSTANTIATE_TEST_SUITE_P(
     testing::Values(
         BadInput{"table_directory", table_to("out_dir"),
                  "bridgegen: error: --output: 'out_dir' is a directory, not a file"},
-        BadInput{"table_missing_directory",
-                 table_to("no_such_dir/t.h5"),
+        BadInput{"table_missing_directory", table_to("no_such_dir/t.h5"),
                  "bridgegen: error: --output: cannot write 'no_such_dir/t.h5': directory "
                  "'no_such_dir': No such file or directory"},
         BadInput{"table_directory_part_is_a_file", table_to("pts.csv/t.h5"),
                  "--output: cannot write 'pts.csv/t.h5': 'pts.csv' is not a directory"},
-        BadInput{"table_empty", table_to(""),
-                 "--output: an empty path is not a file name"},
+        BadInput{"table_empty", table_to(""), "--output: an empty path is not a file name"},
         BadInput{"solve_directory", solve_point({"--output", "out_dir"}),
                  "--output: 'out_dir' is a directory, not a file"},
         BadInput{"solve_empty", solve_point({"--output", ""}),
@@ -409,11 +407,9 @@ INSTANTIATE_TEST_SUITE_P(
                  small_table({"--ratio-nodes", "99999999999999999999"}),
                  "bridgegen: error: --ratio-nodes: '99999999999999999999' is outside the allowed "
                  "range [4, 4096]\n"},
-        BadInput{"integer_beyond_int_names_the_range",
-                 family({"--samples", "-2147483649"}),
+        BadInput{"integer_beyond_int_names_the_range", family({"--samples", "-2147483649"}),
                  "--samples: '-2147483649' is outside the allowed range [2, 1e6]\n"},
-        BadInput{"integer_overflow_of_threads",
-                 solve_point({"--threads", "+0099999999999"}),
+        BadInput{"integer_overflow_of_threads", solve_point({"--threads", "+0099999999999"}),
                  "--threads: '+0099999999999' is outside the allowed range [0, 1024]\n"},
         BadInput{"not_a_choice", solve_point({"--format", "xml"}),
                  "bridgegen: error: --format: xml not in {json,csv}\n"},

@@ -1,9 +1,9 @@
 // Reliability of table files (docs/reliability.md, "Tables"): writers sharing one path, killed
 // writers, unfinished files, and corruption sweeps in the datasets' chunks.
 
+#include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <fcntl.h>
 #include <signal.h>
 #include <sys/mount.h>
 #include <sys/wait.h>
