@@ -27,6 +27,9 @@ fs::path scratch() {
   static const test_support::ScratchDir dir("cli_test_scratch", [](const fs::path& path) {
     std::ofstream(path / "pts.csv") << "ratio,theta,suction,gap\n1,10,1,0.1\n2,20,10,0.05\n";
     std::ofstream(path / "hex.csv") << "ratio,theta,suction,gap\n0x2,10,1,0.1\n";
+    fs::create_directories(path / "out_dir");
+    std::ofstream(path / "negative_suction.csv") << "ratio,theta,suction,gap\n1,10,1,0.1\n"
+                                                    "1,10,-5,0.1\n";
   });
   return dir.path();
 }
@@ -77,6 +80,11 @@ const std::string kThreadsRange = "is outside the allowed range [0, 1024]";
 // generating anything.
 const std::vector<std::string> kSmallTable = {
     "table", "-o", "cli_bad.h5", "--ratio-nodes", "4", "--suction-nodes", "4", "--gap-nodes", "4"};
+
+// A quick table written to `output`.
+std::vector<std::string> table_to(const std::string& output) {
+  return {"table", "-o", output, "--ratio-nodes", "4", "--suction-nodes", "4", "--gap-nodes", "4"};
+}
 
 std::vector<std::string> small_table(std::vector<std::string> extra) {
   std::vector<std::string> args = kSmallTable;
@@ -286,17 +294,96 @@ TEST(CliFamily, AbsTolAtItsBoundsSolves) {
   }
 }
 
-// A family of nothing but failures is a failure (exit 1, as `solve`'s), rows still written.
-// r = 1000, s = -10: every profile runs into DOP853's step limit.
-TEST(CliFamily, EveryProfileFailedExitsWithOne) {
-  const Outcome r =
-      run({"family", "--ratio", "1000", "--theta", "0", "--suction", "-10", "--samples", "2"});
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("bridgegen: failure: solver failure: every profile of the family failed "
-                       "(first: DOP853: step_limit"),
-            std::string::npos)
-      << r.err;
-  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3) << r.out;  // header + 2 rows
+// --- imposed suction is s >= 0: solve and family refuse a negative one before solving (only
+// references goes down to -10) ---
+
+const std::string kImposedSuctionRange = "is outside the allowed range [0, 1e5]";
+
+INSTANTIATE_TEST_SUITE_P(
+    NegativeSuction, CliBadInput,
+    testing::Values(
+        BadInput{"solve_single",
+                 {"solve", "--ratio", "1", "--theta", "10", "--suction", "-2", "--gap", "0.01"},
+                 "bridgegen: error: --suction = -2 " + kImposedSuctionRange},
+        BadInput{
+            "solve_just_below_zero",
+            {"solve", "--ratio", "1", "--theta", "10", "--suction", "-1e-300", "--gap", "0.01"},
+            "--suction = -1e-300 " + kImposedSuctionRange},
+        BadInput{"solve_batch_row",
+                 {"solve", "--input", "negative_suction.csv"},
+                 "--input: negative_suction.csv:3: suction = -5 " + kImposedSuctionRange},
+        BadInput{"family",
+                 {"family", "--ratio", "1", "--theta", "10", "--suction", "-10", "--samples", "3"},
+                 "bridgegen: error: --suction = -10 " + kImposedSuctionRange},
+        BadInput{"family_below_references_range",
+                 {"family", "--ratio", "1", "--theta", "10", "--suction", "-11"},
+                 "--suction = -11 is outside the allowed range [-10, 1e5]"},
+        BadInput{"references_below_its_range",
+                 {"references", "--suction", "-10.5"},
+                 "--suction = -10.5 is outside the allowed range [-10, 1e5]"}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+// Zero is the catenoid family, in range; references keeps its negative suctions.
+TEST(CliSuction, ZeroSolvesAndReferencesTakesNegativeSuction) {
+  const Outcome zero =
+      run({"solve", "--ratio", "1", "--theta", "10", "--suction", "0", "--gap", "0.01"});
+  EXPECT_EQ(zero.exit_code, 0) << zero.err;
+  EXPECT_NE(zero.out.find("\"status\": \"ok\""), std::string::npos) << zero.out;
+  const Outcome references =
+      run({"references", "--ratio", "1", "--theta", "0", "--suction", "-0.5", "--points", "3"});
+  EXPECT_EQ(references.exit_code, 0) << references.err;
+  EXPECT_EQ(std::count(references.out.begin(), references.out.end(), '\n'), 4) << references.out;
+}
+
+// --- output paths are checked before any work: an empty path, a directory, a missing or
+// unwritable directory part are bad usage (exit 2), not a failure at the end of the run ---
+
+INSTANTIATE_TEST_SUITE_P(
+    OutputPaths, CliBadInput,
+    testing::Values(
+        BadInput{"table_directory", table_to("out_dir"),
+                 "bridgegen: error: --output: 'out_dir' is a directory, not a file"},
+        BadInput{"table_missing_directory", table_to("no_such_dir/t.h5"),
+                 "bridgegen: error: --output: cannot write 'no_such_dir/t.h5': directory "
+                 "'no_such_dir': No such file or directory"},
+        BadInput{"table_directory_part_is_a_file", table_to("pts.csv/t.h5"),
+                 "--output: cannot write 'pts.csv/t.h5': 'pts.csv' is not a directory"},
+        BadInput{"table_empty", table_to(""), "--output: an empty path is not a file name"},
+        BadInput{"solve_directory", solve_point({"--output", "out_dir"}),
+                 "--output: 'out_dir' is a directory, not a file"},
+        BadInput{"solve_empty", solve_point({"--output", ""}),
+                 "bridgegen: error: --output: an empty path is not a file name"},
+        BadInput{"solve_batch_missing_directory",
+                 {"solve", "--input", "pts.csv", "--output", "no_such_dir/out.csv"},
+                 "--output: cannot write 'no_such_dir/out.csv'"},
+        BadInput{"family_empty", family({"--output", ""}),
+                 "--output: an empty path is not a file name"},
+        BadInput{"query_directory",
+                 {"query", "--table", "none.h5", "--input", "pts.csv", "--output", "out_dir"},
+                 "--output: 'out_dir' is a directory, not a file"},
+        BadInput{"references_missing_directory",
+                 {"references", "--output", "no_such_dir/refs.csv"},
+                 "--output: cannot write 'no_such_dir/refs.csv'"},
+        BadInput{"table_bench_csv_directory",
+                 {"table-bench", "--csv", "out_dir"},
+                 "--csv: 'out_dir' is a directory, not a file"},
+        BadInput{"export_yade_into_a_file",
+                 {"export-yade", "--theta", "10", "--output", "pts.csv"},
+                 "--output: cannot write into 'pts.csv': 'pts.csv' is not a directory"},
+        BadInput{"export_yade_below_a_file",
+                 {"export-yade", "--theta", "10", "--output", "pts.csv/yade"},
+                 "--output: cannot write into 'pts.csv/yade': 'pts.csv' is not a directory"},
+        BadInput{"export_yade_empty",
+                 {"export-yade", "--theta", "10", "--output", ""},
+                 "--output: an empty path is not a directory name"}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+// A refused table path leaves nothing behind (no lock file beside it).
+TEST(CliOutput, RefusedTablePathLeavesNoLockFile) {
+  fs::remove(scratch() / "out_dir.lock");
+  const Outcome r = run(table_to("out_dir"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_FALSE(fs::exists(scratch() / "out_dir.lock"));
 }
 
 // --- CLI11's own parse errors carry bridgegen's prefix, as every other error does ---
@@ -315,11 +402,31 @@ INSTANTIATE_TEST_SUITE_P(
                  "bridgegen: error: --ratio: 'x' is not a decimal number\n"},
         BadInput{"bad_integer", small_table({"--threads", "1.5"}),
                  "bridgegen: error: --threads: '1.5' is not a decimal integer\n"},
+        // An integer beyond int names the option's range, not only "Could not convert".
+        BadInput{"integer_overflow_names_the_range",
+                 small_table({"--ratio-nodes", "99999999999999999999"}),
+                 "bridgegen: error: --ratio-nodes: '99999999999999999999' is outside the allowed "
+                 "range [4, 4096]\n"},
+        BadInput{"integer_beyond_int_names_the_range", family({"--samples", "-2147483649"}),
+                 "--samples: '-2147483649' is outside the allowed range [2, 1e6]\n"},
+        BadInput{"integer_overflow_of_threads", solve_point({"--threads", "+0099999999999"}),
+                 "--threads: '+0099999999999' is outside the allowed range [0, 1024]\n"},
         BadInput{"not_a_choice", solve_point({"--format", "xml"}),
                  "bridgegen: error: --format: xml not in {json,csv}\n"},
         BadInput{"option_twice", solve_point({"--ratio", "3"}),
                  "bridgegen: error: --ratio: At Most 1 required but received 2\n"},
-        BadInput{"no_subcommand", {}, "bridgegen: error: A subcommand is required\n"},
+        BadInput{"no_subcommand",
+                 {},
+                 "bridgegen: error: a subcommand is required (one of: solve, family, table, "
+                 "query, info, references, bench, table-bench, export-yade)\n"},
+        // A mistyped subcommand is named, with the valid ones.
+        BadInput{"unknown_subcommand",
+                 {"slove", "--ratio", "1"},
+                 "bridgegen: error: unknown subcommand 'slove' (one of: solve, family, table, "
+                 "query, info, references, bench, table-bench, export-yade)\n"},
+        BadInput{"unknown_subcommand_after_a_flag",
+                 {"--help-me", "slove"},
+                 "bridgegen: error: unknown subcommand 'slove' (one of: solve,"},
         BadInput{"missing_positional", {"info"}, "bridgegen: error: table is required\n"}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
@@ -352,7 +459,8 @@ TEST(CliHelp, BridgeParametersHaveOneHelpText) {
        {"solve", "family", "query", "references"}},
       {"contact angle [degrees], [0, 80]",
        {"solve", "family", "query", "references", "table", "table-bench"}},
-      {"suction s = u_c R1/gamma, [-10, 1e5]", {"solve", "family", "query", "references"}},
+      {"suction s = u_c R1/gamma, [0, 1e5]", {"solve", "family", "query"}},
+      {"suction s = u_c R1/gamma, [-10, 1e5]; a comma-separated list", {"references"}},
       {"gap d = D/R1, >= -0.1 (negative: overlap)", {"solve", "query"}},
   };
   for (const auto& [text, commands] : texts) {
@@ -456,6 +564,20 @@ TEST_F(CliQuery, BatchRowsCarryTheStatusNames) {
   for (const char* status : {",ok,", ",no_bridge,", ",out_of_range,", ",gap_below_range,"}) {
     EXPECT_NE(r.out.find(status), std::string::npos) << status << "\n" << r.out;
   }
+}
+
+// A batch row whose angle the table lacks names the file and line, as the other batch errors
+// do, before any row is written (also on standard output).
+TEST_F(CliQuery, BatchRowWithAMissingAngleNamesItsLine) {
+  std::ofstream(scratch() / "query_angles.csv")
+      << "ratio,theta,suction,gap\n1.5,10,5,0.01\n1.5,20,5,0.01\n";
+  const Outcome r = run({"query", "--table", "query.h5", "--input", "query_angles.csv"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("bridgegen: error: --input: query_angles.csv:3: column 'theta' = 20: the "
+                       "table has no contact angle within 1e-9 rad of it (available: 10 degrees)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.out, "");
 }
 
 // --- table: whatever it accepts to write, it reads back ---
