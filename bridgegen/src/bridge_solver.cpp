@@ -48,12 +48,12 @@ void BridgeParams::validate() const {
 }
 
 void BridgeParams::validate_imposed_suction() const {
-  validate();
-  if (!(suction >= kImposedSuctionMin)) {
+  if (!(suction >= kImposedSuctionMin && suction <= kSuctionMax)) {
     throw std::invalid_argument(range_error(
         "suction", suction,
         "[0, 1e5] (u_c R1/gamma; negative suction only in references and fixed-volume rupture)"));
   }
+  validate();
 }
 
 void SolverOptions::validate() const {

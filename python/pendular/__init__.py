@@ -140,7 +140,7 @@ class Table:
     def query(self, ratio, theta, suction, gap, fields=None, *, threads=0):
         """Interpolated quantities and "status" ("ok", "no_bridge", "out_of_range",
         "gap_below_range", "failed_node"). A NaN or a value outside the solver's ranges
-        (ratio [1, 1000], theta [0, 80], suction [-10, 1e5], gap [-0.1, inf)) is a ValueError
+        (ratio [1, 1000], theta [0, 80], suction [0, 1e5], gap [-0.1, inf)) is a ValueError
         naming the parameter and element, as `bridgegen query` refuses it.
 
         `fields`: None (every quantity) or a non-empty list of names from FIELDS; the result

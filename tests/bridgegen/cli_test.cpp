@@ -317,7 +317,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "bridgegen: error: --suction = -10 " + kImposedSuctionRange},
         BadInput{"family_below_references_range",
                  {"family", "--ratio", "1", "--theta", "10", "--suction", "-11"},
-                 "--suction = -11 is outside the allowed range [-10, 1e5]"},
+                 "--suction = -11 " + kImposedSuctionRange},
         BadInput{"references_below_its_range",
                  {"references", "--suction", "-10.5"},
                  "--suction = -10.5 is outside the allowed range [-10, 1e5]"}),
