@@ -19,14 +19,11 @@ namespace bridge {
 namespace {
 
 using std::numbers::pi;
-constexpr double kThetaMax = 80.0 * pi / 180.0;
-constexpr double kSuctionMax = 1e5;
-// Negative suction (convex, barrel-shaped bridges) is allowed down to here: the fixed-volume
-// rupture search and the references scan it. The imposed-suction model (solve_batch, family,
-// the tables) starts at 0.
-constexpr double kSuctionMin = -10.0;
-constexpr double kImposedSuctionMin = 0.0;
-constexpr double kRatioMax = 1000.0;
+constexpr double kThetaMax = BridgeParams::kThetaMax;
+constexpr double kSuctionMax = BridgeParams::kSuctionMax;
+constexpr double kSuctionMin = BridgeParams::kSuctionMin;
+constexpr double kImposedSuctionMin = BridgeParams::kImposedSuctionMin;
+constexpr double kRatioMax = BridgeParams::kRatioMax;
 
 std::string range_error(const char* name, double value, const char* range) {
   return fmt::format("{} = {} is outside the allowed range {}", name, value, range);

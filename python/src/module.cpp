@@ -11,6 +11,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <memory>
@@ -83,9 +84,14 @@ Inputs inputs(std::initializer_list<std::pair<const char*, Array>> named) {
 /// suction outside the solver's range, gap below -0.1 or not finite (BatchPoint::validate).
 /// Inputs are ratio, theta [deg], suction, gap. A valid point the table does not cover is a
 /// lookup status, not an error.
-void validate_points(const Inputs& in) {
-  for (std::size_t k = 0; k < in.n; ++k) {
-    const bridge::BatchPoint point{{in[0][k], in[1][k] * kDegree, in[2][k]}, in[3][k]};
+bridge::BatchPoint point_at(const Inputs& in, std::size_t k) {
+  return {{in[0][k], in[1][k] * kDegree, in[2][k]}, in[3][k]};
+}
+void validate_points(const Inputs& in, std::size_t from = 0) {
+  for (std::size_t k = from; k < in.n; ++k) {
+    const bridge::BatchPoint point = point_at(in, k);
+    if (point.in_range()) [[likely]]
+      continue;
     try {
       point.validate();
     } catch (const std::invalid_argument& e) {
@@ -384,22 +390,39 @@ class Table {
                             const Array& gap, int threads) {
     const Inputs in =
         inputs({{"ratio", ratio}, {"theta", theta_deg}, {"suction", suction}, {"gap", gap}});
-    validate_points(in);
-    const std::vector<std::size_t> table = table_of(in[1], in.n);
+    std::vector<std::size_t> table;
+    try {
+      table = table_of(in[1], in.n);
+    } catch (const std::invalid_argument&) {
+      validate_points(in);  // a refused point is named first, as query names it
+      throw;
+    }
     py::array_t<double> out = new_array(in.n);
     double* f = out.mutable_data();
     const int nthreads = thread_count(threads);
+    constexpr long kChunk = 4096;
+    const long n = static_cast<long>(in.n);
+    const long chunks = (n + kChunk - 1) / kChunk;
+    // The points are checked chunk by chunk while they are in cache (a separate pass over the
+    // four arrays costs a third of the lookups' time); a lookup of a refused point is harmless
+    // (its status says so) and its result is dropped with the error below.
+    std::vector<char> refused(static_cast<std::size_t>(chunks), 0);
+    const double *in_ratio = in[0], *in_theta = in[1], *in_suction = in[2], *in_gap = in[3];
     {
       py::gil_scoped_release release;
-      constexpr long kChunk = 4096;
-      const long n = static_cast<long>(in.n);
-      const long chunks = (n + kChunk - 1) / kChunk;
 #pragma omp parallel num_threads(nthreads)
       {
         std::vector<tables::LookupStatus> st(kChunk);
 #pragma omp for schedule(static)
         for (long c = 0; c < chunks; ++c) {
           const long b = c * kChunk, e = std::min(n, b + kChunk);
+          bool all_in_range = true;
+          for (long k = b; k < e; ++k)
+            all_in_range &=
+                bridge::BatchPoint{{in_ratio[k], in_theta[k] * kDegree, in_suction[k]}, in_gap[k]}
+                    .in_range();
+          if (!all_in_range) [[unlikely]]
+            refused[static_cast<std::size_t>(c)] = 1;
           // Runs of one contact angle go through one batched call.
           for (long s = b; s < e;) {
             long t = s + 1;
@@ -417,6 +440,9 @@ class Table {
         }
       }
     }
+    const auto first = std::find(refused.begin(), refused.end(), 1);
+    if (first != refused.end())
+      validate_points(in, static_cast<std::size_t>(first - refused.begin()) * kChunk);
     return out;
   }
 

@@ -159,8 +159,11 @@ def batched_force(t, *args):
     ((1.5, 30.0, 25.0, -0.5), r"gap = -0.5 is outside the allowed range \[-0.1, inf\)"),
     (([1.5, 1.2, math.nan], 30.0, 25.0, 0.01), r"ratio\[2\] = nan is outside the allowed range"),
     ((1.5, 30.0, 25.0, [0.01, -0.2]), r"gap\[1\] = -0.2 is outside the allowed range"),
+    ((1.5, 30.0, 25.0, [0.01] * 9000 + [math.nan] + [0.01] * 999),
+     r"gap\[9000\] = nan is outside the allowed range"),
 ], ids=["ratio_nan", "ratio_below_1", "theta_nan", "suction_nan", "suction_above_1e5", "gap_nan",
-        "gap_inf", "gap_below_minus_0.1", "array_names_the_index", "gap_array_names_the_index"])
+        "gap_inf", "gap_below_minus_0.1", "array_names_the_index", "gap_array_names_the_index",
+        "a_later_chunk_names_the_index"])
 def test_lookups_refuse_what_bridgegen_query_refuses(small_table, lookup, point, message):
     with pytest.raises(ValueError, match=message):
         lookup(pendular.Table(small_table), *point)

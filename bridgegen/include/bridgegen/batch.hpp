@@ -4,6 +4,7 @@
 // rupture search, so sweeps over the gap cost one fold search per family.
 
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "bridgegen/bridge_solver.hpp"
@@ -18,6 +19,10 @@ struct BatchPoint {
   /// Throws std::invalid_argument naming the parameter and its allowed range (suction
   /// [0, 1e5]: BridgeParams::validate_imposed_suction).
   void validate() const;
+  /// True exactly when validate() accepts the point (no exception).
+  bool in_range() const noexcept {
+    return params.in_imposed_range() & (gap >= -0.1) & (gap <= std::numeric_limits<double>::max());
+  }
 };
 
 /// Called from one thread at a time with the number of rows done so far.

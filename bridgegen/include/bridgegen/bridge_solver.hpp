@@ -5,6 +5,7 @@
 // dimensionless: lengths /R1 (R1 the smaller radius), pressure /(γ/R1).
 
 #include <memory>
+#include <numbers>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -25,6 +26,22 @@ struct BridgeParams {
   /// validate() with the imposed-suction range s in [0, 1e5] of solve_batch and family (the
   /// model of the tables and the DEM; at r = 1 no fold is found below s ≈ −1 to −1.5).
   void validate_imposed_suction() const;
+  /// True exactly when validate_imposed_suction() accepts the parameters: a check of many
+  /// points without exceptions, which then calls it to name the first one refused.
+  bool in_imposed_range() const noexcept {
+    // & rather than &&: no branch, so that a loop over many points vectorises.
+    return (ratio >= 1.0) & (ratio <= kRatioMax) & (theta >= 0.0) & (theta <= kThetaMax + 1e-12) &
+           (suction >= kImposedSuctionMin) & (suction <= kSuctionMax);
+  }
+
+  static constexpr double kRatioMax = 1000.0;
+  static constexpr double kThetaMax = 80.0 * std::numbers::pi / 180.0;  ///< rad
+  /// Negative suction (convex, barrel-shaped bridges) is allowed down to here: the
+  /// fixed-volume rupture search and the references scan it.
+  static constexpr double kSuctionMin = -10.0;
+  /// The imposed-suction model (solve_batch, family, the tables) starts at 0.
+  static constexpr double kImposedSuctionMin = 0.0;
+  static constexpr double kSuctionMax = 1e5;
 };
 
 /// Integrator of the profile ODE.
