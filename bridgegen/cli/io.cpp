@@ -149,7 +149,7 @@ void require_decimal_numbers(CLI::App& app) {
               const std::string given = text;
               text = first == std::string::npos ? "0" : (negative ? "-" : "") + text.substr(first);
               if (!range.empty() && beyond_int(text)) {
-                return "'" + given + "' is outside the allowed range " + range;
+                return fmt::format("'{}' is outside the allowed range {}", given, range);
               }
             }
             return std::string();

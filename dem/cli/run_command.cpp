@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <signal.h>
 
+#include <atomic>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -23,10 +24,12 @@ namespace {
 
 // The signal (SIGINT, SIGTERM) that asks the run to stop, or 0. Set by the handler, read by the
 // Runner after each step (RunOptions::stop_request).
-volatile std::sig_atomic_t stop_signal = 0;
+// A lock-free atomic: the signal may land on any of the run's threads.
+std::atomic<int> stop_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
 
 extern "C" void request_stop(int signal_number) {
-  stop_signal = signal_number;
+  stop_signal.store(signal_number, std::memory_order_relaxed);
 }
 
 /// SIGINT and SIGTERM stop the run after the step in progress, with a checkpoint; a second one

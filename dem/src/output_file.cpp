@@ -148,6 +148,7 @@ void OutputFile::check() const {
 }
 
 void OutputFile::write_record(std::string_view record) {
+  check();
   if (!buffer_->append_record(record.data(), record.size()))
     throw FileError(path_, "write", buffer_->error());
 }

@@ -673,7 +673,7 @@ bool Runner::run() {
       const std::int64_t step = sim_.step_count();
       // A stop request is taken after a step (not a save), as --stop-after is.
       const int requested = opt_.stop_request && s.type != StageType::kSave && !finished()
-                                ? static_cast<int>(*opt_.stop_request)
+                                ? opt_.stop_request->load(std::memory_order_relaxed)
                                 : 0;
       const bool stop =
           (opt_.stop_after_steps >= 0 && step - start_step_ >= opt_.stop_after_steps) ||

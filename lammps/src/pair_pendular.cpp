@@ -108,10 +108,10 @@ void PairPendular::parse_error(const std::string& message) {
 
 // Two spheres at one position have no contact normal: an input error, not a NaN force.
 void PairPendular::coincident_spheres(int i, int j) {
-  error->one(FLERR,
-             fmt::format("pair_style pendular: atoms {} and {} are at the same position "
-                         "({}, {}, {}) m",
-                         atom->tag[i], atom->tag[j], atom->x[i][0], atom->x[i][1], atom->x[i][2]));
+  error->one(FLERR, fmt::format("pair_style pendular: atoms {} and {} are at the same position "
+                                "({}, {}, {}) m at step {}",
+                                atom->tag[i], atom->tag[j], atom->x[i][0], atom->x[i][1],
+                                atom->x[i][2], update->ntimestep));
 }
 
 /* ----------------------------------------------------------------------

@@ -70,8 +70,8 @@ class PairPendular : public Pair {
  protected:
   void allocate();
   void parse_error(const std::string& message);
-  void coincident_spheres(int i, int j);  // error: i and j at one position
-  dem::ContactLaw contact_law() const;    // the contact law of the style's arguments
+  [[noreturn]] void coincident_spheres(int i, int j);  // error: i and j at one position
+  dem::ContactLaw contact_law() const;                 // the contact law of the style's arguments
   void update_suction();
   void read_history_file();
   void import_history();

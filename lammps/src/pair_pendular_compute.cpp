@@ -434,16 +434,15 @@ void PairPendular::wet_pairs_lanes(bool store, double dt, const dem::ContactLaw&
       const double rsum = ri + rj;
       const double dist2 = dem::norm2(x[j] - xi);
       // The history four pairs ahead (its state, keys and cell: the first 152 of its 264 bytes,
-      // within 3 cache lines), requested now: the loop otherwise waits on each pair's first read
-      // of it (the wet loop takes 1.2 times less time on a 20k packing at rest). Past the last
-      // pair it is the next sphere's, in the same page, or no valid address: a prefetch never
-      // faults (the address is computed as an integer, not as a pointer past the array).
-      const auto* ahead = reinterpret_cast<const char*>(
+      // in 3 or 4 cache lines), requested now: on a packing larger than the caches the loop
+      // otherwise waits on each pair's first read of it (docs/lammps.md, Performance). Past the
+      // last pair it is the next sphere's, in the same page, or no valid address: a prefetch
+      // never faults (the addresses are integers, not pointers past the array).
+      const std::uintptr_t ahead =
           reinterpret_cast<std::uintptr_t>(allhistory) +
-          sizeof(double) * kWetHistorySize * static_cast<std::size_t>(jj + 4));
-      __builtin_prefetch(ahead, 1);
-      __builtin_prefetch(ahead + 64, 1);
-      __builtin_prefetch(ahead + 128, 1);
+          sizeof(double) * kWetHistorySize * static_cast<std::size_t>(jj + 4);
+      for (const std::uintptr_t offset : {0, 64, 128, 151})
+        __builtin_prefetch(reinterpret_cast<const void*>(ahead + offset), 1);
       // Apart with no state (touch flag 0: the flags are 0): nothing acts, nothing is read.
       if (!touch[jj] && dist2 > rsum * rsum) continue;
       double* h = &allhistory[kWetHistorySize * jj];

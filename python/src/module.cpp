@@ -221,7 +221,7 @@ py::array_t<double> rupture_gap(const Array& ratio, const Array& theta_deg, cons
 py::dict family(double ratio, double theta_deg, double suction, int samples,
                 const std::string& integrator, double rel_tol, double abs_tol) {
   const bridge::BridgeParams params{ratio, theta_deg * kDegree, suction};
-  params.validate();
+  params.validate_imposed_suction();
   if (samples < 2 || samples > 1000000)
     throw std::invalid_argument(
         fmt::format("samples = {} is out of range; allowed [2, 1e6]", samples));
@@ -404,7 +404,7 @@ class Table {
     const long n = static_cast<long>(in.n);
     const long chunks = (n + kChunk - 1) / kChunk;
     // The points are checked chunk by chunk while they are in cache (a separate pass over the
-    // four arrays costs a third of the lookups' time); a lookup of a refused point is harmless
+    // four arrays is a separate trip to memory); a lookup of a refused point is harmless
     // (its status says so) and its result is dropped with the error below.
     std::vector<char> refused(static_cast<std::size_t>(chunks), 0);
     const double *in_ratio = in[0], *in_theta = in[1], *in_suction = in[2], *in_gap = in[3];

@@ -141,9 +141,10 @@ void silence_error_stack() {
 }  // namespace
 
 void quiet_shutdown_after_failure() {
-  // HDF5 registers its shutdown with atexit when the library starts, before any read: handlers
-  // run in reverse order, so this one runs first.
-  static const bool registered = std::atexit(silence_error_stack) == 0;
+  // HDF5 registers its shutdown with atexit when the library starts: started here first (a
+  // refusal may come before any HDF5 call), its handler is registered before this one, and
+  // handlers run in reverse order, so this one runs first.
+  static const bool registered = H5open() >= 0 && std::atexit(silence_error_stack) == 0;
   static_cast<void>(registered);
 }
 

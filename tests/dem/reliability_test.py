@@ -360,6 +360,7 @@ def interrupt(dem, steps):
     if r.returncode not in (0, 3):
         fail(f"uninterrupted run failed ({r.returncode}): {r.stderr}")
     rows = whole_rows(os.path.join(reference, "series.csv"), "uninterrupted run")
+    reference_bytes = os.path.getsize(os.path.join(reference, "series.csv"))
     seed = int(os.environ.get("RELIABILITY_SEED", random.SystemRandom().randrange(1 << 30)))
     rng = random.Random(seed)
     print(f"uninterrupted run: {duration:.2f} s, {rows} rows; seed {seed} (RELIABILITY_SEED)",
@@ -372,12 +373,12 @@ def interrupt(dem, steps):
                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
                              preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
         series = os.path.join(out, "series.csv")
-        # The kill is due once rows are being written, at a random moment of the run.
-        deadline = time.monotonic() + duration
-        while time.monotonic() < deadline and p.poll() is None and not (
-                os.path.exists(series) and os.path.getsize(series) > 0):
+        # The signal is due at a random point of the run, once its series holds that share of
+        # the uninterrupted run's (a point of the run, not of the clock: a loaded machine only
+        # delays it).
+        due = rng.uniform(0.05, 0.6) * reference_bytes
+        while p.poll() is None and not (os.path.exists(series) and os.path.getsize(series) >= due):
             time.sleep(0.001)
-        time.sleep(rng.uniform(0.05, 0.6) * duration)
         if p.poll() is not None:
             fail(f"{sig.name}: the run ended before the signal: the test proves nothing")
         if sig == signal.SIGKILL:

@@ -65,6 +65,8 @@ set(bad_cases
   "huge_stiffness_ratio|stiffness_ratio = '1e305' is not a number in||pendular ${table} ${wet} kn_per_diameter 1e7 stiffness_ratio 1e305 friction 0.5"
   "huge_kn_per_diameter|kn_per_diameter = '1e300' is not a number in||pendular ${table} ${wet} kn_per_diameter 1e300 stiffness_ratio 0.5 friction 0.5"
   "repeated_keyword|keyword 'theta' is given twice||pendular ${table} ${wet} ${law} theta 30"
+  "surface_tension_above_10|surface_tension = '11' is not a number in||pendular ${table} theta 10 suction 1e4 surface_tension 11 ${law}"
+  "kn_per_diameter_below_1|kn_per_diameter = '0.5' is not a number in||pendular ${table} ${wet} kn_per_diameter 0.5 stiffness_ratio 0.5 friction 0.5"
 )
 add_test(NAME lammps.make_corrupt_table
   COMMAND sh -c "head -c 3000 ${table} > ${corrupt}")
@@ -114,9 +116,22 @@ add_test(NAME lammps.bad_input.coincident_spheres_wet
   COMMAND env X2=0 bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:lmp_pendular>
     coincident_wet "atoms 1 and 2 are at the same position" "" "pendular ${table} ${wet} ${law}"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# The same met on an ordinary step, the first of a run without setup (the lane loops; the last
+# step of a run, an output step, takes the scalar loops).
+add_test(NAME lammps.bad_input.coincident_spheres_dry_lanes
+  COMMAND env X2_AFTER=0 bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh
+    $<TARGET_FILE:lmp_pendular> coincident_dry_lanes "at the same position (0, 0, 0) m at step 2" ""
+    "pendular none ${law}"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME lammps.bad_input.coincident_spheres_wet_lanes
+  COMMAND env X2_AFTER=0 bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh
+    $<TARGET_FILE:lmp_pendular> coincident_wet_lanes "at the same position (0, 0, 0) m at step 2" ""
+    "pendular ${table} ${wet} ${law}"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(lammps.bad_input.radius_ratio_outside_table lammps.bad_input.not_atom_style_sphere
   lammps.bad_input.not_units_si lammps.bad_input.coincident_spheres_dry
-  lammps.bad_input.coincident_spheres_wet PROPERTIES FIXTURES_REQUIRED lammps_table
+  lammps.bad_input.coincident_spheres_wet lammps.bad_input.coincident_spheres_dry_lanes
+  lammps.bad_input.coincident_spheres_wet_lanes PROPERTIES FIXTURES_REQUIRED lammps_table
   ENVIRONMENT "${lammps_env}")
 
 # Domain decomposition: 1, 2 and 4 ranks over 1,000 steps of a wet periodic packing.

@@ -2,7 +2,9 @@
 # One bad-input case of pair style pendular: runs lmp_pendular (under $LAUNCH, e.g. mpirun -np 2)
 # on two spheres with the given pair_style arguments and requires a LAMMPS error (exit 1, not a
 # signal) whose message contains EXPECTED. EXPECTED "OK" requires a clean run instead. The
-# environment may set UNITS, D2 (the second sphere's diameter, m) and X2 (its x, m).
+# environment may set UNITS, D2 (the second sphere's diameter, m) and X2 (its x, m); X2_AFTER
+# moves the second sphere there after the run, then runs 2 steps without a setup (the first of
+# them an ordinary step: the lane loops).
 # usage: bad_input.sh LMP_PENDULAR NAME EXPECTED "PRE-COMMANDS" "PAIR_STYLE ARGS" [ATOM_STYLE]
 set -u
 lmp=$1 name=$2 expected=$3 pre=$4 style=$5 atom_style=${6:-sphere}
@@ -25,6 +27,7 @@ pair_style $style
 pair_coeff * *
 timestep 1e-7
 run 1
+$( [ -n "${X2_AFTER:-}" ] && printf 'set atom 2 x %s\nrun 2 pre no post no\n' "$X2_AFTER" )
 IN
 ${LAUNCH:-} "$lmp" -in "$input" -log none > "$log" 2>&1
 rc=$?

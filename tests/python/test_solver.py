@@ -142,8 +142,8 @@ def test_family_refuses_a_sample_count_that_is_not_an_integer_in_range(samples, 
         pendular.family(1.0, 10.0, 25.0, samples=samples)
 
 
-# Inputs that are not real numbers are refused naming the parameter, never converted: "1.5"
-# was parsed, True was 1, None was NaN.
+# Inputs that are not real numbers are refused naming the parameter, never converted (not "1.5"
+# parsed, True as 1, None as NaN).
 @pytest.mark.parametrize("kwargs, error, message", [
     (dict(ratio="1.5"), TypeError, r"ratio must be a real number or an array of them, not str"),
     (dict(theta=None), TypeError, r"theta must be a real number or an array of them, not NoneType"),
@@ -176,3 +176,10 @@ def test_family_takes_one_point_of_real_numbers(kwargs, message):
     args.update(kwargs)
     with pytest.raises(TypeError, match=message):
         pendular.family(**args, samples=10)
+
+
+# family solves at an imposed suction: s in [0, 1e5], as `bridgegen family` refuses.
+@pytest.mark.parametrize("suction", [-5.0, math.nan, 2e5], ids=["negative", "nan", "above_1e5"])
+def test_family_refuses_a_suction_outside_the_imposed_range(suction):
+    with pytest.raises(ValueError, match=r"suction = .* is outside the allowed range \[0, 1e5\]"):
+        pendular.family(1.0, 10.0, suction, samples=10)

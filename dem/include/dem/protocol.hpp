@@ -2,7 +2,7 @@
 // Runs a scene: sample set-up, the protocol stages, outputs, checkpoints and restarts.
 
 #include <array>
-#include <csignal>
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -31,7 +31,7 @@ struct RunOptions {
   bool keep_rows = false;              ///< keep every series row in memory (Runner::rows)
   /// Set (e.g. by a signal handler) to a nonzero signal number: run() stops after the step in
   /// progress, writing a checkpoint as --stop-after does (Runner::stopped_by_signal).
-  const volatile std::sig_atomic_t* stop_request = nullptr;
+  const std::atomic<int>* stop_request = nullptr;
 };
 
 /// Protocol position and bookkeeping; saved in checkpoints so a restart is bit-identical.
