@@ -85,6 +85,8 @@ def output_file(name, path):
         raise ValueError(f"{name} = '{path}' is a directory; name the file, e.g. "
                          f"'{os.path.join(path, 'bridge_table.h5')}'")
     parent = os.path.dirname(path) or "."
+    if os.path.exists(parent) and not os.path.isdir(parent):
+        raise ValueError(f"{name} = '{path}': '{parent}' is not a directory")
     if not os.path.isdir(parent):
         raise ValueError(f"{name} = '{path}': its directory '{parent}' does not exist")
     if not os.access(parent, os.W_OK | os.X_OK):

@@ -193,7 +193,7 @@ def small_generation(path):
     (lambda d: d, r"path = '.*' is a directory; name the file, e.g. '.*/bridge_table.h5'"),
     (lambda d: d / "missing" / "t.h5",
      r"path = '.*t.h5': its directory '.*missing' does not exist"),
-    (lambda d: d / "plain_file" / "t.h5", r"its directory '.*plain_file' does not exist"),
+    (lambda d: d / "plain_file" / "t.h5", r"'.*plain_file' is not a directory"),
 ], ids=["a_directory", "a_missing_directory", "a_file_as_directory"])
 def test_generate_table_checks_its_output_before_solving(tmp_path, capfd, target, message):
     (tmp_path / "plain_file").write_text("")
