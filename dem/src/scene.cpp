@@ -13,6 +13,8 @@
 #include <system_error>
 #include <vector>
 
+#include "dem/capillary.hpp"
+
 namespace dem {
 
 namespace {
@@ -297,7 +299,8 @@ void parse_capillary(const toml::table* t, CapillarySpec& c) {
   } else {
     c.suction.push_back({0.0, suction_value(*su, su_name)});
   }
-  c.surface_tension = r.number("surface_tension", c.surface_tension, {0.0, 10.0, true});
+  c.surface_tension =
+      r.number("surface_tension", c.surface_tension, {0.0, Capillarity::kMaxSurfaceTension, true});
   c.contact_angle = r.number("contact_angle", c.contact_angle, {0.0, 80.0});
   c.table = r.path("table", "use the output directory's bridge_table.h5");
   c.exact_outputs = r.boolean("exact_outputs", false);

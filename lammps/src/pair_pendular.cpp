@@ -159,8 +159,10 @@ void PairPendular::settings(int narg, char** arg) {
       }
       have_suction = true;
     } else if (key == "surface_tension") {
-      surface_tension_ = number(0.0, "in (0, 10] (N/m)", 10.0);
-      if (!(surface_tension_ > 0.0)) parse_error("surface_tension must be in (0, 10] (N/m)");
+      const std::string range =
+          fmt::format("in (0, {:g}] (N/m)", dem::Capillarity::kMaxSurfaceTension);
+      surface_tension_ = number(0.0, range.c_str(), dem::Capillarity::kMaxSurfaceTension);
+      if (!(surface_tension_ > 0.0)) parse_error("surface_tension must be " + range);
       have_gamma = true;
     } else if (key == "kn_per_diameter") {
       kn_per_diameter_ =

@@ -2,11 +2,14 @@
 // generated without margin, tables that do not cover the scene, are directories or give no
 // force, and that a dry scene opens no table.
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -176,6 +179,20 @@ INSTANTIATE_TEST_SUITE_P(
                        "stress = \"contact\"",
                        "unknown key stage[0].stress"}),
     test::bad_scene_name);
+
+// capillary.surface_tension takes (0, Capillarity::kMaxSurfaceTension], the pair style's range.
+TEST(WetScene, SurfaceTensionIsAllowedUpToTheCapillarityLimit) {
+  constexpr double kMax = Capillarity::kMaxSurfaceTension;
+  const auto scene = [](double gamma) {
+    return fmt::format("[capillary]\nsuction = 1e3\nsurface_tension = {:.17g}", gamma) + kSave;
+  };
+  EXPECT_EQ(parse_scene(scene(kMax), "max").capillary.surface_tension, kMax);
+  const double above = std::nextafter(kMax, std::numeric_limits<double>::infinity());
+  EXPECT_THAT(
+      [&] { parse_scene(scene(above), "above"); },
+      ThrowsMessage<SceneError>(HasSubstr(fmt::format(
+          "capillary.surface_tension = {:g} is out of range; allowed (0, {:g}]", above, kMax))));
+}
 
 // capillary.table naming a directory says so, rather than that there is no such file.
 TEST(WetScene, ATableThatIsADirectoryIsReportedAsOne) {

@@ -38,6 +38,19 @@ endfunction()
 
 pendular_lammps_test(two_spheres_test bridgegen_core)
 
+# The arguments' ranges are dem's constants: lmp_pendular at each limit and just beyond it.
+add_executable(pair_arguments_test pair_arguments_test.cpp)
+target_include_directories(pair_arguments_test PRIVATE ${PROJECT_SOURCE_DIR}/dem/include)
+target_link_libraries(pair_arguments_test PRIVATE tables pendular_test_support fmt::fmt
+  GTest::gmock GTest::gtest_main pendular_options)
+target_compile_definitions(pair_arguments_test PRIVATE PENDULAR_LAMMPS_TEST_TABLE="${table}"
+  LMP_PENDULAR_EXE="$<TARGET_FILE:lmp_pendular>")
+add_dependencies(pair_arguments_test lmp_pendular)
+add_test(NAME lammps.pair_arguments_test COMMAND pair_arguments_test
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(lammps.pair_arguments_test PROPERTIES FIXTURES_REQUIRED lammps_table
+  ENVIRONMENT "${lammps_env}")
+
 # Bad input: each case a LAMMPS error naming the argument (exit 1, no crash), serially and on two
 # ranks. NAME | EXPECTED | PRE-COMMANDS | PAIR_STYLE ARGUMENTS (law: the contact keywords).
 set(law "kn_per_diameter 1e7 stiffness_ratio 0.5 friction 0.5")

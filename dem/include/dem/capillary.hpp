@@ -23,6 +23,10 @@ struct Capillarity {
   double surface_tension = 0.0;                       ///< γ_nw, N/m (> 0)
 
   bool on() const { return table != nullptr; }
+
+  // The largest γ every front end (scenes, the LAMMPS pair style) accepts, in (0, max]: water
+  // is 0.073 N/m, molten metals 1 to 2 N/m; above this a value is taken for a unit mistake.
+  static constexpr double kMaxSurfaceTension = 10.0;  ///< N/m
 };
 
 /// Bridge life-cycle events since the capillary model was switched on (or the last reset).
