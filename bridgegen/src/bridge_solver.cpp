@@ -19,11 +19,6 @@ namespace bridge {
 namespace {
 
 using std::numbers::pi;
-constexpr double kThetaMax = BridgeParams::kThetaMax;
-constexpr double kSuctionMax = BridgeParams::kSuctionMax;
-constexpr double kSuctionMin = BridgeParams::kSuctionMin;
-constexpr double kImposedSuctionMin = BridgeParams::kImposedSuctionMin;
-constexpr double kRatioMax = BridgeParams::kRatioMax;
 
 std::string range_error(const char* name, double value, const char* range) {
   return fmt::format("{} = {} is outside the allowed range {}", name, value, range);

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -392,6 +393,62 @@ INSTANTIATE_TEST_SUITE_P(
                     BadInput{"GapBelowMinusATenth", {1, 0, 1}, -0.5, "gap"},
                     BadInput{"GapNan", {1, 0, 1}, NAN, "gap"}),
     [](const testing::TestParamInfo<BadInput>& param_info) {
+      return std::string(param_info.param.name);
+    });
+
+// The ranges are BridgeParams' constants, the same for validate(), validate_imposed_suction()
+// and the branch-free in_imposed_range(): each limit is accepted, the next double beyond it
+// refused.
+struct RangeLimit {
+  const char* name;
+  BridgeParams params;
+  bool valid;    // validate() accepts it
+  bool imposed;  // validate_imposed_suction() and in_imposed_range() accept it
+};
+
+void PrintTo(const RangeLimit& c, std::ostream* os) {
+  *os << c.name;
+}
+
+class RangeLimitTest : public testing::TestWithParam<RangeLimit> {};
+
+TEST_P(RangeLimitTest, EveryCheckDrawsTheLimitAtTheConstant) {
+  const RangeLimit& c = GetParam();
+  if (c.valid) {
+    EXPECT_NO_THROW(c.params.validate());
+  } else {
+    EXPECT_THROW(c.params.validate(), std::invalid_argument);
+  }
+  EXPECT_EQ(c.params.in_imposed_range(), c.imposed);
+  if (c.imposed) {
+    EXPECT_NO_THROW(c.params.validate_imposed_suction());
+  } else {
+    EXPECT_THROW(c.params.validate_imposed_suction(), std::invalid_argument);
+  }
+}
+
+constexpr double kUp = std::numeric_limits<double>::infinity();
+using P = BridgeParams;
+INSTANTIATE_TEST_SUITE_P(
+    Limits, RangeLimitTest,
+    testing::Values(
+        RangeLimit{"RatioMax", {P::kRatioMax, 0.1, 1.0}, true, true},
+        RangeLimit{"AboveRatioMax", {std::nextafter(P::kRatioMax, kUp), 0.1, 1.0}, false, false},
+        RangeLimit{"ThetaMax", {1.0, P::kThetaMax, 1.0}, true, true},
+        // validate() allows 1e-12 rad of rounding above the maximum.
+        RangeLimit{"AboveThetaMax", {1.0, P::kThetaMax + 2e-12, 1.0}, false, false},
+        RangeLimit{"SuctionMax", {1.0, 0.1, P::kSuctionMax}, true, true},
+        RangeLimit{
+            "AboveSuctionMax", {1.0, 0.1, std::nextafter(P::kSuctionMax, kUp)}, false, false},
+        RangeLimit{"ImposedSuctionMin", {1.0, 0.1, P::kImposedSuctionMin}, true, true},
+        RangeLimit{"BelowImposedSuctionMin",
+                   {1.0, 0.1, std::nextafter(P::kImposedSuctionMin, -kUp)},
+                   true,
+                   false},
+        RangeLimit{"SuctionMin", {1.0, 0.1, P::kSuctionMin}, true, false},
+        RangeLimit{
+            "BelowSuctionMin", {1.0, 0.1, std::nextafter(P::kSuctionMin, -kUp)}, false, false}),
+    [](const testing::TestParamInfo<RangeLimit>& param_info) {
       return std::string(param_info.param.name);
     });
 
