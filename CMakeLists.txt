@@ -69,6 +69,7 @@ target_include_directories(pendular_version INTERFACE ${CMAKE_BINARY_DIR}/genera
 # Modules can be switched off to build one alone while developing it.
 option(PENDULAR_WITH_BRIDGEGEN "Build bridgegen/" ON)
 option(PENDULAR_WITH_DEM "Build dem/" ON)
+add_subdirectory(common)
 add_subdirectory(csv)
 # lammps/ needs LAMMPS (Debian's, or a user's build tree or install: PENDULAR_LAMMPS_ROOT), MPI
 # and LAMMPS's full header set (cmake/lammps.cmake); it is on when all three are found.

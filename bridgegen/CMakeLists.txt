@@ -24,13 +24,13 @@ target_link_libraries(bridgegen_core
 add_library(bridgegen_tables src/table_generator.cpp src/scene_slice.cpp)
 target_include_directories(bridgegen_tables PUBLIC include)
 target_link_libraries(bridgegen_tables PUBLIC bridgegen_core tables
-  PRIVATE pendular_options fmt::fmt OpenMP::OpenMP_CXX)
+  PRIVATE pendular_options pendular_limits fmt::fmt OpenMP::OpenMP_CXX)
 
 # Capillary files for Yade's capillary law, from the exact solver.
 add_library(bridgegen_yade src/yade_export.cpp)
 target_include_directories(bridgegen_yade PUBLIC include PRIVATE src)
 target_link_libraries(bridgegen_yade PUBLIC bridgegen_core
-  PRIVATE pendular_options fmt::fmt OpenMP::OpenMP_CXX)
+  PRIVATE pendular_options pendular_limits fmt::fmt OpenMP::OpenMP_CXX)
 
 # The command-line tool; main stays thin, subcommands live in cli/.
 add_executable(bridgegen
@@ -48,5 +48,5 @@ add_executable(bridgegen
 )
 target_include_directories(bridgegen PRIVATE cli)
 target_link_libraries(bridgegen PRIVATE bridgegen_core bridgegen_tables bridgegen_yade pendular_options
-  pendular_version CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json pendular_csv OpenMP::OpenMP_CXX)
+  pendular_limits pendular_version CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json pendular_csv OpenMP::OpenMP_CXX)
 

@@ -42,7 +42,7 @@ add_library(dem_app STATIC src/scene.cpp src/protocol.cpp src/output.cpp src/wet
   src/output_file.cpp src/output_lock.cpp src/memory_check.cpp src/export.cpp)
 target_include_directories(dem_app PUBLIC include)
 target_link_libraries(dem_app PUBLIC dem_engine PRIVATE tomlplusplus::tomlplusplus fmt::fmt
-  pendular_options OpenMP::OpenMP_CXX)
+  pendular_options pendular_limits OpenMP::OpenMP_CXX)
 if(TARGET bridgegen_tables)
   target_link_libraries(dem_app PRIVATE bridgegen_tables)
   target_compile_definitions(dem_app PRIVATE DEM_WITH_BRIDGEGEN=1)
@@ -52,4 +52,5 @@ endif()
 
 add_executable(dem cli/main.cpp cli/common.cpp cli/run_command.cpp cli/check_command.cpp
   cli/tables_command.cpp cli/export_command.cpp cli/coordination_command.cpp)
-target_link_libraries(dem PRIVATE dem_app CLI11::CLI11 fmt::fmt pendular_version pendular_options)
+target_link_libraries(dem PRIVATE dem_app CLI11::CLI11 fmt::fmt pendular_version pendular_options
+  pendular_limits)

@@ -5,7 +5,7 @@ pybind11_add_module(pendular_core MODULE NO_EXTRAS src/module.cpp src/dem_bindin
 set_target_properties(pendular_core PROPERTIES OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/pendular)
 target_link_libraries(pendular_core PRIVATE dem_app bridgegen_core bridgegen_tables tables fmt::fmt
-  OpenMP::OpenMP_CXX pendular_options)
+  OpenMP::OpenMP_CXX pendular_options pendular_limits)
 foreach(file __init__.py _args.py)
   configure_file(pendular/${file} ${CMAKE_CURRENT_BINARY_DIR}/pendular/${file} COPYONLY)
 endforeach()

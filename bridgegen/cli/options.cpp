@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include "pendular/threads.hpp"
+
 namespace bridge::cli {
 
 namespace {
@@ -60,13 +62,15 @@ CLI::Validator output_directory_check() {
 }
 
 CLI::Option* add_threads_option(CLI::App& command, int& threads) {
-  return command.add_option("--threads", threads, "OpenMP threads, [0, 1024] (0: all cores)")
+  return command
+      .add_option("--threads", threads,
+                  fmt::format("OpenMP threads, [0, {}] (0: all cores)", pendular::kMaxThreads))
       ->capture_default_str();
 }
 
 int resolve_threads(int requested) {
-  // dem's bound: libgomp crashes or runs out of memory creating many more threads than cores.
-  check_range("--threads", requested, 0, 1024, "[0, 1024] (0 = all cores)");
+  check_range("--threads", requested, 0, pendular::kMaxThreads,
+              fmt::format("[0, {}] (0 = all cores)", pendular::kMaxThreads));
   return requested == 0 ? omp_get_max_threads() : requested;
 }
 

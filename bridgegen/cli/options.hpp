@@ -35,7 +35,7 @@ CLI::Validator output_directory_check();
 /// --threads: OpenMP threads, 0 for all cores; resolve_threads() checks it.
 CLI::Option* add_threads_option(CLI::App& command, int& threads);
 /// Number of OpenMP threads to use: --threads, or all cores when 0. Throws UsageError unless
-/// --threads is in [0, 1024].
+/// --threads is in [0, pendular::kMaxThreads].
 int resolve_threads(int requested);
 
 /// --rel-tol, --abs-tol and --integrator, validated when the solver is built.

@@ -516,7 +516,7 @@ BridgeResult BridgeSolver::solve(const BridgeParams& params, double gap, const R
 
 std::vector<FamilyPoint> BridgeSolver::family(const BridgeParams& params, int samples) {
   params.validate_imposed_suction();
-  if (samples < 2 || samples > 1000000) {
+  if (samples < kMinFamilySamples || samples > kMaxFamilySamples) {
     throw std::invalid_argument(range_error("samples", samples, "[2, 1e6]"));
   }
   const Rupture fold = rupture(params);

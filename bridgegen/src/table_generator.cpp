@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "bridgegen/bridge_geometry.hpp"
+#include "pendular/threads.hpp"
 #include "tables/interpolator.hpp"
 #include "tables/stated_accuracy.hpp"
 #include "tables/table_file.hpp"
@@ -19,9 +20,6 @@ namespace bridge {
 namespace {
 
 using std::numbers::pi;
-// The bound dem puts on its thread counts ([run] threads, capillary.generate.threads): OpenMP
-// crashes or runs out of memory creating far more threads than any machine has.
-constexpr int kThreadsMax = 1024;
 // Smallest node spacing of an r or s axis, in the mapped x = ln(v + offset), relative to
 // max(1, |x|). A table file stores the nodes v = exp(x) - offset and its reader checks that
 // ln(v + offset) is uniform to 1e-9 of the spacing (tables::Axis::from_nodes). Rounding in exp,
@@ -37,9 +35,10 @@ std::string group_label(double theta_deg) {
 }
 
 void check_nodes(const char* name, int nodes) {
-  if (nodes < 4 || nodes > 4096) {
-    throw std::invalid_argument(
-        fmt::format("{} = {} is outside the allowed range [4, 4096]", name, nodes));
+  if (nodes < TableOptions::kMinNodes || nodes > TableOptions::kMaxNodes) {
+    throw std::invalid_argument(fmt::format("{} = {} is outside the allowed range [{}, {}]", name,
+                                            nodes, TableOptions::kMinNodes,
+                                            TableOptions::kMaxNodes));
   }
 }
 
@@ -257,9 +256,10 @@ void TableOptions::validate() const {
   check_axis_reads_back("ratio_max and ratio_nodes", 1.0, ratio_max, ratio_nodes, 0.0);
   check_axis_reads_back("suction_min, suction_max, suction_offset and suction_nodes", suction_min,
                         suction_max, suction_nodes, suction_offset);
-  if (!(threads >= 0 && threads <= kThreadsMax)) {
-    throw std::invalid_argument(fmt::format(
-        "threads = {} is outside the allowed range [0, 1024] (0 = all cores)", threads));
+  if (!(threads >= 0 && threads <= pendular::kMaxThreads)) {
+    throw std::invalid_argument(
+        fmt::format("threads = {} is outside the allowed range [0, {}] (0 = all cores)", threads,
+                    pendular::kMaxThreads));
   }
   solver.validate();
 }

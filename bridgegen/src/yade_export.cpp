@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "pendular/threads.hpp"
+
 namespace bridge {
 
 namespace {
@@ -93,8 +95,9 @@ void YadeExportOptions::validate() const {
   if (suffix.find('/') != std::string::npos) {
     throw std::invalid_argument("suffix = '" + suffix + "' must not contain '/'");
   }
-  if (!(threads >= 0 && threads <= 1024)) {
-    throw std::invalid_argument(range_error("threads", threads, "[0, 1024]"));
+  if (!(threads >= 0 && threads <= pendular::kMaxThreads)) {
+    throw std::invalid_argument(
+        range_error("threads", threads, fmt::format("[0, {}]", pendular::kMaxThreads).c_str()));
   }
   solver.validate();
 }

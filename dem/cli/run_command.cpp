@@ -17,6 +17,7 @@
 #include "commands.hpp"
 #include "dem/protocol.hpp"
 #include "dem/wet.hpp"
+#include "pendular/threads.hpp"
 
 namespace dem::cli {
 
@@ -138,7 +139,7 @@ Command register_run_command(CLI::App& app) {
       ->check(not_a_directory())
       ->excludes(restart);
   run->add_option("-j,--threads", opt.threads, "OpenMP threads (default: numerics.threads)")
-      ->check(CLI::Range(0, 1024));
+      ->check(CLI::Range(0, pendular::kMaxThreads));
   run->add_option("--stop-after", opt.stop_after_steps,
                   "stop after this many steps of this run, writing a checkpoint")
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000000000}));

@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "dem/protocol.hpp"
 #include "dem/wet.hpp"
+#include "pendular/threads.hpp"
 
 namespace dem::cli {
 
@@ -134,7 +135,7 @@ Command register_tables_command(CLI::App& app) {
                        "random bridges of the scene's range compared with exact solves")
           ->check(CLI::Range(0, 100000000));
   tables->add_option("-j,--threads", args->threads, "threads (generation and --check)")
-      ->check(CLI::Range(0, 1024));
+      ->check(CLI::Range(0, pendular::kMaxThreads));
   tables->add_flag("--ignore-memory-check", args->ignore_memory_check,
                    "build the scene's sample even when its memory estimate exceeds the "
                    "available memory");

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "dem/capillary.hpp"
+#include "pendular/threads.hpp"
 
 namespace dem {
 
@@ -329,7 +330,7 @@ void parse_capillary(const toml::table* t, CapillarySpec& c) {
   c.gap_min = gr.number("gap_min", c.gap_min, {-0.1, 0.0, false, true});
   c.overlap_factor = gr.number("overlap_factor", c.overlap_factor, {0.0, 1000.0});
   c.range_margin = gr.number("margin", c.range_margin, {0.0, 1.0});
-  c.generate_threads = static_cast<int>(gr.integer("threads", 0, 0, 1024));
+  c.generate_threads = static_cast<int>(gr.integer("threads", 0, 0, pendular::kMaxThreads));
   gr.finish();
   r.finish();
 }
@@ -442,7 +443,7 @@ Scene parse_scene(const std::string& text, const std::string& source) {
     sc.verlet_skin = r.number("verlet_skin", sc.verlet_skin, {0.0, 10.0});
     sc.interaction_margin = r.number("interaction_margin", sc.interaction_margin, {0.0, 10.0});
     sc.servo_gain = r.number("servo_gain", sc.servo_gain, {0.0, 1.0, true});
-    sc.threads = static_cast<int>(r.integer("threads", 0, 0, 1024));
+    sc.threads = static_cast<int>(r.integer("threads", 0, 0, pendular::kMaxThreads));
     r.finish();
   }
   {

@@ -68,7 +68,7 @@ def family(ratio, theta, suction, samples=200, *, integrator="dop853", rel_tol=1
     """The delta1 family of one (ratio, theta [deg], suction): `samples` profiles over
     (0, delta1_max] plus the fold, with "gap", "dgap_ddelta1", "branch" ("stable", "unstable",
     "fold") and "status" (as `bridgegen family`)."""
-    samples = _args.integer("samples", samples, 2, 1000000)
+    samples = _args.integer("samples", samples, *_args.FAMILY_SAMPLES)
     point = [_args.real(name, value) for name, value in
              (("ratio", ratio), ("theta", theta), ("suction", suction))]
     return _core.family(*point, samples, *_args.solver_options(integrator, rel_tol, abs_tol))
@@ -97,10 +97,10 @@ def generate_table(path, thetas=(10.0,), *, preset="default", threads=0, progres
     overrides = dict(ratio_max=ratio_max, suction_min=suction_min, suction_max=suction_max,
                      suction_offset=suction_offset, gap_min=gap_min, overlap_factor=overlap_factor)
     overrides = {k: None if v is None else _args.real(k, v) for k, v in overrides.items()}
-    # [4, 4096]: TableOptions::validate's range for every axis.
     for name, nodes in (("ratio_nodes", ratio_nodes), ("suction_nodes", suction_nodes),
                         ("gap_nodes", gap_nodes)):
-        overrides[name] = None if nodes is None else _args.integer(name, nodes, 4, 4096)
+        overrides[name] = None if nodes is None else _args.integer(name, nodes,
+                                                                   *_args.TABLE_NODES)
     _core.generate_table(path, thetas, preset, overrides, _args.threads(threads), bool(progress))
 
 

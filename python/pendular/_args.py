@@ -6,7 +6,11 @@ import os
 
 import numpy as np
 
-THREADS_MAX = 1024  #: the CLIs' bound on -j/--threads
+from . import _core
+
+THREADS_MAX = _core.threads_max  #: the CLIs' bound on -j/--threads (pendular::kMaxThreads)
+TABLE_NODES = _core.table_nodes  #: (min, max) nodes of a table axis (bridge::TableOptions)
+FAMILY_SAMPLES = _core.family_samples  #: (min, max) samples of a family (bridge::BridgeSolver)
 
 
 def integer(name, value, low, high=None, note=""):

@@ -27,6 +27,7 @@
 #include "bridgegen/bridge_solver.hpp"
 #include "bridgegen/progress_bar.hpp"
 #include "bridgegen/table_generator.hpp"
+#include "pendular/threads.hpp"
 #include "tables/field_mask.hpp"
 #include "tables/fields.hpp"
 #include "tables/interpolator.hpp"
@@ -40,12 +41,12 @@ namespace {
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 constexpr double kDegree = std::numbers::pi / 180.0;
-constexpr int kThreadsMax = 1024;  // the CLIs' bound
 
 int thread_count(int threads) {
-  if (threads < 0 || threads > kThreadsMax)
-    throw std::invalid_argument(fmt::format(
-        "threads = {} is out of range; allowed [0, {}] (0: all cores)", threads, kThreadsMax));
+  if (threads < 0 || threads > pendular::kMaxThreads)
+    throw std::invalid_argument(
+        fmt::format("threads = {} is out of range; allowed [0, {}] (0: all cores)", threads,
+                    pendular::kMaxThreads));
   return threads == 0 ? omp_get_max_threads() : threads;
 }
 
@@ -222,7 +223,8 @@ py::dict family(double ratio, double theta_deg, double suction, int samples,
                 const std::string& integrator, double rel_tol, double abs_tol) {
   const bridge::BridgeParams params{ratio, theta_deg * kDegree, suction};
   params.validate_imposed_suction();
-  if (samples < 2 || samples > 1000000)
+  if (samples < bridge::BridgeSolver::kMinFamilySamples ||
+      samples > bridge::BridgeSolver::kMaxFamilySamples)
     throw std::invalid_argument(
         fmt::format("samples = {} is out of range; allowed [2, 1e6]", samples));
   const bridge::SolverOptions options = solver_options(integrator, rel_tol, abs_tol);
@@ -514,6 +516,12 @@ PYBIND11_MODULE(_core, m) {
       .def("force", &Table::force, py::arg("ratio"), py::arg("theta"), py::arg("suction"),
            py::arg("gap"), py::arg("threads"));
   register_dem(m);
+  // The bounds that pendular/_args.py checks before any work, from the C++ that enforces them.
+  m.attr("threads_max") = pendular::kMaxThreads;
+  m.attr("table_nodes") =
+      py::make_tuple(bridge::TableOptions::kMinNodes, bridge::TableOptions::kMaxNodes);
+  m.attr("family_samples") = py::make_tuple(bridge::BridgeSolver::kMinFamilySamples,
+                                            bridge::BridgeSolver::kMaxFamilySamples);
   m.attr("field_names") = [] {
     py::list l;
     for (const auto& info : tables::kQuantities) l.append(std::string(info.name));

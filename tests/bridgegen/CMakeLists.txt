@@ -11,7 +11,7 @@ endfunction()
 pendular_bridgegen_test(analytic_test bridgegen_analytic)
 pendular_bridgegen_test(bridge_solver_test bridgegen_core)
 pendular_bridgegen_test(references_test bridgegen_core)
-pendular_bridgegen_test(table_generator_test bridgegen_tables)
+pendular_bridgegen_test(table_generator_test bridgegen_tables pendular_limits)
 pendular_bridgegen_test(scene_slice_test bridgegen_tables)
 # The integrator is private to bridgegen_core: its header is included directly.
 pendular_bridgegen_test(dop853_test pendular_options)

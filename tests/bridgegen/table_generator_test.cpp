@@ -4,6 +4,7 @@
 
 #include "bridgegen/table_generator.hpp"
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -15,6 +16,7 @@
 #include <string>
 #include <variant>
 
+#include "pendular/threads.hpp"
 #include "tables/interpolator.hpp"
 #include "tables/table_file.hpp"
 
@@ -201,6 +203,33 @@ TEST(TableGenerator, OptionsBeyondTheirRangeAreNamed) {
   options.suction_max = 1.0;
   EXPECT_THAT(validating(options),
               ThrowsMessage<std::invalid_argument>(HasSubstr("suction_max = 1 is outside")));
+}
+
+// The thread and node bounds are the shared constants: each is accepted, one beyond refused
+// with the range the constant gives.
+TEST(TableGenerator, ThreadAndNodeBoundsAreTheSharedConstants) {
+  TableOptions options = small_options();
+  options.threads = pendular::kMaxThreads;
+  EXPECT_EQ(validation_error(options), "");
+  options.threads = pendular::kMaxThreads + 1;
+  EXPECT_THAT(validating(options), ThrowsMessage<std::invalid_argument>(HasSubstr(fmt::format(
+                                       "threads = {} is outside the allowed range [0, {}]",
+                                       pendular::kMaxThreads + 1, pendular::kMaxThreads))));
+  for (int TableOptions::*axis :
+       {&TableOptions::ratio_nodes, &TableOptions::suction_nodes, &TableOptions::gap_nodes}) {
+    for (int nodes : {TableOptions::kMinNodes, TableOptions::kMaxNodes}) {
+      options = small_options();
+      options.*axis = nodes;
+      EXPECT_EQ(validation_error(options), "") << nodes;
+    }
+    for (int nodes : {TableOptions::kMinNodes - 1, TableOptions::kMaxNodes + 1}) {
+      options = small_options();
+      options.*axis = nodes;
+      EXPECT_THAT(validating(options), ThrowsMessage<std::invalid_argument>(HasSubstr(fmt::format(
+                                           "{} is outside the allowed range [{}, {}]", nodes,
+                                           TableOptions::kMinNodes, TableOptions::kMaxNodes))));
+    }
+  }
 }
 
 // Two angles that the file would give one group name are refused before any solving.

@@ -88,7 +88,7 @@ if(TARGET bridgegen_core)
     FIXTURES_REQUIRED dem_small_packing)
   foreach(concern two_spheres bridge_lifecycle wet_stress wet_determinism wet_scene
       menisci_fusion)
-    pendular_dem_test(dem_${concern}_test dem_app bridgegen_core)
+    pendular_dem_test(dem_${concern}_test dem_app bridgegen_core pendular_limits)
     target_sources(dem_${concern}_test PRIVATE wet_fixture.hpp)
     gtest_discover_tests(dem_${concern}_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "dem."
       PROPERTIES FIXTURES_REQUIRED dem_wet_packing ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)

@@ -17,6 +17,7 @@
 #include "dem/protocol.hpp"
 #include "dem/scene.hpp"
 #include "dem/wet.hpp"
+#include "pendular/threads.hpp"
 #include "tables/table_file.hpp"
 #include "test_util.hpp"
 #include "wet_fixture.hpp"
@@ -192,6 +193,29 @@ TEST(WetScene, SurfaceTensionIsAllowedUpToTheCapillarityLimit) {
       [&] { parse_scene(scene(above), "above"); },
       ThrowsMessage<SceneError>(HasSubstr(fmt::format(
           "capillary.surface_tension = {:g} is out of range; allowed (0, {:g}]", above, kMax))));
+}
+
+// numerics.threads and capillary.generate.threads take [0, pendular::kMaxThreads], as the
+// command lines' -j.
+TEST(WetScene, ThreadCountsAreAllowedUpToTheSharedBound) {
+  constexpr int kMax = pendular::kMaxThreads;
+  const auto scene = [](int numerics, int generate) {
+    return fmt::format(
+               "[numerics]\nthreads = {}\n[capillary]\nsuction = 1e3\n"
+               "[capillary.generate]\nthreads = {}",
+               numerics, generate) +
+           kSave;
+  };
+  const Scene sc = parse_scene(scene(kMax, kMax), "max");
+  EXPECT_EQ(sc.threads, kMax);
+  EXPECT_EQ(sc.capillary.generate_threads, kMax);
+  EXPECT_THAT([&] { parse_scene(scene(kMax + 1, 0), "above"); },
+              ThrowsMessage<SceneError>(HasSubstr(fmt::format(
+                  "numerics.threads = {} is out of range; allowed [0, {}]", kMax + 1, kMax))));
+  EXPECT_THAT(
+      [&] { parse_scene(scene(0, kMax + 1), "above"); },
+      ThrowsMessage<SceneError>(HasSubstr(fmt::format(
+          "capillary.generate.threads = {} is out of range; allowed [0, {}]", kMax + 1, kMax))));
 }
 
 // capillary.table naming a directory says so, rather than that there is no such file.

@@ -183,3 +183,33 @@ def test_family_takes_one_point_of_real_numbers(kwargs, message):
 def test_family_refuses_a_suction_outside_the_imposed_range(suction):
     with pytest.raises(ValueError, match=r"suction = .* is outside the allowed range \[0, 1e5\]"):
         pendular.family(1.0, 10.0, suction, samples=10)
+
+
+# The Python checks take their bounds from the C++ that enforces them (pendular._core): the
+# core, called past the Python layer, refuses just beyond each bound and quotes the same range.
+@pytest.mark.parametrize("core_call", [
+    lambda threads: pendular._core.solve(np.ones(1), np.full(1, 10.0), np.full(1, 25.0),
+                                         np.full(1, 0.02), threads, "dop853", 1e-12, 1e-14),
+    lambda threads: pendular._core.rupture_gap(np.ones(1), np.full(1, 10.0), np.full(1, 25.0),
+                                               threads, "dop853", 1e-12, 1e-14),
+], ids=["solve", "rupture_gap"])
+def test_the_threads_bound_is_the_cores(core_call):
+    top = pendular._core.threads_max
+    assert pendular._args.threads(top) == top
+    message = rf"threads = {top + 1} is out of range; allowed \[0, {top}\]"
+    with pytest.raises(ValueError, match=message):
+        pendular._args.threads(top + 1)  # the Python layer alone: its message is the core's
+    with pytest.raises(ValueError, match=message):
+        core_call(top + 1)
+
+
+def test_the_family_sample_bounds_are_the_cores():
+    low, high = pendular._core.family_samples
+    core = lambda samples: pendular._core.family(1.0, 10.0, 25.0, samples, "dop853", 1e-12, 1e-14)
+    assert len(pendular.family(1.0, 10.0, 25.0, samples=low)["gap"]) == len(core(low)["gap"])
+    for beyond in (low - 1, high + 1):
+        with pytest.raises(ValueError, match=rf"samples = {beyond} is out of range; allowed "
+                                             rf"\[{low}, {high}\]"):
+            pendular.family(1.0, 10.0, 25.0, samples=beyond)
+        with pytest.raises(ValueError, match=rf"samples = {beyond} is out of range"):
+            core(beyond)

@@ -254,3 +254,21 @@ def test_generate_table_takes_a_single_angle_and_numpy_numbers(tmp_path):
 def test_lookup_inputs_that_are_not_numbers_are_refused(small_table, lookup):
     with pytest.raises(TypeError, match=r"ratio must be a real number or an array of them"):
         lookup(pendular.Table(small_table), "1.5", 30.0, 25.0, 0.01)
+
+
+# The node bounds of generate_table are TableOptions' (pendular._core.table_nodes): the C++
+# core, called past the Python checks, refuses just beyond them quoting the same range.
+@pytest.mark.parametrize("axis", ["ratio_nodes", "suction_nodes", "gap_nodes"])
+def test_the_table_node_bounds_are_the_cores(tmp_path, axis):
+    low, high = pendular._core.table_nodes
+    overrides = dict(ratio_max=1.2, suction_min=5.0, suction_max=10.0)
+    for beyond in (low - 1, high + 1):
+        with pytest.raises(ValueError, match=rf"{axis} = {beyond} is out of range; allowed "
+                                             rf"\[{low}, {high}\]"):
+            pendular.generate_table(tmp_path / "t.h5", thetas=[10], preset="coarse",
+                                    progress=False, threads=1, **overrides, **{axis: beyond})
+        with pytest.raises(ValueError, match=rf"{axis} = {beyond} is outside the allowed range "
+                                             rf"\[{low}, {high}\]"):
+            pendular._core.generate_table(str(tmp_path / "t.h5"), [10.0], "coarse",
+                                          {**overrides, axis: beyond}, 1, False)
+    assert not (tmp_path / "t.h5").exists()

@@ -144,8 +144,11 @@ class BridgeSolver {
   BridgeResult solve(const BridgeParams& params, double gap, const Rupture& rupture);
 
   /// `samples` profiles with δ1 spread over (0, delta1_max], plus the fold itself. Throws
-  /// std::invalid_argument unless params.validate_imposed_suction() holds.
+  /// std::invalid_argument unless params.validate_imposed_suction() holds and `samples` is in
+  /// [kMinFamilySamples, kMaxFamilySamples].
   std::vector<FamilyPoint> family(const BridgeParams& params, int samples);
+  static constexpr int kMinFamilySamples = 2;
+  static constexpr int kMaxFamilySamples = 1000000;
 
  private:
   struct Impl;

@@ -28,7 +28,11 @@ struct TableOptions {
   /// (tables::gap_span), [0, 1000]; 0 tabulates every column down to gap_min.
   double overlap_factor = 4.0;
   SolverOptions solver;  ///< tolerances of every node's solve
-  int threads = 0;       ///< 0: all cores
+  int threads = 0;       ///< 0: all cores, else at most pendular::kMaxThreads
+
+  /// Every axis has this many nodes at least and at most.
+  static constexpr int kMinNodes = 4;
+  static constexpr int kMaxNodes = 4096;
 
   /// Named resolutions: "coarse", "default", "fine". Throws std::invalid_argument otherwise.
   static TableOptions preset(const std::string& name);
