@@ -48,5 +48,5 @@ add_executable(bridgegen
 )
 target_include_directories(bridgegen PRIVATE cli)
 target_link_libraries(bridgegen PRIVATE bridgegen_core bridgegen_tables bridgegen_yade pendular_options
-  pendular_limits pendular_version CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json pendular_csv OpenMP::OpenMP_CXX)
+  pendular_limits pendular_cli pendular_version CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json pendular_csv OpenMP::OpenMP_CXX)
 

@@ -53,4 +53,4 @@ endif()
 add_executable(dem cli/main.cpp cli/common.cpp cli/run_command.cpp cli/check_command.cpp
   cli/tables_command.cpp cli/export_command.cpp cli/coordination_command.cpp)
 target_link_libraries(dem PRIVATE dem_app CLI11::CLI11 fmt::fmt pendular_version pendular_options
-  pendular_limits)
+  pendular_limits pendular_cli)

@@ -2,9 +2,9 @@ include(GoogleTest)
 # Tests mirror the modules: tests/<module>/ holds the tests of <module>/; tests/support/ the code
 # the tests of several modules share.
 add_subdirectory(support)
-foreach(module csv bridgegen tables dem lammps)
+foreach(module common csv bridgegen tables dem lammps)
   string(TOUPPER ${module} upper)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND (module STREQUAL "tables" OR module STREQUAL "csv" OR PENDULAR_WITH_${upper}))
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND (module STREQUAL "tables" OR module STREQUAL "csv" OR module STREQUAL "common" OR PENDULAR_WITH_${upper}))
     add_subdirectory(${module})
   endif()
 endforeach()

@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "io.hpp"
+#include "pendular/subcommands.hpp"
 #include "pendular/version.hpp"
 
 namespace {
@@ -47,22 +48,6 @@ std::string with_option_names(const CLI::App& app, const std::string& message) {
     i = end;
   }
   return out;
-}
-
-// CLI11 says only "A subcommand is required" when the first word is not a subcommand: name the
-// word (the first argument that is not an option: the top level has only flags) and the
-// subcommands.
-std::string without_subcommand(const CLI::App& app, int argc, char** argv) {
-  std::string names;
-  for (const CLI::App* command : app.get_subcommands({})) {
-    names += (names.empty() ? "" : ", ") + command->get_name();
-  }
-  for (int i = 1; i < argc; ++i) {
-    if (argv[i][0] != '-') {
-      return fmt::format("unknown subcommand '{}' (one of: {})", argv[i], names);
-    }
-  }
-  return fmt::format("a subcommand is required (one of: {})", names);
 }
 
 int run(int argc, char** argv) {
@@ -103,10 +88,14 @@ int run(int argc, char** argv) {
       }
       return 0;
     }
+    // CLI11 says only "A subcommand is required", also for a mistyped one: name the word and
+    // the subcommands.
     const bool no_subcommand =
         app.get_subcommands().empty() && dynamic_cast<const CLI::RequiredError*>(&e) != nullptr;
     fmt::print(stderr, "bridgegen: error: {}\nRun with --help for more information.\n",
-               no_subcommand ? without_subcommand(app, argc, argv) : std::string(e.what()));
+               no_subcommand ? pendular::cli::unknown_subcommand(app, argc, argv)
+                                   .value_or(pendular::cli::missing_subcommand(app))
+                             : std::string(e.what()));
     return 2;
   } catch (const bridge::cli::UsageError& e) {
     fmt::print(stderr, "bridgegen: error: {}\n", e.what());

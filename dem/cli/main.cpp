@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <array>
 #include <cstdio>
+#include <pendular/subcommands.hpp>
 #include <pendular/version.hpp>
 #include <string>
 
@@ -27,18 +28,9 @@ int run(int argc, char** argv) {
       dem::cli::register_tables_command(app), dem::cli::register_export_command(app),
       dem::cli::register_coordination_command(app)};
   // CLI11 reports a mistyped subcommand only as "A subcommand is required": name it, and the
-  // valid ones. The top level has flags only, so its first other argument is the subcommand.
-  for (int k = 1; k < argc; ++k) {
-    const std::string word = argv[k];
-    if (word.starts_with('-')) continue;
-    std::string names;
-    bool known = false;
-    for (const dem::cli::Command& command : commands) {
-      known = known || command.app->check_name(word);
-      names += (names.empty() ? "" : ", ") + command.app->get_name();
-    }
-    if (known) break;
-    fmt::print(stderr, "dem: '{}' is not a subcommand; allowed: {} (dem --help)\n", word, names);
+  // valid ones (before parsing, so that `dem --help rnu` says it too).
+  if (const auto unknown = pendular::cli::unknown_subcommand(app, argc, argv)) {
+    fmt::print(stderr, "dem: {}\nRun with --help for more information.\n", *unknown);
     return 2;
   }
   try {

@@ -37,13 +37,13 @@ expect() {
   grep -qF -- "$message" $stream || fail "$stream lacks \"$message\": $*"
 }
 
-subcommands="allowed: run, check, tables, export, coordination"
+subcommands="(one of: run, check, tables, export, coordination)"
 eps_range="give comma-separated numbers in [0, 1]"
 case $name in
   unknown_subcommand)
-    expect 2 "'chek' is not a subcommand; $subcommands" "$dem" chek x ;;
+    expect 2 "dem: unknown subcommand 'chek' $subcommands" "$dem" chek x ;;
   unknown_subcommand_after_a_flag)
-    expect 2 "'rnu' is not a subcommand; $subcommands" "$dem" --help rnu ;;
+    expect 2 "dem: unknown subcommand 'rnu' $subcommands" "$dem" --help rnu ;;
   run_scene_is_a_directory)
     expect 2 "SCENE: 'a_dir' is a directory; it must name a file" "$dem" run a_dir ;;
   check_scene_is_a_directory)
