@@ -350,12 +350,11 @@ std::vector<double> Runner::current_row() const {
 }
 
 void Runner::set_suction(double suction) {
-  constexpr double kMaxSuction = 1e8;  // Pa, as the scene's capillary.suction
   if (!scene_.capillary.enabled)
     throw std::invalid_argument("set_suction: the scene is dry (it has no [capillary] section)");
-  if (!(std::isfinite(suction) && suction >= 0.0 && suction <= kMaxSuction))
-    throw std::invalid_argument(
-        fmt::format("suction = {:g} is out of range; allowed [0, {:g}] Pa", suction, kMaxSuction));
+  if (!(std::isfinite(suction) && suction >= 0.0 && suction <= CapillarySpec::kMaxSuction))
+    throw std::invalid_argument(fmt::format("suction = {:g} is out of range; allowed [0, {:g}] Pa",
+                                            suction, CapillarySpec::kMaxSuction));
   if (wet_.table) {
     // s = u_c R1/γ over the pair sizes of the packing, against the slice the table holds.
     const auto [r_min, r_max] = radius_range(sim_.particles());

@@ -260,7 +260,6 @@ void parse_capillary(const toml::table* t, CapillarySpec& c) {
   c.enabled = true;
   const toml::node* su = r.raw("suction", true);
   const std::string su_name = r.name("suction");
-  constexpr double kMaxSuction = 1e8;  // Pa; s = u_c R1/γ must stay within the tables' 1e5
   auto suction_value = [&](const toml::node& n, const std::string& what) {
     double v;
     if (auto d = n.value_exact<double>()) {
@@ -270,9 +269,9 @@ void parse_capillary(const toml::table* t, CapillarySpec& c) {
     } else {
       throw SceneError(fmt::format("{} must be a number", what));
     }
-    if (!std::isfinite(v) || v < 0.0 || v > kMaxSuction)
-      throw SceneError(
-          fmt::format("{} = {:g} is out of range; allowed [0, {:g}] Pa", what, v, kMaxSuction));
+    if (!std::isfinite(v) || v < 0.0 || v > CapillarySpec::kMaxSuction)
+      throw SceneError(fmt::format("{} = {:g} is out of range; allowed [0, {:g}] Pa", what, v,
+                                   CapillarySpec::kMaxSuction));
     return v;
   };
   if (const toml::array* arr = su->as_array()) {

@@ -35,6 +35,8 @@ using ::testing::ThrowsMessage;
 
 class WetSceneRun : public test::WetFixture {};
 
+const std::string kSave = "\n[[stage]]\ntype = \"save\"\nfile = \"x\"\n";
+
 TEST_F(WetSceneRun, ASliceGeneratedWithoutMarginCoversTheScene) {
   // capillary.generate.margin = 0 is allowed: the generated file must still cover the range
   // that setup_capillarity() then asks of it, and be accepted when read back.
@@ -121,6 +123,28 @@ TEST_F(WetSceneRun, ATableThatDoesNotCoverTheSceneIsASceneError) {
       ThrowsMessage<SceneError>(AllOf(HasSubstr("capillary.table"), HasSubstr("does not cover"))));
 }
 
+// capillary.suction and Runner::set_suction (pendular.Simulation.set_suction) take
+// [0, CapillarySpec::kMaxSuction].
+TEST_F(WetSceneRun, SuctionIsAllowedUpToTheSceneLimitInTheFileAndInARun) {
+  constexpr double kMax = CapillarySpec::kMaxSuction;
+  const double above = std::nextafter(kMax, std::numeric_limits<double>::infinity());
+  const std::string range = fmt::format("is out of range; allowed [0, {:g}] Pa", kMax);
+  const auto scene = [](double suction) {
+    return fmt::format("[capillary]\nsuction = [[0.0, 1e3], [1.0, {:.17g}]]", suction) + kSave;
+  };
+  EXPECT_EQ(parse_scene(scene(kMax), "max").capillary.suction_max(), kMax);
+  EXPECT_THAT([&] { parse_scene(scene(above), "above"); },
+              ThrowsMessage<SceneError>(HasSubstr(
+                  "capillary.suction[1] suction = " + fmt::format("{:g} ", above) + range)));
+  RunOptions opt;
+  opt.write_files = false;
+  opt.progress = false;
+  opt.threads = 1;
+  Runner r(parse_scene(wet_scene_text(wet_state_.string(), spec_.table, 0.1, kSave), "run"), opt);
+  EXPECT_THAT([&] { r.set_suction(above); }, ThrowsMessage<std::invalid_argument>(HasSubstr(
+                                                 fmt::format("suction = {:g} ", above) + range)));
+}
+
 class WetSceneValidation : public ::testing::TestWithParam<test::BadScene> {};
 
 TEST_P(WetSceneValidation, NamesTheKeyAndTheAllowedValues) {
@@ -129,7 +153,6 @@ TEST_P(WetSceneValidation, NamesTheKeyAndTheAllowedValues) {
               ThrowsMessage<SceneError>(HasSubstr(c.expected)));
 }
 
-const std::string kSave = "\n[[stage]]\ntype = \"save\"\nfile = \"x\"\n";
 INSTANTIATE_TEST_SUITE_P(
     Errors, WetSceneValidation,
     ::testing::Values(
