@@ -165,12 +165,15 @@ void PairPendular::settings(int narg, char** arg) {
       if (!(surface_tension_ > 0.0)) parse_error("surface_tension must be " + range);
       have_gamma = true;
     } else if (key == "kn_per_diameter") {
-      kn_per_diameter_ =
-          number(dem::ContactLaw::kMinNormalStiffnessPerDiameter, "in [1, 1e15] (Pa)",
-                 dem::ContactLaw::kMaxNormalStiffnessPerDiameter);
+      const std::string range =
+          fmt::format("in [{:g}, {:g}] (Pa)", dem::ContactLaw::kMinNormalStiffnessPerDiameter,
+                      dem::ContactLaw::kMaxNormalStiffnessPerDiameter);
+      kn_per_diameter_ = number(dem::ContactLaw::kMinNormalStiffnessPerDiameter, range.c_str(),
+                                dem::ContactLaw::kMaxNormalStiffnessPerDiameter);
       have_kn = true;
     } else if (key == "stiffness_ratio") {
-      stiffness_ratio_ = number(0.0, "in [0, 100]", dem::ContactLaw::kMaxStiffnessRatio);
+      const std::string range = fmt::format("in [0, {:g}]", dem::ContactLaw::kMaxStiffnessRatio);
+      stiffness_ratio_ = number(0.0, range.c_str(), dem::ContactLaw::kMaxStiffnessRatio);
       have_ratio = true;
     } else if (key == "read_history") {
       history_path_ = value;

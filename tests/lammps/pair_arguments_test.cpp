@@ -1,6 +1,6 @@
-// The ranges of pair style pendular's arguments are dem's (dem/capillary.hpp, dem/model.hpp):
-// lmp_pendular runs two spheres with a value at the limit (a clean run) and just beyond it (a
-// LAMMPS error quoting the range). No LAMMPS headers here, so the project's fmt may be used.
+// The ranges of pair style pendular's arguments are dem's constants (dem/capillary.hpp,
+// dem/model.hpp): lmp_pendular runs two spheres with a value at a limit (a clean run) and just
+// beyond it (a LAMMPS error quoting the range). No LAMMPS headers here: the project's fmt.
 
 #include <fmt/format.h>
 #include <gmock/gmock.h>
@@ -10,9 +10,12 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <ostream>
 #include <string>
+#include <vector>
 
 #include "dem/capillary.hpp"
+#include "dem/model.hpp"
 #include "run_binary.hpp"
 
 namespace {
@@ -48,28 +51,81 @@ std::string output_of(const std::string& name) {
   return test_support::read_file(scratch() / (name + ".out"));
 }
 
-const char* const kLaw = " kn_per_diameter 1e7 stiffness_ratio 0.5 friction 0.5";
+// One argument at a limit of its range or just beyond it, the others valid.
+struct Limit {
+  std::string name;
+  std::string arguments;  // after the table file
+  std::string refusal;    // "" for a clean run, else what the LAMMPS error must contain
+};
 
-TEST(PairArguments, SurfaceTensionIsAllowedUpToTheCapillarityLimit) {
-  constexpr double kMax = dem::Capillarity::kMaxSurfaceTension;
-  // s = u_c R1/γ within the test table's [50, 400] at γ = kMax: u_c = 100 kMax / R1.
-  const std::string suction = fmt::format("{:.17g}", 100.0 * kMax / 1e-3);
-  const auto at_max = run_pair_style(
-      "gamma_max",
-      fmt::format("theta 10 suction {} surface_tension {:.17g}{}", suction, kMax, kLaw));
-  const std::string at_max_output = output_of("gamma_max");
-  EXPECT_EQ(at_max.exit_code, 0) << at_max_output;
-  EXPECT_THAT(at_max_output, Not(HasSubstr("ERROR")));
-
-  const double above = std::nextafter(kMax, std::numeric_limits<double>::infinity());
-  const auto beyond = run_pair_style(
-      "gamma_above",
-      fmt::format("theta 10 suction {} surface_tension {:.17g}{}", suction, above, kLaw));
-  EXPECT_EQ(beyond.exit_code, 1);
-  EXPECT_THAT(output_of("gamma_above"),
-              HasSubstr(fmt::format("surface_tension = '{:.17g}' is not a number in (0, {:g}] "
-                                    "(N/m)",
-                                    above, kMax)));
+void PrintTo(const Limit& c, std::ostream* os) {
+  *os << c.name << ": pair_style pendular TABLE " << c.arguments;
 }
+
+class PairArguments : public testing::TestWithParam<Limit> {};
+
+TEST_P(PairArguments, TheRangeIsDemsConstant) {
+  const Limit& c = GetParam();
+  const auto r = run_pair_style(c.name, c.arguments);
+  const std::string output = output_of(c.name);
+  if (c.refusal.empty()) {
+    EXPECT_EQ(r.exit_code, 0) << output;
+    EXPECT_THAT(output, Not(HasSubstr("ERROR")));
+  } else {
+    EXPECT_EQ(r.exit_code, 1) << output;
+    EXPECT_THAT(output, HasSubstr("ERROR"));
+    EXPECT_THAT(output, HasSubstr(c.refusal));
+  }
+}
+
+std::string number(double value) {
+  return fmt::format("{:.17g}", value);
+}
+
+double above(double value) {
+  return std::nextafter(value, std::numeric_limits<double>::infinity());
+}
+
+double below(double value) {
+  return std::nextafter(value, -std::numeric_limits<double>::infinity());
+}
+
+// The arguments with surface tension `gamma` (N/m), k_n/D̄ `kn` (Pa) and stiffness ratio `ratio`;
+// the suction keeps s = u_c R1/γ within the test table's [50, 400] (R1 = 1 mm, R2 = 1.2 mm).
+std::string arguments(double gamma, double kn, double ratio) {
+  return fmt::format(
+      "theta 10 suction {} surface_tension {} kn_per_diameter {} stiffness_ratio {} friction "
+      "0.5",
+      number(100.0 * gamma / 1e-3), number(gamma), number(kn), number(ratio));
+}
+
+std::vector<Limit> limits() {
+  constexpr double kGamma = dem::Capillarity::kMaxSurfaceTension;
+  constexpr double kKnMin = dem::ContactLaw::kMinNormalStiffnessPerDiameter;
+  constexpr double kKnMax = dem::ContactLaw::kMaxNormalStiffnessPerDiameter;
+  constexpr double kRatio = dem::ContactLaw::kMaxStiffnessRatio;
+  const std::string kn_range = fmt::format("is not a number in [{:g}, {:g}] (Pa)", kKnMin, kKnMax);
+  return {
+      {"surface_tension_max", arguments(kGamma, 1e7, 0.5), ""},
+      {"surface_tension_above_max", arguments(above(kGamma), 1e7, 0.5),
+       fmt::format("surface_tension = '{}' is not a number in (0, {:g}] (N/m)",
+                   number(above(kGamma)), kGamma)},
+      {"kn_per_diameter_min", arguments(0.073, kKnMin, 0.5), ""},
+      {"kn_per_diameter_below_min", arguments(0.073, below(kKnMin), 0.5),
+       fmt::format("kn_per_diameter = '{}' {}", number(below(kKnMin)), kn_range)},
+      {"kn_per_diameter_max", arguments(0.073, kKnMax, 0.5), ""},
+      {"kn_per_diameter_above_max", arguments(0.073, above(kKnMax), 0.5),
+       fmt::format("kn_per_diameter = '{}' {}", number(above(kKnMax)), kn_range)},
+      {"stiffness_ratio_max", arguments(0.073, 1e7, kRatio), ""},
+      {"stiffness_ratio_above_max", arguments(0.073, 1e7, above(kRatio)),
+       fmt::format("stiffness_ratio = '{}' is not a number in [0, {:g}]", number(above(kRatio)),
+                   kRatio)},
+  };
+}
+
+INSTANTIATE_TEST_SUITE_P(Limits, PairArguments, testing::ValuesIn(limits()),
+                         [](const testing::TestParamInfo<Limit>& param_info) {
+                           return param_info.param.name;
+                         });
 
 }  // namespace
