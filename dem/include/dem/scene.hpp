@@ -76,11 +76,12 @@ struct SuctionPoint {
 
 /// The `[capillary]` section: capillary bridges from an interpolated table (dem/README.md).
 struct CapillarySpec {
-  bool enabled = false;               ///< the section is present (a wet scene)
-  std::vector<SuctionPoint> suction;  ///< u_c schedule, piecewise linear, held at its ends
   /// The largest u_c of the schedule and of Runner::set_suction (Pa): s = u_c R1/γ must stay
   /// within the tables' 1e5.
   static constexpr double kMaxSuction = 1e8;
+
+  bool enabled = false;               ///< the section is present (a wet scene)
+  std::vector<SuctionPoint> suction;  ///< u_c schedule, piecewise linear, held at its ends
   double surface_tension = 0.073;     ///< γ_nw, N/m
   double contact_angle = 10.0;        ///< θ, degrees
   std::string table;                  ///< HDF5 table file; generated and written if missing
