@@ -19,11 +19,6 @@ namespace bridge {
 namespace {
 
 using std::numbers::pi;
-constexpr double kThetaMax = BridgeParams::kThetaMax;
-constexpr double kSuctionMax = BridgeParams::kSuctionMax;
-constexpr double kSuctionMin = BridgeParams::kSuctionMin;
-constexpr double kImposedSuctionMin = BridgeParams::kImposedSuctionMin;
-constexpr double kRatioMax = BridgeParams::kRatioMax;
 
 std::string range_error(const char* name, double value, const char* range) {
   return fmt::format("{} = {} is outside the allowed range {}", name, value, range);
@@ -521,7 +516,7 @@ BridgeResult BridgeSolver::solve(const BridgeParams& params, double gap, const R
 
 std::vector<FamilyPoint> BridgeSolver::family(const BridgeParams& params, int samples) {
   params.validate_imposed_suction();
-  if (samples < 2 || samples > 1000000) {
+  if (samples < kMinFamilySamples || samples > kMaxFamilySamples) {
     throw std::invalid_argument(range_error("samples", samples, "[2, 1e6]"));
   }
   const Rupture fold = rupture(params);

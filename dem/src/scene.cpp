@@ -13,6 +13,9 @@
 #include <system_error>
 #include <vector>
 
+#include "dem/capillary.hpp"
+#include "pendular/threads.hpp"
+
 namespace dem {
 
 namespace {
@@ -257,7 +260,6 @@ void parse_capillary(const toml::table* t, CapillarySpec& c) {
   c.enabled = true;
   const toml::node* su = r.raw("suction", true);
   const std::string su_name = r.name("suction");
-  constexpr double kMaxSuction = 1e8;  // Pa; s = u_c R1/γ must stay within the tables' 1e5
   auto suction_value = [&](const toml::node& n, const std::string& what) {
     double v;
     if (auto d = n.value_exact<double>()) {
@@ -267,9 +269,9 @@ void parse_capillary(const toml::table* t, CapillarySpec& c) {
     } else {
       throw SceneError(fmt::format("{} must be a number", what));
     }
-    if (!std::isfinite(v) || v < 0.0 || v > kMaxSuction)
-      throw SceneError(
-          fmt::format("{} = {:g} is out of range; allowed [0, {:g}] Pa", what, v, kMaxSuction));
+    if (!std::isfinite(v) || v < 0.0 || v > CapillarySpec::kMaxSuction)
+      throw SceneError(fmt::format("{} = {:g} is out of range; allowed [0, {:g}] Pa", what, v,
+                                   CapillarySpec::kMaxSuction));
     return v;
   };
   if (const toml::array* arr = su->as_array()) {
@@ -297,7 +299,8 @@ void parse_capillary(const toml::table* t, CapillarySpec& c) {
   } else {
     c.suction.push_back({0.0, suction_value(*su, su_name)});
   }
-  c.surface_tension = r.number("surface_tension", c.surface_tension, {0.0, 10.0, true});
+  c.surface_tension =
+      r.number("surface_tension", c.surface_tension, {0.0, Capillarity::kMaxSurfaceTension, true});
   c.contact_angle = r.number("contact_angle", c.contact_angle, {0.0, 80.0});
   c.table = r.path("table", "use the output directory's bridge_table.h5");
   c.exact_outputs = r.boolean("exact_outputs", false);
@@ -326,7 +329,7 @@ void parse_capillary(const toml::table* t, CapillarySpec& c) {
   c.gap_min = gr.number("gap_min", c.gap_min, {-0.1, 0.0, false, true});
   c.overlap_factor = gr.number("overlap_factor", c.overlap_factor, {0.0, 1000.0});
   c.range_margin = gr.number("margin", c.range_margin, {0.0, 1.0});
-  c.generate_threads = static_cast<int>(gr.integer("threads", 0, 0, 1024));
+  c.generate_threads = static_cast<int>(gr.integer("threads", 0, 0, pendular::kMaxThreads));
   gr.finish();
   r.finish();
 }
@@ -439,7 +442,7 @@ Scene parse_scene(const std::string& text, const std::string& source) {
     sc.verlet_skin = r.number("verlet_skin", sc.verlet_skin, {0.0, 10.0});
     sc.interaction_margin = r.number("interaction_margin", sc.interaction_margin, {0.0, 10.0});
     sc.servo_gain = r.number("servo_gain", sc.servo_gain, {0.0, 1.0, true});
-    sc.threads = static_cast<int>(r.integer("threads", 0, 0, 1024));
+    sc.threads = static_cast<int>(r.integer("threads", 0, 0, pendular::kMaxThreads));
     r.finish();
   }
   {

@@ -2,11 +2,14 @@
 // generated without margin, tables that do not cover the scene, are directories or give no
 // force, and that a dry scene opens no table.
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -14,6 +17,7 @@
 #include "dem/protocol.hpp"
 #include "dem/scene.hpp"
 #include "dem/wet.hpp"
+#include "pendular/threads.hpp"
 #include "tables/table_file.hpp"
 #include "test_util.hpp"
 #include "wet_fixture.hpp"
@@ -30,6 +34,8 @@ using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 
 class WetSceneRun : public test::WetFixture {};
+
+const std::string kSave = "\n[[stage]]\ntype = \"save\"\nfile = \"x\"\n";
 
 TEST_F(WetSceneRun, ASliceGeneratedWithoutMarginCoversTheScene) {
   // capillary.generate.margin = 0 is allowed: the generated file must still cover the range
@@ -117,6 +123,28 @@ TEST_F(WetSceneRun, ATableThatDoesNotCoverTheSceneIsASceneError) {
       ThrowsMessage<SceneError>(AllOf(HasSubstr("capillary.table"), HasSubstr("does not cover"))));
 }
 
+// capillary.suction and Runner::set_suction (pendular.Simulation.set_suction) take
+// [0, CapillarySpec::kMaxSuction].
+TEST_F(WetSceneRun, SuctionIsAllowedUpToTheSceneLimitInTheFileAndInARun) {
+  constexpr double kMax = CapillarySpec::kMaxSuction;
+  const double above = std::nextafter(kMax, std::numeric_limits<double>::infinity());
+  const std::string range = fmt::format("is out of range; allowed [0, {:g}] Pa", kMax);
+  const auto scene = [](double suction) {
+    return fmt::format("[capillary]\nsuction = [[0.0, 1e3], [1.0, {:.17g}]]", suction) + kSave;
+  };
+  EXPECT_EQ(parse_scene(scene(kMax), "max").capillary.suction_max(), kMax);
+  EXPECT_THAT([&] { parse_scene(scene(above), "above"); },
+              ThrowsMessage<SceneError>(HasSubstr(
+                  "capillary.suction[1] suction = " + fmt::format("{:g} ", above) + range)));
+  RunOptions opt;
+  opt.write_files = false;
+  opt.progress = false;
+  opt.threads = 1;
+  Runner r(parse_scene(wet_scene_text(wet_state_.string(), spec_.table, 0.1, kSave), "run"), opt);
+  EXPECT_THAT([&] { r.set_suction(above); }, ThrowsMessage<std::invalid_argument>(HasSubstr(
+                                                 fmt::format("suction = {:g} ", above) + range)));
+}
+
 class WetSceneValidation : public ::testing::TestWithParam<test::BadScene> {};
 
 TEST_P(WetSceneValidation, NamesTheKeyAndTheAllowedValues) {
@@ -125,7 +153,6 @@ TEST_P(WetSceneValidation, NamesTheKeyAndTheAllowedValues) {
               ThrowsMessage<SceneError>(HasSubstr(c.expected)));
 }
 
-const std::string kSave = "\n[[stage]]\ntype = \"save\"\nfile = \"x\"\n";
 INSTANTIATE_TEST_SUITE_P(
     Errors, WetSceneValidation,
     ::testing::Values(
@@ -176,6 +203,43 @@ INSTANTIATE_TEST_SUITE_P(
                        "stress = \"contact\"",
                        "unknown key stage[0].stress"}),
     test::bad_scene_name);
+
+// capillary.surface_tension takes (0, Capillarity::kMaxSurfaceTension], the pair style's range.
+TEST(WetScene, SurfaceTensionIsAllowedUpToTheCapillarityLimit) {
+  constexpr double kMax = Capillarity::kMaxSurfaceTension;
+  const auto scene = [](double gamma) {
+    return fmt::format("[capillary]\nsuction = 1e3\nsurface_tension = {:.17g}", gamma) + kSave;
+  };
+  EXPECT_EQ(parse_scene(scene(kMax), "max").capillary.surface_tension, kMax);
+  const double above = std::nextafter(kMax, std::numeric_limits<double>::infinity());
+  EXPECT_THAT(
+      [&] { parse_scene(scene(above), "above"); },
+      ThrowsMessage<SceneError>(HasSubstr(fmt::format(
+          "capillary.surface_tension = {:g} is out of range; allowed (0, {:g}]", above, kMax))));
+}
+
+// numerics.threads and capillary.generate.threads take [0, pendular::kMaxThreads], as the
+// command lines' -j.
+TEST(WetScene, ThreadCountsAreAllowedUpToTheSharedBound) {
+  constexpr int kMax = pendular::kMaxThreads;
+  const auto scene = [](int numerics, int generate) {
+    return fmt::format(
+               "[numerics]\nthreads = {}\n[capillary]\nsuction = 1e3\n"
+               "[capillary.generate]\nthreads = {}",
+               numerics, generate) +
+           kSave;
+  };
+  const Scene sc = parse_scene(scene(kMax, kMax), "max");
+  EXPECT_EQ(sc.threads, kMax);
+  EXPECT_EQ(sc.capillary.generate_threads, kMax);
+  EXPECT_THAT([&] { parse_scene(scene(kMax + 1, 0), "above"); },
+              ThrowsMessage<SceneError>(HasSubstr(fmt::format(
+                  "numerics.threads = {} is out of range; allowed [0, {}]", kMax + 1, kMax))));
+  EXPECT_THAT(
+      [&] { parse_scene(scene(0, kMax + 1), "above"); },
+      ThrowsMessage<SceneError>(HasSubstr(fmt::format(
+          "capillary.generate.threads = {} is out of range; allowed [0, {}]", kMax + 1, kMax))));
+}
 
 // capillary.table naming a directory says so, rather than that there is no such file.
 TEST(WetScene, ATableThatIsADirectoryIsReportedAsOne) {
