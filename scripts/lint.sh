@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Style checks of the C++ sources, read-only (nothing is rewritten):
 # - clang-format --dry-run -Werror over every tracked .cpp, .hpp, .h and .inc (.clang-format);
-# - clang-tidy with .clang-tidy over the translation units of the modules (bridgegen/, tables/,
-#   dem/) and the module headers they include, warnings as errors, from the compilation database
-#   of a configured build (scripts/build.sh writes build/compile_commands.json).
+# - clang-tidy with .clang-tidy over the translation units of the libraries (bridgegen/, tables/,
+#   dem/, csv/, common/) and the headers they include, warnings as errors, from the compilation
+#   database of a configured build (scripts/build.sh writes build/compile_commands.json).
 # Usage: scripts/lint.sh [format|tidy] (both by default). Exit 0 when clean, 1 on findings.
 # Environment: BUILD_DIR (build/), LINT_JOBS (nproc), CLANG_FORMAT, CLANG_TIDY (Debian's 14).
 set -euo pipefail
@@ -39,7 +39,7 @@ seen = set()
 for entry in json.load(open(database)):
     path = os.path.normpath(os.path.join(entry["directory"], entry["file"]))
     rel = os.path.relpath(path, root)
-    if rel.split(os.sep)[0] in ("bridgegen", "tables", "dem") and rel not in seen:
+    if rel.split(os.sep)[0] in ("bridgegen", "tables", "dem", "csv", "common") and rel not in seen:
         seen.add(rel)
         print(rel)
 PY
@@ -50,7 +50,7 @@ PY
   # they are included (each finding is reported once below).
   if ! printf '%s\n' "${units[@]}" |
       xargs -P "$jobs" -n 1 "$clang_tidy" -p "$build" --quiet --use-color=false \
-        --header-filter="^$root/(bridgegen|tables|dem)/" --warnings-as-errors='*' \
+        --header-filter="^$root/(bridgegen|tables|dem|csv|common)/" --warnings-as-errors='*' \
         >"$log" 2>&1; then
     status=1
   fi

@@ -51,11 +51,11 @@ class Cursor {
   std::string field(std::size_t index, bool& quoted) {
     skip_blanks();
     quoted = !done() && peek() == '"';
-    return quoted ? quoted_field(index) : plain_field(index);
+    return quoted ? quoted_field_(index) : plain_field_(index);
   }
 
  private:
-  std::string quoted_field(std::size_t index) {
+  std::string quoted_field_(std::size_t index) {
     const long opened = line_;
     ++pos_;
     std::string value;
@@ -94,7 +94,7 @@ class Cursor {
     return value;
   }
 
-  std::string plain_field(std::size_t index) {
+  std::string plain_field_(std::size_t index) {
     const std::size_t start = pos_;
     while (!done() && peek() != ',' && !is_line_end(peek())) {
       if (peek() == '"') {
