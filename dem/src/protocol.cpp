@@ -459,6 +459,28 @@ void Runner::update_contact_targets_(const StageSpec& s) {
   for (int w = 0; w < 6; ++w) box.walls[w].target_stress = s.pressure + cap.diag(Box::axis_of(w));
 }
 
+bool Runner::contact_target_unreachable_(const StageSpec& s) {
+  // A σ^cont target below the bridges' own pull asks the walls of an axis to pull (target
+  // stress pressure + σ^cap_aa < 0), which they cannot: they lose the packing, which the bridges
+  // hold together. Once it is in equilibrium off them nothing changes any more, and the stage
+  // would run to max_steps.
+  const Box& box = sim_.box();
+  for (int a = 0; a < 3; ++a) {
+    const double target = box.walls[2 * a].target_stress;
+    if (target >= 0.0 || box.wall_stress(a) > 0.0) continue;
+    if (unbalanced_force_ratio(sim_) > s.unbalanced_force) return false;
+    fmt::print(stderr,
+               "[dem] warning: stage {} ({}) stopped before its end criterion: its contact-stress "
+               "target {} Pa is below the bridges' own pull along {} (sigma^cap_{}{} = {:.4g} Pa), "
+               "so the {} walls would have to pull ({:.4g} Pa), which they cannot; the packing is "
+               "in equilibrium off them\n",
+               proto_.stage, s.name, s.pressure, "xyz"[a], "xyz"[a], "xyz"[a], target - s.pressure,
+               "xyz"[a], target);
+    return true;
+  }
+  return false;
+}
+
 void Runner::begin_stage_(const StageSpec& s) {
   if (s.friction >= 0.0) sim_.set_friction(s.friction);
   if (s.damping >= 0.0) sim_.set_damping(s.damping);
@@ -523,6 +545,7 @@ bool Runner::stage_finished_(const StageSpec& s, bool& met) {
           met = true;
           return true;
         }
+        if (s.contact_pressure && contact_target_unreachable_(s)) return true;
       }
       break;
     }

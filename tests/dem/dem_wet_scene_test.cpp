@@ -82,6 +82,33 @@ TEST_F(WetSceneRun, DryScenesOpenNoTableAndWetScenesDo) {
   EXPECT_EQ(table_files_opened(), before + 1);
 }
 
+TEST_F(WetSceneRun, AContactStressTargetBelowTheBridgesPullEndsTheStageUnmet) {
+  // The dry packing wetted at 25 kPa holds itself together with σ^cap ≈ -6 kPa: a σ^cont target
+  // of 1 kPa needs walls that pull. The stage ends, not met, once the packing is in equilibrium
+  // off the walls, instead of running to max_steps.
+  RunOptions opt;
+  opt.write_files = false;
+  opt.progress = false;
+  opt.threads = 1;
+  const std::int64_t max_steps = 1000000;
+  const std::string stage = fmt::format(
+      "[[stage]]\ntype = \"compress\"\nname = \"wet\"\ncapillary = true\nstress = \"contact\"\n"
+      "pressure = 1e3\nmax_strain_rate = 10.0\nunbalanced_force = 0.005\n"
+      "stress_tolerance = 0.005\nmax_steps = {}\n",
+      max_steps);
+  Runner r(parse_scene(wet_scene_text(dry_state_.string(), spec_.table, 0.1, stage), "pull"),
+           opt);
+  const std::int64_t start = r.simulation().step_count();
+  ::testing::internal::CaptureStderr();
+  const bool met = r.run();
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_FALSE(met);
+  EXPECT_LT(r.simulation().step_count() - start, max_steps / 10);
+  EXPECT_THAT(err, AllOf(HasSubstr("stage 0 (wet) stopped before its end criterion"),
+                         HasSubstr("walls would have to pull")));
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(r.simulation().box().wall_stress(a), 0.0) << a;
+}
+
 TEST_F(WetSceneRun, ARunWhoseBridgeLookupsFailStops) {
   // A table whose nodes all failed covers the scene's range but gives no force: the run must
   // stop with an error rather than finish as a dry run under a wet label.

@@ -120,6 +120,7 @@ class Runner {
   void begin_stage_(const StageSpec& s);
   void apply_load_velocities_(const StageSpec& s);
   bool stage_finished_(const StageSpec& s, bool& met);
+  bool contact_target_unreachable_(const StageSpec& s);  // says why, when it is
   /// The context of a series row for the current state: `m` measured, `cm` filled in a wet
   /// scene (λ NaN: the caller sets it from the previous row).
   SeriesContext row_context_(const Measurement& m, CapillaryMeasurement& cm) const;
