@@ -96,8 +96,7 @@ TEST_F(WetSceneRun, AContactStressTargetBelowTheBridgesPullEndsTheStageUnmet) {
       "pressure = 1e3\nmax_strain_rate = 10.0\nunbalanced_force = 0.005\n"
       "stress_tolerance = 0.005\nmax_steps = {}\n",
       max_steps);
-  Runner r(parse_scene(wet_scene_text(dry_state_.string(), spec_.table, 0.1, stage), "pull"),
-           opt);
+  Runner r(parse_scene(wet_scene_text(dry_state_.string(), spec_.table, 0.1, stage), "pull"), opt);
   const std::int64_t start = r.simulation().step_count();
   ::testing::internal::CaptureStderr();
   const bool met = r.run();
