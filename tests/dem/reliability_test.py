@@ -341,6 +341,18 @@ def whole_rows(path, where):
     return len(lines) - 1
 
 
+def wait_stopped(pid, timeout=30.0):
+    """Waits until process `pid` is stopped (state T in /proc/PID/stat)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        with open(f"/proc/{pid}/stat") as f:
+            state = f.read().rsplit(")", 1)[1].split()[0]
+        if state in ("T", "t"):
+            return
+        time.sleep(0.0005)
+    fail(f"process {pid} did not stop within {timeout} s of SIGSTOP")
+
+
 def interrupt(dem, steps):
     """8 spheres loaded for `steps` steps, a series row every 50 (megabytes of rows a second),
     no checkpoints of the scene's own. Killed at random moments by SIGKILL (between two system
@@ -383,8 +395,11 @@ def interrupt(dem, steps):
             fail(f"{sig.name}: the run ended before the signal: the test proves nothing")
         if sig == signal.SIGKILL:
             # Stopped first, so that the kill lands between two system calls: a SIGKILL inside
-            # a write(2) can end it part-way (docs/reliability.md), which no writer prevents.
+            # a write(2) can end it part-way at a page boundary (docs/reliability.md), which no
+            # writer prevents. A SIGSTOP takes effect only when the write returns, so the kill
+            # waits for the stop.
             p.send_signal(signal.SIGSTOP)
+            wait_stopped(p.pid)
         p.send_signal(sig)
         _, err = p.communicate()
         where = f"{sig.name} after {os.path.getsize(series)} bytes"
