@@ -352,7 +352,7 @@ std::vector<double> Runner::current_row() const {
 void Runner::set_suction(double suction) {
   if (!scene_.capillary.enabled)
     throw std::invalid_argument("set_suction: the scene is dry (it has no [capillary] section)");
-  if (!(std::isfinite(suction) && suction >= 0.0 && suction <= CapillarySpec::kMaxSuction))
+  if (!CapillarySpec::suction_in_range(suction))
     throw std::invalid_argument(fmt::format("suction = {:g} is out of range; allowed [0, {:g}] Pa",
                                             suction, CapillarySpec::kMaxSuction));
   if (wet_.table) {

@@ -269,7 +269,7 @@ void parse_capillary(const toml::table* t, CapillarySpec& c) {
     } else {
       throw SceneError(fmt::format("{} must be a number", what));
     }
-    if (!std::isfinite(v) || v < 0.0 || v > CapillarySpec::kMaxSuction)
+    if (!CapillarySpec::suction_in_range(v))
       throw SceneError(fmt::format("{} = {:g} is out of range; allowed [0, {:g}] Pa", what, v,
                                    CapillarySpec::kMaxSuction));
     return v;

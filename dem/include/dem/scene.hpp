@@ -3,6 +3,7 @@
 // Every key is validated; see dem/README.md for the full key reference.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -79,6 +80,10 @@ struct CapillarySpec {
   /// The largest u_c of the schedule and of Runner::set_suction (Pa): s = u_c R1/γ must stay
   /// within the tables' 1e5.
   static constexpr double kMaxSuction = 1e8;
+  /// u_c (Pa) in [0, kMaxSuction], finite: what the scene and Runner::set_suction accept.
+  static bool suction_in_range(double u) {
+    return std::isfinite(u) && u >= 0.0 && u <= kMaxSuction;
+  }
 
   bool enabled = false;               ///< the section is present (a wet scene)
   std::vector<SuctionPoint> suction;  ///< u_c schedule, piecewise linear, held at its ends
